@@ -1,0 +1,212 @@
+"""The policy bundle: one directory that holds a servable gated policy.
+
+Layout::
+
+    BUNDLE/
+      manifest.json         # format, sizes, encoder, expert specs, gate spec, catalogue version
+      weights.safetensors   # gate.* (and experts.* for network experts)
+
+``save_bundle`` writes it, ``load_bundle`` validates it and returns a :class:`GatedPolicy`,
+refusing a bundle whose files, sizes, encoder or catalogue version do not fit, with a
+:class:`BundleError` that names the mismatch.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from safetensors.torch import load_file, save_file
+
+from lexpol.catalogue import load_catalogue
+from lexpol.envs import ACT_DIM, OBS_DIM, check_observation
+from lexpol.experts import FrozenExperts, NetworkExperts, ScriptedExperts
+from lexpol.models import GatingNetwork, GaussianExperts
+
+__all__ = ["BUNDLE_FORMAT", "BundleError", "GatedAction", "GatedPolicy", "load_bundle", "save_bundle"]
+
+BUNDLE_FORMAT = "lexpol-bundle/1"
+MANIFEST = "manifest.json"
+WEIGHTS = "weights.safetensors"
+
+
+class BundleError(ValueError):
+    """A policy bundle that is missing, malformed or does not fit what it is loaded for."""
+
+
+@dataclass(frozen=True)
+class GatedAction:
+    """One answer of the gated policy for a batch of observations."""
+
+    action: np.ndarray
+    """Final blended actions ``(B, act_dim)``."""
+    expert_actions: np.ndarray
+    """Every expert's action ``(k, B, act_dim)``."""
+    weights: np.ndarray
+    """Gate weights ``(B, k)``."""
+
+
+class GatedPolicy:
+    """Frozen experts plus a language gate, ready to serve.
+
+    :param experts: the experts (scripted or network).
+    :param gate: the gating network.
+    :param encoder_id: id of the text encoder the gate was trained on.
+    :param tasks: task names the policy was trained on (for reports).
+    :param metadata: free-form training/provenance information stored in the manifest.
+    """
+
+    def __init__(
+        self,
+        experts: FrozenExperts | NetworkExperts,
+        gate: GatingNetwork,
+        encoder_id: str,
+        tasks: tuple[str, ...] = (),
+        metadata: dict[str, Any] | None = None,
+    ) -> None:
+        if experts.k != gate.k:
+            raise BundleError(f"{experts.k} experts but the gate has {gate.k} outputs")
+        self.experts, self.gate = experts, gate.eval()
+        self.encoder_id, self.tasks = encoder_id, tasks
+        self.metadata = metadata or {}
+
+    @property
+    def expert_names(self) -> tuple[str, ...]:
+        return self.experts.names
+
+    @torch.no_grad()
+    def gate_weights(self, ctx: np.ndarray, obs: np.ndarray | None = None) -> np.ndarray:
+        """Gate weights ``(B, k)`` for context embeddings ``(B, ctx_dim)`` (and states)."""
+        ctx_t = torch.as_tensor(np.atleast_2d(ctx), dtype=torch.float32)
+        obs_t = None if obs is None else torch.as_tensor(np.atleast_2d(obs), dtype=torch.float32)
+        return self.gate(ctx_t, obs_t).numpy()
+
+    def act(self, obs: np.ndarray, ctx: np.ndarray) -> GatedAction:
+        """Blend the experts' actions for ``obs (B, obs_dim)`` under contexts ``(B, ctx_dim)``.
+
+        Raises :class:`~lexpol.envs.InvalidObservationError` on NaN/inf or a wrong shape.
+        """
+        obs = np.atleast_2d(check_observation(obs))
+        ctx = np.broadcast_to(np.atleast_2d(ctx), (len(obs), self.gate.ctx_dim))
+        weights = self.gate_weights(ctx, obs if self.gate.state_dim else None)
+        final, per_expert = self.experts.blend(weights, obs)
+        return GatedAction(action=final, expert_actions=per_expert, weights=weights)
+
+
+def save_bundle(policy: GatedPolicy, path: str | Path) -> Path:
+    """Write ``policy`` as a bundle directory at ``path`` (created or overwritten)."""
+    path = Path(path)
+    path.mkdir(parents=True, exist_ok=True)
+    gate = policy.gate
+    tensors = {f"gate.{k}": v.detach().contiguous() for k, v in gate.state_dict().items()}
+    if isinstance(policy.experts, NetworkExperts):
+        net = policy.experts.net
+        expert_spec = {"kind": "network", "names": list(policy.expert_names),
+                       "hidden": list(net.hidden)}
+        tensors |= {f"experts.{k}": v.detach().contiguous() for k, v in net.state_dict().items()}
+    elif isinstance(policy.experts, ScriptedExperts):
+        expert_spec = {"kind": "scripted", "names": list(policy.expert_names)}
+    else:
+        raise BundleError(f"cannot save experts of type {type(policy.experts).__name__}")
+    manifest = {
+        "format": BUNDLE_FORMAT,
+        "catalogue_version": load_catalogue().version,
+        "encoder": {"id": policy.encoder_id, "embedding_dim": gate.ctx_dim},
+        "obs_dim": OBS_DIM,
+        "act_dim": ACT_DIM,
+        "experts": expert_spec,
+        "gate": {"hidden": list(gate.hidden), "state_dim": gate.state_dim,
+                 "head": list(gate.head_sizes) if gate.head_sizes else None},
+        "tasks": list(policy.tasks),
+        "metadata": policy.metadata,
+    }
+    save_file(tensors, str(path / WEIGHTS))
+    (path / MANIFEST).write_text(json.dumps(manifest, indent=2) + "\n")
+    return path
+
+
+def _require(cond: bool, msg: str) -> None:
+    if not cond:
+        raise BundleError(msg)
+
+
+def load_bundle(
+    path: str | Path,
+    *,
+    encoder_id: str | None = None,
+    embedding_dim: int | None = None,
+    obs_dim: int = OBS_DIM,
+    act_dim: int = ACT_DIM,
+) -> GatedPolicy:
+    """Load and validate a bundle.
+
+    :param path: the bundle directory.
+    :param encoder_id: refuse a bundle trained on another encoder (``None``: accept any).
+    :param embedding_dim: refuse a bundle whose embedding size differs (``None``: accept any).
+    :param obs_dim: observation size of the scene it will drive.
+    :param act_dim: action size of the scene it will drive.
+    """
+    path = Path(path)
+    _require(path.is_dir(), f"bundle {path} is not a directory")
+    for name in (MANIFEST, WEIGHTS):
+        _require((path / name).is_file(), f"bundle {path} is missing {name}")
+    try:
+        manifest = json.loads((path / MANIFEST).read_text())
+    except json.JSONDecodeError as e:
+        raise BundleError(f"bundle {path}: {MANIFEST} is not valid JSON ({e})") from None
+    _require(manifest.get("format") == BUNDLE_FORMAT,
+             f"bundle {path}: format {manifest.get('format')!r}, expected {BUNDLE_FORMAT!r}")
+    try:
+        enc, exp, gate_spec = manifest["encoder"], manifest["experts"], manifest["gate"]
+        b_obs, b_act, version = manifest["obs_dim"], manifest["act_dim"], manifest["catalogue_version"]
+    except KeyError as e:
+        raise BundleError(f"bundle {path}: {MANIFEST} lacks the field {e}") from None
+    _require(b_obs == obs_dim, f"bundle {path}: observation size {b_obs}, the scene has {obs_dim}")
+    _require(b_act == act_dim, f"bundle {path}: action size {b_act}, the scene has {act_dim}")
+    _require(encoder_id is None or enc["id"] == encoder_id,
+             f"bundle {path}: trained on encoder {enc['id']!r}, but {encoder_id!r} is in use")
+    _require(embedding_dim is None or enc["embedding_dim"] == embedding_dim,
+             f"bundle {path}: embedding size {enc['embedding_dim']}, the encoder gives "
+             f"{embedding_dim}")
+    catalogue = load_catalogue()
+    _require(version == catalogue.version,
+             f"bundle {path}: task catalogue version {version!r}, installed is "
+             f"{catalogue.version!r}")
+    try:
+        tensors = load_file(str(path / WEIGHTS))
+    except Exception as e:  # safetensors raises its own error types for corrupt files
+        raise BundleError(f"bundle {path}: {WEIGHTS} is unreadable ({e})") from None
+
+    names = exp["names"]
+    gate = GatingNetwork(enc["embedding_dim"], len(names), gate_spec["hidden"],
+                         gate_spec["state_dim"], gate_spec.get("head"))
+    _load_state(gate, tensors, "gate.", path)
+    if exp["kind"] == "scripted":
+        unknown = [n for n in names if n not in catalogue.tasks]
+        _require(not unknown, f"bundle {path}: unknown scripted experts {unknown}")
+        experts: FrozenExperts | NetworkExperts = ScriptedExperts(names)
+    elif exp["kind"] == "network":
+        net = GaussianExperts(len(names), b_obs, b_act, exp["hidden"])
+        _load_state(net, tensors, "experts.", path)
+        experts = NetworkExperts(net, names)
+    else:
+        raise BundleError(f"bundle {path}: unknown expert kind {exp['kind']!r}")
+    return GatedPolicy(experts, gate, enc["id"], tuple(manifest.get("tasks", ())),
+                       manifest.get("metadata", {}))
+
+
+def _load_state(module: torch.nn.Module, tensors: dict, prefix: str, path: Path) -> None:
+    state = {k[len(prefix):]: v for k, v in tensors.items() if k.startswith(prefix)}
+    expected = module.state_dict()
+    missing = sorted(set(expected) - set(state))
+    _require(not missing, f"bundle {path}: {WEIGHTS} is missing tensors {[prefix + m for m in missing]}")
+    for key, tensor in expected.items():
+        got = tuple(state[key].shape)
+        _require(got == tuple(tensor.shape),
+                 f"bundle {path}: tensor {prefix}{key} has shape {got}, the manifest implies "
+                 f"{tuple(tensor.shape)}")
+    module.load_state_dict(state, strict=False)

@@ -1,0 +1,100 @@
+"""The task catalogue: MetaWorld task names, their descriptions and paraphrases.
+
+One data file (``data/tasks.yaml``) is the single home of every task text. The held-out
+phrasings used to evaluate routing live in ``data/heldout_paraphrases.yaml`` and are only read
+by :func:`load_heldout`, never by training code.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from importlib import resources
+
+import yaml
+
+__all__ = ["Task", "TaskCatalogue", "UnknownTaskError", "load_catalogue", "load_heldout"]
+
+
+class UnknownTaskError(KeyError):
+    """A task or benchmark name that the catalogue does not know."""
+
+    def __str__(self) -> str:  # KeyError quotes its message; keep it readable
+        return str(self.args[0])
+
+
+@dataclass(frozen=True)
+class Task:
+    """One MetaWorld task as the catalogue describes it."""
+
+    name: str
+    """MetaWorld v3 environment name, e.g. ``drawer-open-v3``."""
+    description: str
+    """Canonical natural-language description."""
+    paraphrases: tuple[str, ...]
+    """Training paraphrases of the description."""
+    scripted_policy: str
+    """Class name of the task's scripted controller in ``metaworld.policies``."""
+
+    @property
+    def training_texts(self) -> tuple[str, ...]:
+        """The canonical description followed by the training paraphrases."""
+        return (self.description, *self.paraphrases)
+
+
+@dataclass(frozen=True)
+class TaskCatalogue:
+    """All tasks, indexed by name, plus the benchmark task lists."""
+
+    version: str
+    tasks: dict[str, Task]
+    benchmarks: dict[str, tuple[str, ...]]
+
+    def task(self, name: str) -> Task:
+        """Return the task called ``name`` or raise :class:`UnknownTaskError`."""
+        try:
+            return self.tasks[name]
+        except KeyError:
+            raise UnknownTaskError(
+                f"unknown task {name!r}; known tasks: {', '.join(sorted(self.tasks))}"
+            ) from None
+
+    def benchmark(self, name: str) -> tuple[str, ...]:
+        """Return the task names of benchmark ``name`` (``MT10``, ``MT50``) or one task name."""
+        if name in self.benchmarks:
+            return self.benchmarks[name]
+        if name in self.tasks:
+            return (name,)
+        raise UnknownTaskError(
+            f"unknown benchmark {name!r}; use one of {sorted(self.benchmarks)} or a task name"
+        )
+
+
+@cache
+def load_catalogue() -> TaskCatalogue:
+    """Load and validate the packaged task catalogue (cached)."""
+    raw = yaml.safe_load(resources.files("lexpol.data").joinpath("tasks.yaml").read_text())
+    tasks = {
+        name: Task(
+            name=name,
+            description=entry["description"].strip(),
+            paraphrases=tuple(p.strip() for p in entry.get("paraphrases", [])),
+            scripted_policy=entry["scripted_policy"],
+        )
+        for name, entry in raw["tasks"].items()
+    }
+    benchmarks = {b: tuple(names) for b, names in raw["benchmarks"].items()}
+    for bench, names in benchmarks.items():
+        missing = [n for n in names if n not in tasks]
+        if missing:
+            raise ValueError(f"benchmark {bench} lists tasks missing from the catalogue: {missing}")
+    return TaskCatalogue(version=str(raw["version"]), tasks=tasks, benchmarks=benchmarks)
+
+
+@cache
+def load_heldout() -> dict[str, tuple[str, ...]]:
+    """Held-out phrasings per MT10 task, for routing evaluation only."""
+    raw = yaml.safe_load(
+        resources.files("lexpol.data").joinpath("heldout_paraphrases.yaml").read_text()
+    )
+    return {task: tuple(texts) for task, texts in raw["phrasings"].items()}

@@ -1,0 +1,448 @@
+# lexpol task catalogue: MetaWorld v3 task names, a canonical description and training paraphrases.
+version: "1.0"
+benchmarks:
+  MT10: [reach-v3, push-v3, pick-place-v3, door-open-v3, drawer-open-v3, drawer-close-v3, button-press-topdown-v3, peg-insert-side-v3, window-open-v3, window-close-v3]
+  MT50: [assembly-v3, basketball-v3, bin-picking-v3, box-close-v3, button-press-topdown-v3, button-press-topdown-wall-v3, button-press-v3, button-press-wall-v3, coffee-button-v3, coffee-pull-v3, coffee-push-v3, dial-turn-v3, disassemble-v3, door-close-v3, door-lock-v3, door-open-v3, door-unlock-v3, hand-insert-v3, drawer-close-v3, drawer-open-v3, faucet-open-v3, faucet-close-v3, hammer-v3, handle-press-side-v3, handle-press-v3, handle-pull-side-v3, handle-pull-v3, lever-pull-v3, pick-place-wall-v3, pick-out-of-hole-v3, pick-place-v3, plate-slide-v3, plate-slide-side-v3, plate-slide-back-v3, plate-slide-back-side-v3, peg-insert-side-v3, peg-unplug-side-v3, soccer-v3, stick-push-v3, stick-pull-v3, push-v3, push-wall-v3, push-back-v3, reach-v3, reach-wall-v3, shelf-place-v3, sweep-into-v3, sweep-v3, window-open-v3, window-close-v3]
+tasks:
+  # ---------------------------------------------------------------- MT10 (8 paraphrases each)
+  reach-v3:
+    scripted_policy: SawyerReachV3Policy
+    description: Reach a goal position.
+    paraphrases:
+      - "Move the gripper to the goal position."
+      - "Reach for the target location."
+      - "Could you move your hand to the target point?"
+      - "Go to the goal."
+      - "Reach out to the marked position in the air."
+      - "Put the end effector at the target location."
+      - "Target position: reach it."
+      - "Please move the arm so the gripper arrives at the goal point."
+  push-v3:
+    scripted_policy: SawyerPushV3Policy
+    description: Push the puck to a goal.
+    paraphrases:
+      - "Push the puck to the goal position."
+      - "Slide the puck across the table to the target."
+      - "Could you push that puck over to the goal?"
+      - "Nudge the puck forward until it reaches the target spot."
+      - "Puck: push it to the goal."
+      - "Shove the puck away from you to the marked location."
+      - "Please push the hockey puck onto the target."
+      - "Move the puck to the goal by pushing it along the table without lifting it."
+  pick-place-v3:
+    scripted_policy: SawyerPickPlaceV3Policy
+    description: Pick and place a puck to a goal.
+    paraphrases:
+      - "Pick up the puck and place it at the goal."
+      - "Grab the puck and put it down at the target position."
+      - "Could you lift the puck and set it on the goal?"
+      - "Pick the puck up and move it to the target location."
+      - "Puck: pick it up, place it at the goal."
+      - "Grasp the puck, carry it through the air, and drop it off at the goal."
+      - "Please pick up that puck and put it where the target is."
+      - "Lift the puck and bring it to the goal point."
+  door-open-v3:
+    scripted_policy: SawyerDoorOpenV3Policy
+    description: Open a door with a revolving joint.
+    paraphrases:
+      - "Open the door."
+      - "Swing the door open."
+      - "Could you pull the hinged door open?"
+      - "Pull the door open by its handle."
+      - "Door: open it."
+      - "Please open the door on its hinge."
+      - "Grab the door handle and swing the door wide open."
+      - "Rotate the door open around its hinge."
+  drawer-open-v3:
+    scripted_policy: SawyerDrawerOpenV3Policy
+    description: Open a drawer.
+    paraphrases:
+      - "Open the drawer."
+      - "Pull the drawer open."
+      - "Could you pull the drawer open?"
+      - "Drawer: open it."
+      - "Slide the drawer out toward you."
+      - "Please grab the drawer handle and pull it out."
+      - "Pull out the drawer."
+      - "Open up the drawer by pulling on its handle."
+  drawer-close-v3:
+    scripted_policy: SawyerDrawerCloseV3Policy
+    description: Push and close a drawer.
+    paraphrases:
+      - "Close the drawer."
+      - "Push the drawer shut."
+      - "Could you push the drawer closed?"
+      - "Drawer: close it."
+      - "Slide the drawer back in."
+      - "Please shut the open drawer."
+      - "Push the drawer in until it is closed."
+      - "Close up the drawer by pushing on its front."
+  button-press-topdown-v3:
+    scripted_policy: SawyerButtonPressTopdownV3Policy
+    description: Press a button from the top.
+    paraphrases:
+      - "Press the button from above."
+      - "Push the button down from the top."
+      - "Could you press down on the button from above?"
+      - "Button on top: press it down."
+      - "Press the top-facing button downward."
+      - "Please push the button straight down."
+      - "Reach over the button and press it down from the top."
+      - "Press down on the upward-facing button."
+  peg-insert-side-v3:
+    scripted_policy: SawyerPegInsertionSideV3Policy
+    description: Insert a peg sideways.
+    paraphrases:
+      - "Insert the peg into the hole from the side."
+      - "Push the peg sideways into the hole."
+      - "Could you slide the peg into the hole from the side?"
+      - "Peg: insert it sideways."
+      - "Grab the peg and insert it horizontally into the hole in the box."
+      - "Please pick up the peg and put it into the side hole."
+      - "Plug the peg into the hole from the side."
+      - "Insert the peg horizontally."
+  window-open-v3:
+    scripted_policy: SawyerWindowOpenV3Policy
+    description: Push and open a window.
+    paraphrases:
+      - "Open the window."
+      - "Slide the window open."
+      - "Could you push the sliding window open?"
+      - "Window: open it."
+      - "Push the pane sideways to open the window."
+      - "Please open up the sliding window."
+      - "Slide the window pane open by its handle."
+      - "Open the sliding window all the way."
+  window-close-v3:
+    scripted_policy: SawyerWindowCloseV3Policy
+    description: Push and close a window.
+    paraphrases:
+      - "Close the window."
+      - "Slide the window shut."
+      - "Could you push the sliding window closed?"
+      - "Window: close it."
+      - "Push the pane sideways to close the window."
+      - "Please shut the sliding window."
+      - "Slide the window pane closed by its handle."
+      - "Close the sliding window all the way."
+  # ---------------------------------------------------------------- rest of MT50 (4 paraphrases each)
+  assembly-v3:
+    scripted_policy: SawyerAssemblyV3Policy
+    description: Pick up a nut and place it onto a peg.
+    paraphrases:
+      - "Put the nut onto the peg."
+      - "Grab the ring-shaped nut and slide it down over the peg."
+      - "Could you assemble the nut onto the peg?"
+      - "Nut: place it on the peg."
+  basketball-v3:
+    scripted_policy: SawyerBasketballV3Policy
+    description: Dunk the basketball into the basket.
+    paraphrases:
+      - "Put the ball through the hoop."
+      - "Pick up the basketball and dunk it."
+      - "Could you score a basket with the ball?"
+      - "Basketball: dunk it into the hoop."
+  bin-picking-v3:
+    scripted_policy: SawyerBinPickingV3Policy
+    description: Grasp the puck from one bin and place it into another bin.
+    paraphrases:
+      - "Move the puck from one bin to the other bin."
+      - "Pick the puck out of the first bin and drop it in the second bin."
+      - "Could you transfer the puck between the bins?"
+      - "Bins: move the puck into the other bin."
+  box-close-v3:
+    scripted_policy: SawyerBoxCloseV3Policy
+    description: Grasp the cover and close the box with it.
+    paraphrases:
+      - "Put the lid on the box."
+      - "Pick up the box cover and place it on top of the box."
+      - "Could you close the box with its lid?"
+      - "Box: put the lid on."
+  button-press-topdown-wall-v3:
+    scripted_policy: SawyerButtonPressTopdownWallV3Policy
+    description: Bypass a wall and press a button from the top.
+    paraphrases:
+      - "Reach around the wall and press the button down from above."
+      - "Press the button from the top, with a wall in the way."
+      - "Could you get past the wall and push the button down from above?"
+      - "Wall in front, button on top: press it down."
+  button-press-v3:
+    scripted_policy: SawyerButtonPressV3Policy
+    description: Press a button from the front.
+    paraphrases:
+      - "Push the button forward horizontally."
+      - "Press the front-facing button."
+      - "Could you push in the button that faces you?"
+      - "Button on the front: press it in."
+  button-press-wall-v3:
+    scripted_policy: SawyerButtonPressWallV3Policy
+    description: Bypass a wall and press a button from the front.
+    paraphrases:
+      - "Go around the wall and push in the front-facing button."
+      - "Press the button from the front, with a wall in the way."
+      - "Could you reach past the wall and push the button in horizontally?"
+      - "Wall in the way: press the button in from the front."
+  coffee-button-v3:
+    scripted_policy: SawyerCoffeeButtonV3Policy
+    description: Push a button on the coffee machine.
+    paraphrases:
+      - "Press the coffee machine's button."
+      - "Push the button on the coffee maker."
+      - "Could you hit the start button on the coffee machine?"
+      - "Coffee machine: press the button."
+  coffee-pull-v3:
+    scripted_policy: SawyerCoffeePullV3Policy
+    description: Pull a mug from a coffee machine.
+    paraphrases:
+      - "Pull the mug out from under the coffee machine."
+      - "Slide the coffee cup away from the machine toward you."
+      - "Could you take the mug out of the coffee machine?"
+      - "Mug: pull it out of the coffee maker."
+  coffee-push-v3:
+    scripted_policy: SawyerCoffeePushV3Policy
+    description: Push a mug under a coffee machine.
+    paraphrases:
+      - "Push the mug into the coffee machine."
+      - "Slide the coffee cup under the machine's spout."
+      - "Could you push the mug over to the coffee maker?"
+      - "Mug: push it under the coffee machine."
+  dial-turn-v3:
+    scripted_policy: SawyerDialTurnV3Policy
+    description: Rotate a dial 180 degrees.
+    paraphrases:
+      - "Turn the dial halfway around."
+      - "Spin the dial's knob by half a turn."
+      - "Could you rotate the dial a half turn?"
+      - "Dial: turn it 180 degrees."
+  disassemble-v3:
+    scripted_policy: SawyerDisassembleV3Policy
+    description: Pick a nut out of a peg.
+    paraphrases:
+      - "Take the nut off the peg."
+      - "Lift the ring-shaped nut up and off the peg."
+      - "Could you remove the nut from the peg?"
+      - "Nut: pull it off the peg."
+  door-close-v3:
+    scripted_policy: SawyerDoorCloseV3Policy
+    description: Close a door with a revolving joint.
+    paraphrases:
+      - "Close the door."
+      - "Swing the door shut."
+      - "Could you push the hinged door closed?"
+      - "Door: close it."
+  door-lock-v3:
+    scripted_policy: SawyerDoorLockV3Policy
+    description: Lock the door by rotating the lock clockwise.
+    paraphrases:
+      - "Lock the door."
+      - "Turn the door's lock lever down to lock it."
+      - "Could you rotate the door lock clockwise to lock it?"
+      - "Door lock: lock it."
+  door-unlock-v3:
+    scripted_policy: SawyerDoorUnlockV3Policy
+    description: Unlock the door by rotating the lock counter-clockwise.
+    paraphrases:
+      - "Unlock the door."
+      - "Turn the door's lock lever back up to unlock it."
+      - "Could you rotate the door lock counter-clockwise to unlock it?"
+      - "Door lock: unlock it."
+  hand-insert-v3:
+    scripted_policy: SawyerHandInsertV3Policy
+    description: Pick up a block and insert it into a hole in the table.
+    paraphrases:
+      - "Put the block into the hole."
+      - "Grab the wooden block and lower it down into the hole in the table."
+      - "Could you insert the block into the hole with your gripper?"
+      - "Hole in the table: drop the block in."
+  faucet-open-v3:
+    scripted_policy: SawyerFaucetOpenV3Policy
+    description: Turn the faucet on by rotating it counter-clockwise.
+    paraphrases:
+      - "Turn on the faucet."
+      - "Open the tap."
+      - "Could you swing the faucet handle counter-clockwise to turn the water on?"
+      - "Faucet: turn it on."
+  faucet-close-v3:
+    scripted_policy: SawyerFaucetCloseV3Policy
+    description: Turn the faucet off by rotating it clockwise.
+    paraphrases:
+      - "Turn off the faucet."
+      - "Close the tap."
+      - "Could you swing the faucet handle clockwise to turn the water off?"
+      - "Faucet: turn it off."
+  hammer-v3:
+    scripted_policy: SawyerHammerV3Policy
+    description: Hammer a nail into the wall.
+    paraphrases:
+      - "Pick up the hammer and drive the nail in."
+      - "Use the hammer to knock the nail into the wall."
+      - "Could you hammer the nail in?"
+      - "Nail: hammer it into the wall."
+  handle-press-side-v3:
+    scripted_policy: SawyerHandlePressSideV3Policy
+    description: Press a handle down from the side.
+    paraphrases:
+      - "Push the sideways handle down."
+      - "Reach in from the side and press the handle down."
+      - "Could you press down the handle that is mounted on the side?"
+      - "Side handle: push it down."
+  handle-press-v3:
+    scripted_policy: SawyerHandlePressV3Policy
+    description: Press a handle down.
+    paraphrases:
+      - "Push the handle down."
+      - "Press down on the handle in front of you."
+      - "Could you press the handle all the way down?"
+      - "Handle: press it down."
+  handle-pull-side-v3:
+    scripted_policy: SawyerHandlePullSideV3Policy
+    description: Pull a handle up from the side.
+    paraphrases:
+      - "Pull the sideways handle up."
+      - "Reach in from the side and lift the handle up."
+      - "Could you pull up the handle that is mounted on the side?"
+      - "Side handle: pull it up."
+  handle-pull-v3:
+    scripted_policy: SawyerHandlePullV3Policy
+    description: Pull a handle up.
+    paraphrases:
+      - "Lift the handle up."
+      - "Pull up on the handle in front of you."
+      - "Could you pull the handle all the way up?"
+      - "Handle: pull it up."
+  lever-pull-v3:
+    scripted_policy: SawyerLeverPullV3Policy
+    description: Pull a lever up 90 degrees.
+    paraphrases:
+      - "Raise the lever."
+      - "Swing the lever up until it points straight up."
+      - "Could you pull the lever up a quarter turn?"
+      - "Lever: pull it up."
+  pick-place-wall-v3:
+    scripted_policy: SawyerPickPlaceWallV3Policy
+    description: Pick up a puck, bypass a wall and place the puck at a goal.
+    paraphrases:
+      - "Pick up the puck and lift it over the wall to the goal."
+      - "Grab the puck, carry it past the wall, and put it down at the target."
+      - "Could you place the puck at the goal on the other side of the wall?"
+      - "Wall in the way: pick the puck up and place it at the goal."
+  pick-out-of-hole-v3:
+    scripted_policy: SawyerPickOutOfHoleV3Policy
+    description: Pick up a puck from a hole.
+    paraphrases:
+      - "Take the puck out of the hole."
+      - "Reach into the hole, grab the puck, and lift it out to the goal."
+      - "Could you pick the puck up out of the hole?"
+      - "Hole: get the puck out of it."
+  plate-slide-v3:
+    scripted_policy: SawyerPlateSlideV3Policy
+    description: Slide a plate into a cabinet.
+    paraphrases:
+      - "Push the plate forward into the cabinet."
+      - "Slide the plate away from you into the cabinet."
+      - "Could you slide the plate into the cabinet in front of you?"
+      - "Plate: slide it into the cabinet."
+  plate-slide-side-v3:
+    scripted_policy: SawyerPlateSlideSideV3Policy
+    description: Slide a plate sideways into a cabinet.
+    paraphrases:
+      - "Push the plate sideways into the cabinet."
+      - "Slide the plate across to the cabinet on the side."
+      - "Could you slide the plate into the side cabinet?"
+      - "Plate: slide it sideways into the cabinet."
+  plate-slide-back-v3:
+    scripted_policy: SawyerPlateSlideBackV3Policy
+    description: Slide a plate out of a cabinet back toward the robot.
+    paraphrases:
+      - "Pull the plate back out of the cabinet."
+      - "Slide the plate from the cabinet back toward you."
+      - "Could you get the plate out of the cabinet in front of you?"
+      - "Plate: slide it back out of the cabinet."
+  plate-slide-back-side-v3:
+    scripted_policy: SawyerPlateSlideBackSideV3Policy
+    description: Slide a plate sideways out of a cabinet.
+    paraphrases:
+      - "Pull the plate sideways out of the cabinet."
+      - "Slide the plate back out of the side cabinet."
+      - "Could you get the plate out of the side cabinet?"
+      - "Plate: slide it sideways out of the cabinet."
+  peg-unplug-side-v3:
+    scripted_policy: SawyerPegUnplugSideV3Policy
+    description: Unplug a peg sideways.
+    paraphrases:
+      - "Pull the peg out of the hole sideways."
+      - "Unplug the peg from the side."
+      - "Could you pull the plugged-in peg out horizontally?"
+      - "Peg: unplug it sideways."
+  soccer-v3:
+    scripted_policy: SawyerSoccerV3Policy
+    description: Kick a soccer ball into the goal.
+    paraphrases:
+      - "Push the soccer ball into the net."
+      - "Score a goal with the ball."
+      - "Could you kick the football into the goal?"
+      - "Soccer ball: get it into the goal."
+  stick-push-v3:
+    scripted_policy: SawyerStickPushV3Policy
+    description: Grasp a stick and push a container with it.
+    paraphrases:
+      - "Use the stick to push the container to the goal."
+      - "Pick up the stick and shove the thermos forward with it."
+      - "Could you grab the stick and push the container with it?"
+      - "Stick: use it to push the container."
+  stick-pull-v3:
+    scripted_policy: SawyerStickPullV3Policy
+    description: Grasp a stick and pull a container with it.
+    paraphrases:
+      - "Use the stick to pull the container to the goal."
+      - "Pick up the stick, hook the thermos handle, and drag it over."
+      - "Could you grab the stick and pull the container with it?"
+      - "Stick: use it to pull the container."
+  push-wall-v3:
+    scripted_policy: SawyerPushWallV3Policy
+    description: Bypass a wall and push a puck to a goal.
+    paraphrases:
+      - "Push the puck around the wall to the goal."
+      - "Slide the puck past the wall to the target."
+      - "Could you push the puck to the goal behind the wall?"
+      - "Wall in the way: push the puck to the goal."
+  push-back-v3:
+    scripted_policy: SawyerPushBackV3Policy
+    description: Pull a block back toward the robot to a goal.
+    paraphrases:
+      - "Pull the block back toward you to the goal."
+      - "Drag the block backward to the target near you."
+      - "Could you bring the block back toward the robot?"
+      - "Block: pull it back to the goal."
+  reach-wall-v3:
+    scripted_policy: SawyerReachWallV3Policy
+    description: Bypass a wall and reach a goal position.
+    paraphrases:
+      - "Reach over the wall to the goal."
+      - "Move the gripper around the wall to the target position."
+      - "Could you reach the goal on the other side of the wall?"
+      - "Wall in the way: reach the target."
+  shelf-place-v3:
+    scripted_policy: SawyerShelfPlaceV3Policy
+    description: Pick and place a block onto a shelf.
+    paraphrases:
+      - "Put the block on the shelf."
+      - "Pick up the block and set it on the shelf."
+      - "Could you place the block onto the shelf?"
+      - "Shelf: put the block on it."
+  sweep-into-v3:
+    scripted_policy: SawyerSweepIntoV3Policy
+    description: Sweep a block into a hole in the table.
+    paraphrases:
+      - "Sweep the block into the hole."
+      - "Slide the block along the table until it drops into the hole."
+      - "Could you brush the block into the hole?"
+      - "Hole: sweep the block into it."
+  sweep-v3:
+    scripted_policy: SawyerSweepV3Policy
+    description: Sweep a block off the table.
+    paraphrases:
+      - "Sweep the block off the edge of the table."
+      - "Push the block sideways off the table."
+      - "Could you brush the block off the table?"
+      - "Block: sweep it off the table."

@@ -1,0 +1,112 @@
+"""Frozen experts: MetaWorld's scripted controllers, or trained Gaussian networks.
+
+Both kinds answer ``actions(obs) -> (k, B, act_dim)`` in [-1, 1] and ``blend(weights, obs)``:
+* scripted experts are deterministic ``obs -> action`` controllers; their actions are blended
+  in action space, ``a = sum_i w_i a_i``;
+* network experts blend pre-squash means, ``a = tanh(sum_i w_i mu_i)`` (see
+  :mod:`lexpol.models`), so the blended action is the deterministic action of SAC's blended
+  distribution.
+Either way a one-hot gate reproduces its expert's action exactly.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Protocol
+
+import numpy as np
+import torch
+
+from lexpol.catalogue import load_catalogue
+from lexpol.models import GaussianExperts, blend
+
+__all__ = ["FrozenExperts", "NetworkExperts", "ScriptedExperts"]
+
+
+class FrozenExperts(Protocol):
+    """What the gate trainer and the served policy need from a set of frozen experts."""
+
+    names: tuple[str, ...]
+
+    @property
+    def k(self) -> int: ...
+
+    def actions(self, obs: np.ndarray, which: np.ndarray | None = None) -> np.ndarray:
+        """Expert actions ``(k, B, act_dim)`` for ``obs (B, obs_dim)``.
+
+        With ``which`` (``(B,)`` expert indices) only that expert runs per row; the result is
+        then ``(B, act_dim)``.
+        """
+        ...
+
+    def blend(self, weights: np.ndarray, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(final actions (B, act_dim), expert actions (k, B, act_dim))``."""
+        ...
+
+
+class ScriptedExperts:
+    """MetaWorld's scripted controllers as frozen experts, named by their task.
+
+    :param tasks: task names whose scripted controller becomes an expert, in order.
+    """
+
+    def __init__(self, tasks: Sequence[str]) -> None:
+        import metaworld.policies as mw_policies
+
+        catalogue = load_catalogue()
+        self.names = tuple(tasks)
+        self._policies = [
+            getattr(mw_policies, catalogue.task(t).scripted_policy)() for t in self.names
+        ]
+
+    @property
+    def k(self) -> int:
+        return len(self.names)
+
+    def actions(self, obs: np.ndarray, which: np.ndarray | None = None) -> np.ndarray:
+        obs = np.asarray(obs, dtype=np.float64)
+        if which is not None:
+            return np.stack(
+                [self._policies[e].get_action(o) for e, o in zip(which, obs, strict=True)]
+            ).clip(-1.0, 1.0)
+        return np.stack(
+            [np.stack([p.get_action(o) for o in obs]) for p in self._policies]
+        ).clip(-1.0, 1.0)
+
+    def blend(self, weights: np.ndarray, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        per_expert = self.actions(obs)
+        return np.einsum("bk,kbd->bd", weights, per_expert), per_expert
+
+
+class NetworkExperts:
+    """Trained Gaussian experts (frozen), acting deterministically.
+
+    :param experts: the stacked networks; their parameters are frozen here.
+    :param names: one name per expert.
+    """
+
+    def __init__(self, experts: GaussianExperts, names: Sequence[str]) -> None:
+        if len(names) != experts.k:
+            raise ValueError(f"{len(names)} names for {experts.k} experts")
+        self.net = experts.eval().requires_grad_(False)
+        self.names = tuple(names)
+
+    @property
+    def k(self) -> int:
+        return self.net.k
+
+    @torch.no_grad()
+    def _means(self, obs: np.ndarray) -> torch.Tensor:
+        return self.net(torch.as_tensor(obs, dtype=torch.float32))[0]
+
+    def actions(self, obs: np.ndarray, which: np.ndarray | None = None) -> np.ndarray:
+        per_expert = torch.tanh(self._means(obs)).numpy()
+        if which is not None:
+            return per_expert[np.asarray(which), np.arange(len(obs))]
+        return per_expert
+
+    @torch.no_grad()
+    def blend(self, weights: np.ndarray, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        means = self._means(obs)
+        final = torch.tanh(blend(torch.as_tensor(weights, dtype=torch.float32), means))
+        return final.numpy(), torch.tanh(means).numpy()

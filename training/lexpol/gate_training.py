@@ -1,0 +1,223 @@
+"""Learning a language gate over frozen experts (the paper's frozen-experts setting).
+
+Algorithm: REINFORCE over the gate's softmax, with the choice of expert as the action. At the
+start of every episode the sub-env draws one training text of its task (paraphrase
+augmentation), the gate gives ``pi(expert | text)``, one expert is sampled and runs the whole
+episode; the return is the episode's success (0/1). The gate follows
+``(success - baseline_task) * grad log pi(expert | text)`` plus an entropy bonus, with a running
+per-task baseline. Served, the gate's weights blend the experts (they end near one-hot).
+
+Why not SAC for this: scripted experts have no action likelihood, so a SAC gate has to invent
+one (a global log-std around the blended action) and its gradient into the gate then goes
+through a critic that must first learn ten tasks; probes of that (and of a discrete-SAC gate)
+did not route within 7k updates, while per-episode REINFORCE on success routed in minutes.
+For trained network experts SAC with a frozen expert stack works unchanged (see
+:mod:`lexpol.sac`); this trainer accepts both kinds.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from lexpol.bundle import GatedPolicy, load_bundle, save_bundle
+from lexpol.catalogue import load_catalogue
+from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
+from lexpol.envs import EPISODE_STEPS, make_vector_env, step_success
+from lexpol.evaluation import LearningCurve, evaluate, plot_curves
+from lexpol.experts import FrozenExperts, ScriptedExperts
+from lexpol.models import GatingNetwork
+
+__all__ = ["GateTrainConfig", "train_gate"]
+
+
+@dataclass
+class GateTrainConfig:
+    """Options of ``lexpol train`` with ``algorithm: gate`` (frozen experts, gate learned)."""
+
+    algorithm: str = "gate"
+    """Which trainer reads this config: ``gate`` (this one) or ``sac``."""
+    benchmark: str = "MT10"
+    """Tasks to train on: ``MT10``, ``MT50`` or one task name."""
+    experts: str = "scripted"
+    """``scripted`` (MetaWorld's controllers) or the path of a bundle whose experts are reused."""
+    expert_tasks: tuple[str, ...] | None = None
+    """Tasks whose scripted controllers become experts (default: the benchmark's tasks)."""
+    encoder: str = DEFAULT_ENCODER
+    """Text encoder id or local Hugging Face model folder."""
+    paraphrases: bool = True
+    """Train on the canonical description and its paraphrases (``False``: canonical only)."""
+    gate_hidden: tuple[int, ...] = (50, 50)
+    """Hidden layer sizes of the gating MLP."""
+    head: tuple[int, ...] | None = None
+    """Hidden sizes of the trainable context head before the gate (``None``: no head)."""
+    episodes_per_task: int = 300
+    """Training budget: episodes per task."""
+    lr: float = 3e-3
+    """Adam learning rate of the gate."""
+    entropy_coef: float = 0.01
+    """Weight of the gate-entropy bonus."""
+    baseline_momentum: float = 0.9
+    """EMA momentum of the per-task success baseline."""
+    batch_episodes: int = 10
+    """Finished episodes per gradient step."""
+    episode_steps: int = EPISODE_STEPS
+    """Episode length."""
+    eval_every: int = 50
+    """Evaluate every this many episodes per task."""
+    eval_episodes: int = 5
+    """Episodes per task in each evaluation (the protocol's 5)."""
+    seed: int = 0
+    """Seed of torch, the training env and (offset by 1000) the evaluation env."""
+    time_limit_min: float = 30.0
+    """Stop training after this many minutes, whatever the budget says."""
+    out_dir: str = "runs/gate"
+    """Where the curve, checkpoint and bundle are written."""
+
+
+def _frozen_experts(cfg: GateTrainConfig, tasks: tuple[str, ...]) -> FrozenExperts:
+    if cfg.experts == "scripted":
+        return ScriptedExperts(cfg.expert_tasks or tasks)
+    return load_bundle(cfg.experts).experts
+
+
+def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
+    """Train the gate; write ``curve.csv``, ``curve.png``, ``checkpoint.pt`` and ``bundle/``.
+
+    Resumes from ``out_dir/checkpoint.pt`` when one is there. Returns a summary dict.
+    """
+    out = Path(cfg.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    torch.manual_seed(cfg.seed)
+    rng = np.random.default_rng(cfg.seed)
+    catalogue = load_catalogue()
+    tasks = catalogue.benchmark(cfg.benchmark)
+    experts = _frozen_experts(cfg, tasks)
+
+    encoder = TextEncoder(cfg.encoder)
+    texts = [catalogue.task(t).training_texts if cfg.paraphrases
+             else (catalogue.task(t).description,) for t in tasks]
+    embeddings = [torch.as_tensor(encoder.encode(list(ts))) for ts in texts]
+    canonical = torch.stack([e[0] for e in embeddings])
+
+    gate = GatingNetwork(encoder.dim, experts.k, cfg.gate_hidden, 0, cfg.head)
+    gate.fit_normalizer(torch.cat(embeddings))
+    opt = torch.optim.Adam(gate.parameters(), lr=cfg.lr)
+    baseline = np.zeros(len(tasks))
+    episodes_done = np.zeros(len(tasks), dtype=int)
+    curve = LearningCurve()
+    best = -1.0
+    ckpt = out / "checkpoint.pt"
+    if ckpt.is_file():
+        state = torch.load(ckpt, weights_only=False)
+        gate.load_state_dict(state["gate"])
+        opt.load_state_dict(state["opt"])
+        baseline, episodes_done = state["baseline"], state["episodes_done"]
+        curve, best = state["curve"], state["best"]
+        rng = state["rng"]
+
+    def policy() -> GatedPolicy:
+        return GatedPolicy(experts, gate, encoder.encoder_id, tasks,
+                           {"config": asdict(cfg), "trainer": "gate-reinforce"})
+
+    eval_envs = make_vector_env(cfg.benchmark, seed=cfg.seed + 1000,
+                                episode_steps=cfg.episode_steps, terminate_on_success=True)
+
+    def run_eval() -> None:
+        nonlocal best
+        served = policy()
+        result = evaluate(lambda o: served.act(o, canonical).action, eval_envs,
+                          cfg.eval_episodes)
+        curve.add(int(episodes_done.min()), result)
+        if result.mean > best:  # the protocol reports the best evaluation; keep that gate
+            best = result.mean
+            save_bundle(served, out / "bundle")
+        curve.write_csv(out / "curve.csv")
+        plot_curves({"gate": [curve]}, out / "curve.png", xlabel="episodes per task")
+        torch.save({"gate": gate.state_dict(), "opt": opt.state_dict(), "baseline": baseline,
+                    "episodes_done": episodes_done, "curve": curve, "best": best, "rng": rng},
+                   ckpt)
+
+    envs = make_vector_env(cfg.benchmark, seed=cfg.seed + int(episodes_done.sum()),
+                           episode_steps=cfg.episode_steps, terminate_on_success=True)
+    n = len(tasks)
+    text_idx = np.zeros(n, dtype=int)
+    chosen = np.zeros(n, dtype=int)
+
+    @torch.no_grad()
+    def start_episodes(envs_idx: np.ndarray) -> None:
+        for i in envs_idx:
+            text_idx[i] = rng.integers(len(texts[i]))
+        ctx = torch.stack([embeddings[i][text_idx[i]] for i in envs_idx])
+        probs = gate(ctx).numpy().astype(np.float64)
+        for j, i in enumerate(envs_idx):
+            chosen[i] = rng.choice(experts.k, p=probs[j] / probs[j].sum())
+
+    obs, _ = envs.reset()
+    start_episodes(np.arange(n))
+    success = np.zeros(n, dtype=bool)
+    batch: list[tuple[int, int, int, float]] = []  # (task, text, expert, success)
+    t0 = time.monotonic()
+    total = cfg.episodes_per_task
+    bar = tqdm(total=total, initial=int(episodes_done.min()), desc="gate", unit="ep/task",
+               disable=not progress)
+    if not curve.results:
+        run_eval()
+    next_eval = (int(episodes_done.min()) // cfg.eval_every + 1) * cfg.eval_every
+    while episodes_done.min() < total and (time.monotonic() - t0) / 60 < cfg.time_limit_min:
+        obs, _, term, trunc, infos = envs.step(experts.actions(obs, which=chosen))
+        done = term | trunc
+        success |= step_success(infos, done)
+        ended = np.flatnonzero(done)
+        if len(ended) == 0:
+            continue
+        for i in ended:
+            batch.append((i, text_idx[i], chosen[i], float(success[i])))
+            episodes_done[i] += 1
+        success[ended] = False
+        start_episodes(ended)
+        if len(batch) >= cfg.batch_episodes:
+            _reinforce_step(gate, opt, embeddings, batch, baseline, cfg)
+            batch.clear()
+        bar.n = int(episodes_done.min())
+        bar.set_postfix(best=f"{best:.2f}", last=f"{curve.results[-1].mean:.2f}")
+        bar.refresh()
+        if episodes_done.min() >= next_eval:
+            run_eval()
+            next_eval += cfg.eval_every
+    bar.close()
+    if curve.steps[-1] != int(episodes_done.min()):
+        run_eval()
+    summary = {"best_mean_success": best, "final_mean_success": curve.results[-1].mean,
+               "episodes_per_task": int(episodes_done.min()),
+               "minutes": round((time.monotonic() - t0) / 60, 2),
+               "per_task_at_best": max(curve.results, key=lambda r: r.mean).per_task}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    envs.close()
+    eval_envs.close()
+    return summary
+
+
+def _reinforce_step(gate: GatingNetwork, opt: torch.optim.Optimizer,
+                    embeddings: list[torch.Tensor], batch: list[tuple[int, int, int, float]],
+                    baseline: np.ndarray, cfg: GateTrainConfig) -> None:
+    task = np.array([b[0] for b in batch])
+    reward = np.array([b[3] for b in batch])
+    ctx = torch.stack([embeddings[t][x] for t, x, _, _ in batch])
+    expert = torch.as_tensor([b[2] for b in batch])
+    advantage = torch.as_tensor(reward - baseline[task], dtype=torch.float32)
+    logp = torch.log_softmax(gate.logits(ctx), dim=-1)
+    entropy = -(logp.exp() * logp).sum(-1)
+    chosen_logp = logp.gather(1, expert[:, None]).squeeze(1)
+    loss = -(advantage * chosen_logp).mean() - cfg.entropy_coef * entropy.mean()
+    opt.zero_grad()
+    loss.backward()
+    opt.step()
+    for t, r in zip(task, reward, strict=True):
+        baseline[t] = cfg.baseline_momentum * baseline[t] + (1 - cfg.baseline_momentum) * r

@@ -1,0 +1,236 @@
+"""LEXPOL networks: stacked experts, the language gate, the blended actor and twin critics.
+
+What is blended (Algorithm 1 leaves it open). Each network expert ``i`` outputs a pre-squash
+Gaussian ``N(mu_i(s), sigma_i(s))``; the gate's softmax weights ``w(c)`` blend the means and the
+log-stds: ``mu = sum_i w_i mu_i`` and ``log sigma = sum_i w_i log sigma_i``. The action is
+``tanh(mu + sigma * eps)``. The blend is one diagonal Gaussian, so SAC's log-probability (with
+the exact tanh change of variables) stays exact, and a one-hot gate reproduces its expert's
+distribution exactly. Scripted experts have no distribution: their actions are blended directly
+(``a = sum_i w_i a_i``), see :mod:`lexpol.experts`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+from lexpol.encoder import ContextHead
+
+__all__ = [
+    "LOG_STD_MAX",
+    "LOG_STD_MIN",
+    "GatingNetwork",
+    "GaussianExperts",
+    "LexpolActor",
+    "StackedMLP",
+    "TwinCritic",
+    "blend",
+    "squashed_gaussian_log_prob",
+]
+
+LOG_STD_MIN = -20.0
+LOG_STD_MAX = 2.0
+
+
+class StackedMLP(nn.Module):
+    """``k`` independent ReLU MLPs whose weights are stacked and run as one batched matmul.
+
+    :param k: number of MLPs.
+    :param in_dim: input size.
+    :param hidden: hidden layer sizes.
+    :param out_dim: output size.
+    """
+
+    def __init__(self, k: int, in_dim: int, hidden: Sequence[int], out_dim: int) -> None:
+        super().__init__()
+        self.k = k
+        dims = [in_dim, *hidden, out_dim]
+        self.weights = nn.ParameterList()
+        self.biases = nn.ParameterList()
+        for d_in, d_out in zip(dims[:-1], dims[1:], strict=True):
+            bound = 1.0 / math.sqrt(d_in)  # nn.Linear's default init, per member
+            self.weights.append(nn.Parameter(torch.empty(k, d_in, d_out).uniform_(-bound, bound)))
+            self.biases.append(nn.Parameter(torch.empty(k, 1, d_out).uniform_(-bound, bound)))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        """``x`` of shape ``(B, in)`` (shared) or ``(k, B, in)``; returns ``(k, B, out)``."""
+        h = x.unsqueeze(0).expand(self.k, *x.shape) if x.dim() == 2 else x
+        last = len(self.weights) - 1
+        for i, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
+            h = torch.baddbmm(b, h, w)
+            if i < last:
+                h = F.relu(h)
+        return h
+
+    def member(self, i: int) -> nn.Sequential:
+        """MLP ``i`` as a plain ``nn.Sequential`` of ``Linear``/``ReLU`` (a copy)."""
+        layers: list[nn.Module] = []
+        last = len(self.weights) - 1
+        for j, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
+            lin = nn.Linear(w.shape[1], w.shape[2])
+            with torch.no_grad():
+                lin.weight.copy_(w[i].T)
+                lin.bias.copy_(b[i, 0])
+            layers.append(lin)
+            if j < last:
+                layers.append(nn.ReLU())
+        return nn.Sequential(*layers)
+
+
+class GaussianExperts(nn.Module):
+    """``k`` tanh-squashed Gaussian SAC policies over the same state, stacked.
+
+    :param k: number of experts.
+    :param obs_dim: observation size.
+    :param act_dim: action size.
+    :param hidden: hidden layer sizes of each expert (default 3x400, the paper's appendix).
+    """
+
+    def __init__(
+        self, k: int, obs_dim: int, act_dim: int, hidden: Sequence[int] = (400, 400, 400)
+    ) -> None:
+        super().__init__()
+        self.k, self.obs_dim, self.act_dim, self.hidden = k, obs_dim, act_dim, tuple(hidden)
+        self.net = StackedMLP(k, obs_dim, hidden, 2 * act_dim)
+
+    def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Per-expert pre-squash means and log-stds, each ``(k, B, act_dim)``."""
+        mean, raw = self.net(obs).chunk(2, dim=-1)
+        log_std = LOG_STD_MIN + 0.5 * (LOG_STD_MAX - LOG_STD_MIN) * (torch.tanh(raw) + 1.0)
+        return mean, log_std
+
+
+def blend(weights: torch.Tensor, per_expert: torch.Tensor) -> torch.Tensor:
+    """Gate-weighted sum over experts: ``weights (B, k)``, ``per_expert (k, B, d)`` -> ``(B, d)``."""
+    return torch.einsum("bk,kbd->bd", weights, per_expert)
+
+
+def squashed_gaussian_log_prob(
+    pre_tanh: torch.Tensor, mean: torch.Tensor, log_std: torch.Tensor
+) -> torch.Tensor:
+    """Log-density of ``tanh(u)`` for ``u ~ N(mean, exp(log_std))``, summed over action dims."""
+    normal = -0.5 * ((pre_tanh - mean) / log_std.exp()) ** 2 - log_std - 0.5 * math.log(2 * math.pi)
+    # log(1 - tanh(u)^2) computed stably as 2 * (log 2 - u - softplus(-2u))
+    log_det = 2.0 * (math.log(2.0) - pre_tanh - F.softplus(-2.0 * pre_tanh))
+    return (normal - log_det).sum(-1)
+
+
+class GatingNetwork(nn.Module):
+    """The language gate: context (optionally plus state) -> softmax weights over ``k`` experts.
+
+    The frozen embedding is first standardised with a fixed mean/std (set from the training
+    texts by :meth:`fit_normalizer`; the encoder's outputs share a large common component, so
+    opposite instructions differ only in a few directions), then optionally passed through the
+    trainable :class:`~lexpol.encoder.ContextHead`, then through the gating MLP.
+
+    :param ctx_dim: size of the frozen context embedding.
+    :param k: number of experts.
+    :param hidden: hidden layer sizes of the gating MLP (paper: two layers of 50).
+    :param state_dim: observation size when the gate also sees the state, else 0.
+    :param head: hidden sizes of the trainable context head, or ``None`` for no head.
+    """
+
+    def __init__(
+        self,
+        ctx_dim: int,
+        k: int,
+        hidden: Sequence[int] = (50, 50),
+        state_dim: int = 0,
+        head: Sequence[int] | None = None,
+    ) -> None:
+        super().__init__()
+        self.ctx_dim, self.k, self.state_dim = ctx_dim, k, state_dim
+        self.hidden = tuple(hidden)
+        self.head_sizes = tuple(head) if head else None
+        self.register_buffer("ctx_mean", torch.zeros(ctx_dim))
+        self.register_buffer("ctx_std", torch.ones(ctx_dim))
+        self.head = ContextHead(ctx_dim, head) if head else None
+        feat = (self.head.out_dim if self.head else ctx_dim) + state_dim
+        layers: list[nn.Module] = []
+        for width in hidden:
+            layers += [nn.Linear(feat, width), nn.ReLU()]
+            feat = width
+        layers.append(nn.Linear(feat, k))
+        self.mlp = nn.Sequential(*layers)
+
+    @torch.no_grad()
+    def fit_normalizer(self, embeddings: torch.Tensor) -> None:
+        """Set the fixed standardisation from a set of training embeddings ``(n, ctx_dim)``."""
+        self.ctx_mean.copy_(embeddings.mean(0))
+        self.ctx_std.copy_(embeddings.std(0).clamp(min=1e-3) if len(embeddings) > 1 else 1.0)
+
+    def logits(self, ctx: torch.Tensor, obs: torch.Tensor | None = None) -> torch.Tensor:
+        """Unnormalised gate scores ``(B, k)``; ``ctx`` is ``(B, ctx_dim)``."""
+        z = (ctx.detach() - self.ctx_mean) / self.ctx_std  # stopgrad into the encoder
+        if self.head is not None:
+            z = self.head(z)
+        if self.state_dim:
+            if obs is None:
+                raise ValueError("this gate takes the state as input: pass obs")
+            z = torch.cat([z, obs], dim=-1)
+        return self.mlp(z)
+
+    def forward(self, ctx: torch.Tensor, obs: torch.Tensor | None = None) -> torch.Tensor:
+        """Softmax weights over the experts, ``(B, k)``, summing to 1."""
+        return torch.softmax(self.logits(ctx, obs), dim=-1)
+
+
+class LexpolActor(nn.Module):
+    """LEXPOL's actor: ``k`` Gaussian experts blended by the language gate (see module doc).
+
+    :param experts: the stacked experts.
+    :param gate: the gating network.
+    """
+
+    def __init__(self, experts: GaussianExperts, gate: GatingNetwork) -> None:
+        super().__init__()
+        if experts.k != gate.k:
+            raise ValueError(f"{experts.k} experts but the gate has {gate.k} outputs")
+        self.experts, self.gate = experts, gate
+
+    def distribution(
+        self, obs: torch.Tensor, ctx: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Blended pre-squash ``(mean, log_std)``, each ``(B, act_dim)``, and gate weights."""
+        weights = self.gate(ctx, obs)
+        mean_k, log_std_k = self.experts(obs)
+        return blend(weights, mean_k), blend(weights, log_std_k), weights
+
+    def sample(
+        self, obs: torch.Tensor, ctx: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Reparameterised action in (-1, 1), its exact log-probability, and gate weights."""
+        mean, log_std, weights = self.distribution(obs, ctx)
+        u = mean + log_std.exp() * torch.randn_like(mean)
+        return torch.tanh(u), squashed_gaussian_log_prob(u, mean, log_std), weights
+
+    def deterministic(self, obs: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
+        """The evaluation action ``tanh(mean)``."""
+        return torch.tanh(self.distribution(obs, ctx)[0])
+
+
+class TwinCritic(nn.Module):
+    """Two Q networks over (state, context embedding, action), stacked as one batched MLP.
+
+    :param obs_dim: observation size.
+    :param ctx_dim: context input size (0 for none).
+    :param act_dim: action size.
+    :param hidden: hidden sizes of each Q network (default 3x400).
+    """
+
+    def __init__(
+        self, obs_dim: int, ctx_dim: int, act_dim: int, hidden: Sequence[int] = (400, 400, 400)
+    ) -> None:
+        super().__init__()
+        self.net = StackedMLP(2, obs_dim + ctx_dim + act_dim, hidden, 1)
+
+    def forward(
+        self, obs: torch.Tensor, ctx: torch.Tensor | None, act: torch.Tensor
+    ) -> torch.Tensor:
+        """Both Q values, ``(2, B)``."""
+        parts = [obs, act] if ctx is None else [obs, ctx.detach(), act]
+        return self.net(torch.cat(parts, dim=-1)).squeeze(-1)

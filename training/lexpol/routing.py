@@ -1,0 +1,94 @@
+"""Where phrasings go: the expert-by-task success matrix and routing reports.
+
+An expert *solves* a task when its success on it is at least ``min(0.8, best)``, where ``best``
+is the highest success any expert reaches on that task (peg-insert-side's own controller only
+reaches ~0.6 in 150 steps, and no other expert solves it at all).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from lexpol.bundle import GatedPolicy
+from lexpol.encoder import TextEncoder
+from lexpol.envs import EPISODE_STEPS, make_vector_env
+from lexpol.evaluation import evaluate
+from lexpol.experts import FrozenExperts
+
+__all__ = ["RoutingReport", "expert_task_matrix", "route_texts", "routing_report", "solves"]
+
+SOLVE_THRESHOLD = 0.8
+
+
+def expert_task_matrix(
+    experts: FrozenExperts, benchmark: str = "MT10", episodes: int = 5, seed: int = 1,
+    episode_steps: int = EPISODE_STEPS,
+) -> tuple[tuple[str, ...], np.ndarray]:
+    """Success of every expert on every task: ``(tasks, matrix[task, expert])``."""
+    envs = make_vector_env(benchmark, seed=seed, episode_steps=episode_steps,
+                           terminate_on_success=True)
+    tasks = None
+    cols = []
+    for e in range(experts.k):
+        result = evaluate(lambda o, e=e: experts.actions(o, which=np.full(len(o), e)), envs,
+                          episodes, reset_seed=seed)
+        tasks = tuple(result.per_task)
+        cols.append([result.per_task[t] for t in tasks])
+    envs.close()
+    return tasks, np.array(cols).T
+
+
+def solves(matrix: np.ndarray) -> np.ndarray:
+    """Boolean ``[task, expert]``: does the expert solve the task (see module doc)."""
+    best = matrix.max(axis=1, keepdims=True)
+    return (matrix >= np.minimum(SOLVE_THRESHOLD, best)) & (matrix > 0)
+
+
+def route_texts(policy: GatedPolicy, encoder: TextEncoder, texts: Sequence[str]) -> np.ndarray:
+    """Gate weights ``(len(texts), k)`` for each text (a context-only gate)."""
+    return policy.gate_weights(encoder.encode(list(texts)))
+
+
+@dataclass(frozen=True)
+class RoutingReport:
+    """How a set of phrasings is routed."""
+
+    n: int
+    """Number of phrasings."""
+    to_solver: float
+    """Fraction whose preferred expert solves the phrasing's task."""
+    to_own: float
+    """Fraction whose preferred expert is the task's own expert (when it has one)."""
+    routed_success: float
+    """Mean success (from the matrix) of the preferred expert on the phrasing's task."""
+    misrouted: tuple[tuple[str, str, str], ...]
+    """``(task, text, preferred expert)`` of every phrasing not sent to a solver."""
+
+
+def routing_report(
+    policy: GatedPolicy, encoder: TextEncoder, phrasings: dict[str, Sequence[str]],
+    tasks: Sequence[str], matrix: np.ndarray,
+) -> RoutingReport:
+    """Route every phrasing and score it against the expert-by-task success ``matrix``.
+
+    :param phrasings: texts per task name.
+    :param tasks: the matrix's row order.
+    :param matrix: success ``[task, expert]`` with columns in the policy's expert order.
+    """
+    ok = solves(matrix)
+    names = policy.expert_names
+    rows, solver, own, succ, bad = 0, 0, 0, 0.0, []
+    for task, texts in phrasings.items():
+        t = list(tasks).index(task)
+        pref = route_texts(policy, encoder, texts).argmax(1)
+        for text, e in zip(texts, pref, strict=True):
+            rows += 1
+            solver += bool(ok[t, e])
+            own += names[e] == task
+            succ += float(matrix[t, e])
+            if not ok[t, e]:
+                bad.append((task, text, names[e]))
+    return RoutingReport(rows, solver / rows, own / rows, succ / rows, tuple(bad))
