@@ -60,14 +60,17 @@ class TaskCatalogue:
             ) from None
 
     def benchmark(self, name: str) -> tuple[str, ...]:
-        """Return the task names of benchmark ``name`` (``MT10``, ``MT50``) or one task name."""
+        """Task names of benchmark ``name``: ``MT10``, ``MT50``, a task, or tasks joined by commas."""
         if name in self.benchmarks:
             return self.benchmarks[name]
-        if name in self.tasks:
-            return (name,)
-        raise UnknownTaskError(
-            f"unknown benchmark {name!r}; use one of {sorted(self.benchmarks)} or a task name"
-        )
+        names = tuple(n.strip() for n in name.split(","))
+        unknown = [n for n in names if n not in self.tasks]
+        if unknown:
+            raise UnknownTaskError(
+                f"unknown benchmark or task(s) {unknown}; use one of {sorted(self.benchmarks)}, "
+                "a task name or comma-separated task names"
+            )
+        return names
 
 
 @cache

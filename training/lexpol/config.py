@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 import typing
 from pathlib import Path
 from typing import Any, TypeVar
@@ -47,7 +48,7 @@ def config_to_yaml(config: Any) -> str:
             value = list(value)
         if f.name in docs:
             lines.append(f"# {docs[f.name]}")
-        lines.append(yaml.safe_dump({f.name: value}, default_flow_style=None).strip())
+        lines.append(f"{f.name}: {json.dumps(value)}")  # JSON values are valid YAML
     return "\n".join(lines) + "\n"
 
 

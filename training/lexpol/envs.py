@@ -67,7 +67,7 @@ def make_vector_env(
     resample_goals: bool = True,
     terminate_on_success: bool = False,
 ) -> gym.vector.VectorEnv:
-    """One env per task of ``benchmark`` (``MT10``, ``MT50``), in catalogue order.
+    """One env per task of ``benchmark`` (``MT10``, ``MT50``, task names), in catalogue order.
 
     :param seed: the only seed that matters for MetaWorld vector envs (goals and resets).
     :param episode_steps: episode length; the env truncates after this many steps.

@@ -65,12 +65,14 @@ class ScriptedExperts:
 
     def actions(self, obs: np.ndarray, which: np.ndarray | None = None) -> np.ndarray:
         obs = np.asarray(obs, dtype=np.float64)
+        # Each call gets its own copy: the door-open/door-close controllers modify the
+        # observation they are given in place, which would corrupt every later expert's input.
         if which is not None:
             return np.stack(
-                [self._policies[e].get_action(o) for e, o in zip(which, obs, strict=True)]
+                [self._policies[e].get_action(o.copy()) for e, o in zip(which, obs, strict=True)]
             ).clip(-1.0, 1.0)
         return np.stack(
-            [np.stack([p.get_action(o) for o in obs]) for p in self._policies]
+            [np.stack([p.get_action(o.copy()) for o in obs]) for p in self._policies]
         ).clip(-1.0, 1.0)
 
     def blend(self, weights: np.ndarray, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

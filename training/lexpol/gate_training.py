@@ -3,7 +3,9 @@
 Algorithm: REINFORCE over the gate's softmax, with the choice of expert as the action. At the
 start of every episode the sub-env draws one training text of its task (paraphrase
 augmentation), the gate gives ``pi(expert | text)``, one expert is sampled and runs the whole
-episode; the return is the episode's success (0/1). The gate follows
+episode; the return is the episode's success, discounted by how long it took
+(``success * (1 - speed_bonus * steps / episode_steps)``): several experts often solve one task
+on some goals, and the faster solver is usually the reliable one on all goals. The gate follows
 ``(success - baseline_task) * grad log pi(expert | text)`` plus an entropy bonus, with a running
 per-task baseline. Served, the gate's weights blend the experts (they end near one-hot).
 
@@ -59,10 +61,12 @@ class GateTrainConfig:
     """Hidden sizes of the trainable context head before the gate (``None``: no head)."""
     episodes_per_task: int = 300
     """Training budget: episodes per task."""
-    lr: float = 3e-3
+    lr: float = 1e-3
     """Adam learning rate of the gate."""
-    entropy_coef: float = 0.01
+    entropy_coef: float = 0.02
     """Weight of the gate-entropy bonus."""
+    speed_bonus: float = 0.5
+    """Share of the return lost by a success at the last step (0: plain success)."""
     baseline_momentum: float = 0.9
     """EMA momentum of the per-task success baseline."""
     batch_episodes: int = 10
@@ -162,7 +166,8 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
     obs, _ = envs.reset()
     start_episodes(np.arange(n))
     success = np.zeros(n, dtype=bool)
-    batch: list[tuple[int, int, int, float]] = []  # (task, text, expert, success)
+    steps = np.zeros(n, dtype=int)
+    batch: list[tuple[int, int, int, float]] = []  # (task, text, expert, return)
     t0 = time.monotonic()
     total = cfg.episodes_per_task
     bar = tqdm(total=total, initial=int(episodes_done.min()), desc="gate", unit="ep/task",
@@ -173,21 +178,23 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
     while episodes_done.min() < total and (time.monotonic() - t0) / 60 < cfg.time_limit_min:
         obs, _, term, trunc, infos = envs.step(experts.actions(obs, which=chosen))
         done = term | trunc
+        steps += 1
         success |= step_success(infos, done)
         ended = np.flatnonzero(done)
         if len(ended) == 0:
             continue
         for i in ended:
-            batch.append((i, text_idx[i], chosen[i], float(success[i])))
+            ret = float(success[i]) * (1.0 - cfg.speed_bonus * steps[i] / cfg.episode_steps)
+            batch.append((i, text_idx[i], chosen[i], ret))
             episodes_done[i] += 1
         success[ended] = False
+        steps[ended] = 0
         start_episodes(ended)
         if len(batch) >= cfg.batch_episodes:
             _reinforce_step(gate, opt, embeddings, batch, baseline, cfg)
             batch.clear()
-        bar.n = int(episodes_done.min())
-        bar.set_postfix(best=f"{best:.2f}", last=f"{curve.results[-1].mean:.2f}")
-        bar.refresh()
+        bar.set_postfix(best=f"{best:.2f}", last=f"{curve.results[-1].mean:.2f}", refresh=False)
+        bar.update(int(episodes_done.min()) - bar.n)
         if episodes_done.min() >= next_eval:
             run_eval()
             next_eval += cfg.eval_every

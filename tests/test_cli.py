@@ -1,0 +1,59 @@
+import json
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from conftest import COMMITTED_BUNDLE, ROOT
+
+LEXPOL = [sys.executable, "-m", "lexpol.cli"]
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([*LEXPOL, *args], capture_output=True, text=True, cwd=ROOT, timeout=300)
+
+
+def test_console_script_is_installed():
+    assert (ROOT / ".venv" / "bin" / "lexpol").exists() or "lexpol" in sys.argv[0]
+
+
+@pytest.mark.skipif(not COMMITTED_BUNDLE.is_dir(), reason="bundle not trained yet")
+def test_route_json_gives_a_distribution_over_the_experts():
+    out = run("route", str(COMMITTED_BUNDLE), "please open the drawer", "--json")
+    assert out.returncode == 0, out.stderr
+    routed = json.loads(out.stdout)
+    assert len(routed["experts"]) == len(routed["weights"]) == 10
+    assert sum(routed["weights"]) == pytest.approx(1.0, abs=1e-4)
+
+
+@pytest.mark.skipif(not COMMITTED_BUNDLE.is_dir(), reason="bundle not trained yet")
+def test_route_refuses_an_empty_text():
+    out = run("route", str(COMMITTED_BUNDLE), "   ")
+    assert out.returncode == 2
+    assert "empty or whitespace" in out.stderr
+
+
+def test_route_refuses_a_missing_bundle(tmp_path):
+    out = run("route", str(tmp_path / "none"), "open the drawer")
+    assert out.returncode == 2 and "is not a directory" in out.stderr
+
+
+def test_defaults_round_trip_through_a_config_file(tmp_path):
+    from lexpol.config import load_config
+    from lexpol.gate_training import GateTrainConfig
+
+    out = run("train", "--defaults", "gate")
+    assert out.returncode == 0, out.stderr
+    assert "# Weight of the gate-entropy bonus." in out.stdout
+    path = tmp_path / "gate.yaml"
+    path.write_text(out.stdout)
+    assert load_config(GateTrainConfig, path) == GateTrainConfig()
+    assert yaml.safe_load(out.stdout)["algorithm"] == "gate"
+
+
+def test_unknown_config_option_is_named(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("algorithm: gate\nlearning_rate: 0.1\n")
+    out = run("train", str(path))
+    assert out.returncode == 2 and "unknown option(s) ['learning_rate']" in out.stderr

@@ -1,0 +1,57 @@
+import numpy as np
+import pytest
+
+from lexpol.catalogue import UnknownTaskError
+from lexpol.envs import (
+    InvalidObservationError,
+    check_observation,
+    make_single_env,
+    make_vector_env,
+    step_success,
+)
+from lexpol.experts import ScriptedExperts
+
+
+def test_success_is_read_on_the_autoreset_step():
+    """A successful episode's success comes from final_info on the step the env resets."""
+    envs = make_vector_env("push-v3,reach-v3", seed=2, terminate_on_success=True)
+    experts = ScriptedExperts(["push-v3", "reach-v3"])
+    obs, _ = envs.reset(seed=2)
+    finished = np.zeros(2, dtype=bool)
+    for _ in range(150):
+        obs, _, term, trunc, infos = envs.step(experts.actions(obs, which=np.array([0, 1])))
+        done = term | trunc
+        if done.any():
+            assert "final_info" in infos
+            # the raw success flag describes the new episode; step_success the finished one
+            assert step_success(infos, done)[done].all()
+            assert not np.asarray(infos["success"], bool)[done].any()
+            finished |= done
+        if finished.all():
+            break
+    assert finished.all()
+    envs.close()
+
+
+def test_episodes_are_150_steps_and_goals_can_be_fixed():
+    env = make_single_env("reach-v3", seed=0, resample_goals=False)
+    obs0, _ = env.reset()
+    for t in range(1, 200):
+        obs, _, term, trunc, _ = env.step(np.zeros(4))
+        if term or trunc:
+            break
+    assert trunc and t == 150
+    obs1, _ = env.reset()
+    np.testing.assert_array_equal(obs0[-3:], obs1[-3:])  # same goal after reset
+    env.close()
+
+
+def test_unknown_task_and_bad_observations():
+    with pytest.raises(UnknownTaskError, match="fly-v3"):
+        make_single_env("fly-v3")
+    obs = np.zeros(39)
+    obs[3] = np.inf
+    with pytest.raises(InvalidObservationError, match="NaN or inf"):
+        check_observation(obs)
+    with pytest.raises(InvalidObservationError, match=r"shape \(38,\)"):
+        check_observation(np.zeros(38))

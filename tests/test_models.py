@@ -1,0 +1,135 @@
+import math
+
+import numpy as np
+import pytest
+import torch
+from scipy.stats import norm
+
+from lexpol.experts import NetworkExperts, ScriptedExperts
+from lexpol.models import (
+    GatingNetwork,
+    GaussianExperts,
+    LexpolActor,
+    StackedMLP,
+    blend,
+    squashed_gaussian_log_prob,
+)
+
+
+def one_hot_gate(gate: GatingNetwork, i: int) -> None:
+    """Make ``gate`` put all its weight on expert ``i`` whatever the input."""
+    last = gate.mlp[-1]
+    with torch.no_grad():
+        last.weight.zero_()
+        last.bias.fill_(-1e4)
+        last.bias[i] = 1e4
+
+
+@pytest.mark.parametrize("state_dim,head", [(0, None), (0, (50, 50)), (39, None)])
+def test_gate_weights_are_a_distribution(state_dim, head):
+    torch.manual_seed(0)
+    gate = GatingNetwork(384, 7, state_dim=state_dim, head=head)
+    ctx = torch.randn(32, 384)
+    obs = torch.randn(32, 39) if state_dim else None
+    w = gate(ctx, obs)
+    assert w.shape == (32, 7)
+    assert (w >= 0).all()
+    torch.testing.assert_close(w.sum(-1), torch.ones(32))
+
+
+def test_gate_with_state_requires_state():
+    gate = GatingNetwork(384, 3, state_dim=39)
+    with pytest.raises(ValueError, match="takes the state"):
+        gate(torch.randn(2, 384))
+
+
+def test_stacked_mlp_matches_its_members():
+    torch.manual_seed(0)
+    net = StackedMLP(5, 39, (64, 64), 8)
+    x = torch.randn(16, 39)
+    out = net(x)
+    for i in range(5):
+        torch.testing.assert_close(out[i], net.member(i)(x), rtol=1e-5, atol=1e-5)
+
+
+def test_one_hot_gate_reproduces_network_expert_exactly():
+    torch.manual_seed(0)
+    experts = GaussianExperts(4, 39, 4, hidden=(32, 32))
+    actor = LexpolActor(experts, GatingNetwork(384, 4))
+    obs, ctx = torch.randn(8, 39), torch.randn(8, 384)
+    mean_k, log_std_k = experts(obs)
+    for i in range(4):
+        one_hot_gate(actor.gate, i)
+        mean, log_std, w = actor.distribution(obs, ctx)
+        assert torch.equal(w, torch.nn.functional.one_hot(torch.full((8,), i), 4).float())
+        assert torch.equal(mean, mean_k[i]) and torch.equal(log_std, log_std_k[i])
+        served = NetworkExperts(experts, [f"e{j}" for j in range(4)])
+        final, per_expert = served.blend(w.detach().numpy(), obs.numpy())
+        np.testing.assert_array_equal(final, per_expert[i])
+
+
+def test_one_hot_gate_reproduces_scripted_expert_exactly(mt10):
+    from lexpol.envs import make_single_env
+
+    env = make_single_env("drawer-open-v3", seed=3)
+    obs, _ = env.reset(seed=3)
+    experts = ScriptedExperts(mt10)
+    per_expert = experts.actions(obs[None])
+    for i in range(experts.k):
+        w = np.zeros((1, experts.k))
+        w[0, i] = 1.0
+        final, _ = experts.blend(w, obs[None])
+        np.testing.assert_array_equal(final[0], per_expert[i, 0])
+    env.close()
+
+
+def test_blended_log_prob_matches_numerical_density():
+    """The actor's log-prob equals log of the numerically differentiated CDF of tanh(u)."""
+    torch.manual_seed(1)
+    experts = GaussianExperts(3, 39, 4, hidden=(32,)).double()
+    actor = LexpolActor(experts, GatingNetwork(16, 3).double())
+    obs, ctx = torch.randn(5, 39, dtype=torch.float64), torch.randn(5, 16, dtype=torch.float64)
+    action, logp, w = actor.sample(obs, ctx)
+    # the blend, recomputed independently from each member network
+    outs = torch.stack([experts.net.member(i).double()(obs) for i in range(3)])
+    mu_k, raw_k = outs.chunk(2, -1)
+    log_std_k = -20 + 11 * (torch.tanh(raw_k) + 1)
+    mu = sum(w[:, i:i + 1] * mu_k[i] for i in range(3))
+    log_std = sum(w[:, i:i + 1] * log_std_k[i] for i in range(3))
+    a = action.detach().numpy()
+    h = 1e-6
+    cdf = lambda x: norm.cdf((np.arctanh(x) - mu.detach().numpy()) / np.exp(log_std.detach().numpy()))  # noqa: E731
+    density = (cdf(a + h) - cdf(a - h)) / (2 * h)
+    numeric = np.log(density).sum(-1)
+    np.testing.assert_allclose(logp.detach().numpy(), numeric, rtol=1e-4, atol=1e-4)
+
+
+def test_log_prob_formula_is_stable_for_saturated_actions():
+    u = torch.tensor([[30.0, -30.0, 0.0, 5.0]])
+    lp = squashed_gaussian_log_prob(u, torch.zeros(1, 4), torch.zeros(1, 4))
+    assert torch.isfinite(lp).all()
+    expected = sum(-0.5 * x**2 - 0.5 * math.log(2 * math.pi) - math.log(4) + 2 * abs(x)
+                   + 2 * math.log1p(math.exp(-2 * abs(x))) for x in (30.0, -30.0, 0.0, 5.0))
+    assert lp.item() == pytest.approx(expected, rel=1e-5)
+
+
+def test_blend_weights_each_expert():
+    w = torch.tensor([[0.25, 0.75]])
+    per = torch.tensor([[[4.0]], [[8.0]]])
+    assert blend(w, per).item() == 7.0
+
+
+def test_scripted_experts_do_not_corrupt_the_observation(mt10):
+    """door-open's controller edits its input in place; the expert set must shield the others."""
+    from lexpol.envs import make_single_env
+
+    env = make_single_env("door-open-v3", seed=0)
+    obs, _ = env.reset(seed=0)
+    before = obs.copy()
+    experts = ScriptedExperts(mt10)
+    together = experts.actions(obs[None])
+    np.testing.assert_array_equal(obs, before)
+    for i in range(experts.k):
+        alone = ScriptedExperts([mt10[i]]).actions(before[None].copy())
+        np.testing.assert_array_equal(together[i], alone[0])
+    env.close()

@@ -1,0 +1,200 @@
+"""The ``lexpol`` command: train, eval and route (the ROS commands join in lexpol_nodes)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+from pathlib import Path
+
+import yaml
+
+__all__ = ["main"]
+
+
+def _trainer_config(path: str | None, algorithm: str | None = None):
+    from lexpol.config import load_config
+    from lexpol.gate_training import GateTrainConfig
+    from lexpol.sac import SACConfig
+
+    classes = {"gate": GateTrainConfig, "sac": SACConfig}
+    if algorithm is None:
+        raw = yaml.safe_load(Path(path).read_text()) or {} if path else {}
+        algorithm = raw.get("algorithm", "gate")
+    if algorithm not in classes:
+        raise SystemExit(f"lexpol: unknown algorithm {algorithm!r}; use one of {sorted(classes)}")
+    return load_config(classes[algorithm], path)
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    from lexpol.config import config_to_yaml
+
+    if args.defaults:
+        print(config_to_yaml(_trainer_config(None, args.defaults)), end="")
+        return 0
+    if not args.config:
+        raise SystemExit("lexpol train: give a config file (or --defaults gate|sac)")
+    cfg = _trainer_config(args.config)
+    if args.out:
+        cfg.out_dir = args.out
+    print(f"lexpol train: {type(cfg).__name__} from {args.config} -> {cfg.out_dir}")
+    if cfg.algorithm == "gate":
+        from lexpol.gate_training import train_gate
+
+        summary = train_gate(cfg)
+    else:
+        from lexpol.sac import train_sac
+
+        summary = train_sac(cfg)
+    out = Path(cfg.out_dir)
+    print(f"best mean success {summary['best_mean_success']:.3f} "
+          f"(protocol: best of periodic evaluations, {cfg.eval_episodes} episodes per task); "
+          f"{summary['minutes']} min")
+    per_task = summary.get("per_task_at_best") or summary.get("final") or {}
+    for task, s in per_task.items():
+        print(f"  {task:28s} {s:.2f}")
+    print(f"curve: {out / 'curve.csv'}, {out / 'curve.png'}; bundle: {out / 'bundle'}")
+    if args.bundle:
+        dest = Path(args.bundle)
+        shutil.rmtree(dest, ignore_errors=True)
+        shutil.copytree(out / "bundle", dest)
+        print(f"bundle copied to {dest}")
+    return 0
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    from lexpol.bundle import load_bundle
+    from lexpol.catalogue import load_catalogue, load_heldout
+    from lexpol.encoder import TextEncoder
+    from lexpol.envs import make_vector_env
+    from lexpol.evaluation import evaluate, mean_stderr
+    from lexpol.routing import expert_task_matrix, routing_report, solves
+
+    encoder = TextEncoder()
+    policy = load_bundle(args.bundle, encoder_id=encoder.encoder_id, embedding_dim=encoder.dim)
+    catalogue = load_catalogue()
+    bench = args.benchmark or ("MT10" if len(policy.tasks) == 10 else "MT50")
+    tasks = catalogue.benchmark(bench)
+    report: dict = {"bundle": str(args.bundle), "benchmark": bench, "seeds": args.seeds}
+    phrasing_sets = {"canonical": {t: [catalogue.task(t).description] for t in tasks}}
+    if args.heldout:
+        phrasing_sets["heldout"] = {t: list(v) for t, v in load_heldout().items() if t in tasks}
+    for label, phrasings in phrasing_sets.items():
+        scores = []
+        n_phr = min(len(v) for v in phrasings.values())
+        for seed in args.seeds:
+            envs = make_vector_env(bench, seed=seed, terminate_on_success=True)
+            for j in range(n_phr):
+                ctx = encoder.encode([phrasings[t][j] for t in tasks])
+                result = evaluate(lambda o, c=ctx: policy.act(o, c).action, envs, args.episodes)
+                scores.append(result.mean)
+                print(f"[{label}] seed {seed} phrasing {j}: mean success {result.mean:.3f}  "
+                      + " ".join(f"{t.removesuffix('-v3')}={s:.1f}"
+                                 for t, s in result.per_task.items()))
+            envs.close()
+        m, se = mean_stderr(scores)
+        report[f"success_{label}"] = {"mean": m, "stderr": se, "runs": scores}
+        print(f"[{label}] mean success {m:.3f} +- {se:.3f} over {len(scores)} evaluations "
+              f"({args.episodes} episodes per task each)")
+    if args.routing:
+        names, matrix = expert_task_matrix(policy.experts, bench, episodes=args.episodes)
+        report["matrix"] = {"tasks": list(names), "experts": list(policy.expert_names),
+                            "success": matrix.tolist(), "solves": solves(matrix).tolist()}
+        print("\nexpert-by-task success (rows: task, columns: expert)")
+        short = [e.removesuffix("-v3")[:8] for e in policy.expert_names]
+        print(f"{'':24s}" + " ".join(f"{s:>8s}" for s in short))
+        for t, row in zip(names, matrix, strict=True):
+            print(f"{t:24s}" + " ".join(f"{v:8.1f}" for v in row))
+        sets = {"canonical": {t: [catalogue.task(t).description] for t in names},
+                "training paraphrases": {t: list(catalogue.task(t).paraphrases) for t in names}}
+        heldout = {t: list(v) for t, v in load_heldout().items() if t in names}
+        if heldout:
+            sets["held-out paraphrases"] = heldout
+        report["routing"] = {}
+        for label, phrasings in sets.items():
+            r = routing_report(policy, encoder, phrasings, names, matrix)
+            report["routing"][label] = {"n": r.n, "to_solver": r.to_solver, "to_own": r.to_own,
+                                        "routed_success": r.routed_success,
+                                        "misrouted": [list(x) for x in r.misrouted]}
+            print(f"routing [{label}] n={r.n}: to a solving expert {r.to_solver:.1%}, "
+                  f"to the task's own expert {r.to_own:.1%}, "
+                  f"mean success of the preferred expert {r.routed_success:.2f}")
+            for task, text, e in r.misrouted:
+                print(f"    misrouted: {task}: {text!r} -> {e}")
+    if args.report:
+        Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
+        print(f"report written to {args.report}")
+    return 0
+
+
+def cmd_route(args: argparse.Namespace) -> int:
+    from lexpol.bundle import load_bundle
+    from lexpol.catalogue import load_catalogue
+    from lexpol.encoder import TextEncoder
+
+    encoder = TextEncoder()
+    policy = load_bundle(args.bundle, encoder_id=encoder.encoder_id, embedding_dim=encoder.dim)
+    if policy.gate.state_dim:
+        raise SystemExit("lexpol route: this bundle's gate also reads the state; "
+                         "routing by text alone is undefined for it")
+    weights = policy.gate_weights(encoder.encode(args.text))[0]
+    names = list(policy.expert_names)
+    if args.json:
+        print(json.dumps({"text": args.text, "experts": names,
+                          "weights": [round(float(w), 6) for w in weights]}))
+        return 0
+    known = load_catalogue().tasks
+    for name, w in sorted(zip(names, weights, strict=True), key=lambda x: -x[1]):
+        label = f"{name} ({known[name].description})" if name in known else name
+        print(f"{w:7.3f}  {'#' * round(40 * float(w)):40s}  {label}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="lexpol", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True)
+
+    t = sub.add_parser("train", help="train a policy from a config file")
+    t.add_argument("config", nargs="?", help="YAML config (see --defaults for every option)")
+    t.add_argument("--defaults", choices=["gate", "sac"], help="print a trainer's defaults")
+    t.add_argument("--out", help="override out_dir")
+    t.add_argument("--bundle", help="also copy the resulting bundle to this directory")
+    t.set_defaults(func=cmd_train)
+
+    e = sub.add_parser("eval", help="evaluate a bundle by the paper's protocol")
+    e.add_argument("bundle")
+    e.add_argument("--benchmark", help="MT10, MT50 or a task (default: the bundle's tasks)")
+    e.add_argument("--episodes", type=int, default=5, help="episodes per task (default 5)")
+    e.add_argument("--seeds", type=int, nargs="+", default=[100], help="env seeds")
+    e.add_argument("--heldout", action="store_true",
+                   help="also drive each task with every held-out phrasing")
+    e.add_argument("--routing", action="store_true",
+                   help="expert-by-task success matrix and routing of all phrasings")
+    e.add_argument("--report", help="write everything measured as JSON here")
+    e.set_defaults(func=cmd_eval)
+
+    r = sub.add_parser("route", help="print the gate's weight on each expert for a text")
+    r.add_argument("bundle")
+    r.add_argument("text")
+    r.add_argument("--json", action="store_true", help='print {"experts": [...], "weights": [...]}')
+    r.set_defaults(func=cmd_route)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    from lexpol.bundle import BundleError
+    from lexpol.catalogue import UnknownTaskError
+    from lexpol.encoder import InvalidTaskTextError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (BundleError, UnknownTaskError, InvalidTaskTextError, FileNotFoundError,
+            ValueError) as e:
+        print(f"lexpol {args.command}: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,374 @@
+"""Soft Actor-Critic for the LEXPOL actor, read top to bottom (CleanRL style).
+
+Twin Q networks with Polyak-averaged targets, automatic entropy tuning (one temperature, or one
+per task as in CARE), a replay buffer per task and batches of ``batch_per_task x n_tasks``.
+The actor is :class:`~lexpol.models.LexpolActor`; with ``freeze_experts`` only the gate (and the
+critics) learn. Optional bf16 autocast on CPU (AMX) or CUDA.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import json
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch.nn import functional as F
+from tqdm import tqdm
+
+from lexpol.bundle import GatedPolicy, load_bundle, save_bundle
+from lexpol.catalogue import load_catalogue
+from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
+from lexpol.envs import ACT_DIM, EPISODE_STEPS, OBS_DIM, make_vector_env
+from lexpol.evaluation import LearningCurve, evaluate, plot_curves
+from lexpol.experts import NetworkExperts
+from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor, TwinCritic
+
+__all__ = ["SAC", "MultiTaskReplay", "SACConfig", "train_sac"]
+
+
+@dataclass
+class SACConfig:
+    """Options of ``lexpol train`` with ``algorithm: sac`` (LEXPOL end-to-end, or gate only)."""
+
+    algorithm: str = "sac"
+    """Which trainer reads this config: ``sac`` (this one) or ``gate``."""
+    benchmark: str = "MT10"
+    """Tasks to train on: ``MT10``, ``MT50`` or one task name."""
+    encoder: str = DEFAULT_ENCODER
+    """Text encoder id or local Hugging Face model folder."""
+    num_experts: int = 4
+    """k, the number of sub-policies."""
+    expert_hidden: tuple[int, ...] = (400, 400, 400)
+    """Hidden sizes of each expert (paper: three layers of 400)."""
+    critic_hidden: tuple[int, ...] = (400, 400, 400)
+    """Hidden sizes of each Q network."""
+    gate_hidden: tuple[int, ...] = (50, 50)
+    """Hidden sizes of the gating MLP (paper: two layers of 50)."""
+    head: tuple[int, ...] | None = None
+    """Hidden sizes of the trainable context head (``None``: no head)."""
+    gate_uses_state: bool = False
+    """Feed the state to the gate besides the context."""
+    experts_from: str | None = None
+    """Bundle whose network experts initialise the actor's experts."""
+    freeze_experts: bool = False
+    """Keep the experts fixed and learn only the gate (needs ``experts_from``)."""
+    total_steps: int = 100_000
+    """Environment steps per task."""
+    init_steps: int = 1500
+    """Uniform-random exploration steps per task before learning."""
+    batch_per_task: int = 128
+    """Transitions sampled from each task's replay per update."""
+    buffer_per_task: int = 100_000
+    """Replay capacity per task."""
+    actor_lr: float = 3e-4
+    """Adam learning rate of the actor."""
+    critic_lr: float = 3e-4
+    """Adam learning rate of the critics."""
+    alpha_lr: float = 3e-4
+    """Adam learning rate of the temperature."""
+    betas: tuple[float, float] = (0.9, 0.999)
+    """Adam betas of all optimisers."""
+    discount: float = 0.99
+    """Discount factor."""
+    tau: float = 0.005
+    """Polyak factor of the target critics."""
+    init_temperature: float = 1.0
+    """Initial entropy temperature."""
+    per_task_alpha: bool = True
+    """One learned temperature per task (CARE) instead of one for all."""
+    episode_steps: int = EPISODE_STEPS
+    """Episode length."""
+    eval_every: int = 10_000
+    """Evaluate every this many steps per task."""
+    eval_episodes: int = 5
+    """Episodes per task per evaluation."""
+    checkpoint_every: int = 5_000
+    """Write a resumable checkpoint every this many steps per task."""
+    bf16: bool = False
+    """bf16 autocast for forward passes (CPU AMX or CUDA)."""
+    device: str = "auto"
+    """``auto`` (CUDA when present), ``cpu`` or ``cuda``."""
+    seed: int = 0
+    """Seed of torch, numpy and the envs."""
+    out_dir: str = "runs/sac"
+    """Where curve, checkpoint and bundle are written."""
+
+
+class MultiTaskReplay:
+    """One ring buffer per task, sampled evenly across tasks.
+
+    :param n_tasks: number of tasks.
+    :param capacity: transitions per task.
+    :param obs_dim: observation size.
+    :param act_dim: action size.
+    """
+
+    def __init__(self, n_tasks: int, capacity: int, obs_dim: int, act_dim: int) -> None:
+        self.obs = np.zeros((n_tasks, capacity, obs_dim), np.float32)
+        self.next_obs = np.zeros((n_tasks, capacity, obs_dim), np.float32)
+        self.act = np.zeros((n_tasks, capacity, act_dim), np.float32)
+        self.rew = np.zeros((n_tasks, capacity), np.float32)
+        self.not_done = np.zeros((n_tasks, capacity), np.float32)
+        self.capacity, self.pos, self.size = capacity, 0, 0
+
+    def add(self, obs, act, rew, next_obs, terminated) -> None:
+        """Add one transition per task (arrays with a leading task axis)."""
+        i = self.pos
+        self.obs[:, i], self.act[:, i], self.rew[:, i] = obs, act, rew
+        self.next_obs[:, i], self.not_done[:, i] = next_obs, 1.0 - terminated
+        self.pos = (i + 1) % self.capacity
+        self.size = min(self.size + 1, self.capacity)
+
+    def sample(self, per_task: int, rng: np.random.Generator) -> dict[str, np.ndarray]:
+        """``per_task`` transitions of every task, flattened task-major, with ``task`` ids."""
+        n = self.obs.shape[0]
+        idx = rng.integers(0, self.size, size=(n, per_task))
+        rows = np.arange(n)[:, None]
+        return {
+            "obs": self.obs[rows, idx].reshape(n * per_task, -1),
+            "act": self.act[rows, idx].reshape(n * per_task, -1),
+            "rew": self.rew[rows, idx].reshape(-1),
+            "next_obs": self.next_obs[rows, idx].reshape(n * per_task, -1),
+            "not_done": self.not_done[rows, idx].reshape(-1),
+            "task": np.repeat(np.arange(n), per_task),
+        }
+
+
+class SAC:
+    """SAC over a LEXPOL actor for ``n_tasks`` tasks with fixed context embeddings.
+
+    :param cfg: hyperparameters.
+    :param contexts: frozen context embedding per task, ``(n_tasks, ctx_dim)``.
+    :param actor: the actor to train (built from ``cfg`` when ``None``).
+    """
+
+    def __init__(self, cfg: SACConfig, contexts: torch.Tensor,
+                 actor: LexpolActor | None = None) -> None:
+        self.cfg = cfg
+        self.device = torch.device(
+            ("cuda" if torch.cuda.is_available() else "cpu") if cfg.device == "auto"
+            else cfg.device)
+        n_tasks, ctx_dim = contexts.shape
+        if actor is None:
+            gate = GatingNetwork(ctx_dim, cfg.num_experts, cfg.gate_hidden,
+                                 OBS_DIM if cfg.gate_uses_state else 0, cfg.head)
+            gate.fit_normalizer(contexts)
+            actor = LexpolActor(GaussianExperts(cfg.num_experts, OBS_DIM, ACT_DIM,
+                                                cfg.expert_hidden), gate)
+        self.actor = actor.to(self.device)
+        self.contexts = contexts.to(self.device)
+        self.critic = TwinCritic(OBS_DIM, ctx_dim, ACT_DIM, cfg.critic_hidden).to(self.device)
+        self.critic_target = TwinCritic(OBS_DIM, ctx_dim, ACT_DIM, cfg.critic_hidden).to(
+            self.device)
+        self.critic_target.load_state_dict(self.critic.state_dict())
+        self.critic_target.requires_grad_(False)
+        if cfg.freeze_experts:
+            self.actor.experts.requires_grad_(False)
+        actor_params = [p for p in self.actor.parameters() if p.requires_grad]
+        self.actor_opt = torch.optim.Adam(actor_params, lr=cfg.actor_lr, betas=cfg.betas)
+        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg.critic_lr,
+                                           betas=cfg.betas)
+        n_alpha = n_tasks if cfg.per_task_alpha else 1
+        self.log_alpha = torch.full((n_alpha,), float(np.log(cfg.init_temperature)),
+                                    device=self.device, requires_grad=True)
+        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha_lr, betas=cfg.betas)
+        self.target_entropy = -float(ACT_DIM)
+
+    def _autocast(self):
+        if not self.cfg.bf16:
+            return contextlib.nullcontext()
+        return torch.autocast(self.device.type, dtype=torch.bfloat16)
+
+    def _critic_ctx(self, task: torch.Tensor) -> torch.Tensor:
+        gate = self.actor.gate
+        return (self.contexts[task] - gate.ctx_mean) / gate.ctx_std
+
+    def alpha(self, task: torch.Tensor) -> torch.Tensor:
+        idx = task if self.cfg.per_task_alpha else torch.zeros_like(task)
+        return self.log_alpha[idx].exp()
+
+    @torch.no_grad()
+    def act(self, obs: np.ndarray, task: np.ndarray, deterministic: bool = False) -> np.ndarray:
+        """Actions for ``obs (B, obs_dim)`` of tasks ``task (B,)``."""
+        o = torch.as_tensor(obs, dtype=torch.float32, device=self.device)
+        ctx = self.contexts[torch.as_tensor(task, device=self.device)]
+        with self._autocast():
+            a = self.actor.deterministic(o, ctx) if deterministic else self.actor.sample(o, ctx)[0]
+        return a.float().cpu().numpy()
+
+    def update(self, batch: dict[str, np.ndarray]) -> dict[str, float]:
+        """One gradient step of critics, actor and temperature on ``batch``; the losses."""
+        b = {k: torch.as_tensor(v, device=self.device) for k, v in batch.items()}
+        task, obs, act, nxt = b["task"].long(), b["obs"], b["act"], b["next_obs"]
+        ctx, cctx = self.contexts[task], self._critic_ctx(task)
+        alpha = self.alpha(task).detach()
+
+        # Critic: soft Bellman target from the target critics and the current actor.
+        with torch.no_grad(), self._autocast():
+            next_a, next_logp, _ = self.actor.sample(nxt, ctx)
+            target_q = self.critic_target(nxt, cctx, next_a).float().min(0).values
+            target = b["rew"] + b["not_done"] * self.cfg.discount * (
+                target_q - alpha * next_logp.float())
+        with self._autocast():
+            q = self.critic(obs, cctx, act).float()
+        critic_loss = F.mse_loss(q[0], target) + F.mse_loss(q[1], target)
+        self.critic_opt.zero_grad(set_to_none=True)
+        critic_loss.backward()
+        self.critic_opt.step()
+
+        # Actor: maximise min-Q minus alpha * log-prob (critic weights not updated here).
+        with self._autocast():
+            new_a, logp, weights = self.actor.sample(obs, ctx)
+            q_pi = self.critic(obs, cctx, new_a).float().min(0).values
+        logp = logp.float()
+        actor_loss = (alpha * logp - q_pi).mean()
+        self.actor_opt.zero_grad(set_to_none=True)
+        actor_loss.backward()
+        self.actor_opt.step()
+
+        # Temperature: match the target entropy (per task with per_task_alpha).
+        alpha_loss = (self.alpha(task) * (-logp.detach() - self.target_entropy)).mean()
+        self.alpha_opt.zero_grad(set_to_none=True)
+        alpha_loss.backward()
+        self.alpha_opt.step()
+
+        with torch.no_grad():
+            for p, tp in zip(self.critic.parameters(), self.critic_target.parameters(),
+                             strict=True):
+                tp.lerp_(p, self.cfg.tau)
+        return {"critic_loss": critic_loss.item(), "actor_loss": actor_loss.item(),
+                "alpha_loss": alpha_loss.item(), "alpha": self.alpha(task).mean().item(),
+                "entropy": -logp.mean().item()}
+
+    def critic_loss(self, batch: dict[str, np.ndarray]) -> float:
+        """The critic's TD loss on ``batch`` without updating anything."""
+        b = {k: torch.as_tensor(v, device=self.device) for k, v in batch.items()}
+        task = b["task"].long()
+        ctx, cctx = self.contexts[task], self._critic_ctx(task)
+        with torch.no_grad():
+            torch.manual_seed(0)
+            next_a, next_logp, _ = self.actor.sample(b["next_obs"], ctx)
+            tq = self.critic_target(b["next_obs"], cctx, next_a).min(0).values
+            target = b["rew"] + b["not_done"] * self.cfg.discount * (
+                tq - self.alpha(task) * next_logp)
+            q = self.critic(b["obs"], cctx, b["act"])
+            return float(F.mse_loss(q[0], target) + F.mse_loss(q[1], target))
+
+    def state_dict(self) -> dict:
+        return {"actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
+                "critic_target": self.critic_target.state_dict(),
+                "actor_opt": self.actor_opt.state_dict(),
+                "critic_opt": self.critic_opt.state_dict(), "log_alpha": self.log_alpha.detach(),
+                "alpha_opt": self.alpha_opt.state_dict()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.actor.load_state_dict(state["actor"])
+        self.critic.load_state_dict(state["critic"])
+        self.critic_target.load_state_dict(state["critic_target"])
+        self.actor_opt.load_state_dict(state["actor_opt"])
+        self.critic_opt.load_state_dict(state["critic_opt"])
+        with torch.no_grad():
+            self.log_alpha.copy_(state["log_alpha"])
+        self.alpha_opt.load_state_dict(state["alpha_opt"])
+
+
+def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
+    """Train LEXPOL with SAC on ``cfg.benchmark``; resumable from ``out_dir/checkpoint.pt``."""
+    out = Path(cfg.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    torch.manual_seed(cfg.seed)
+    rng = np.random.default_rng(cfg.seed)
+    catalogue = load_catalogue()
+    tasks = catalogue.benchmark(cfg.benchmark)
+    encoder = TextEncoder(cfg.encoder)
+    contexts = torch.as_tensor(encoder.encode([catalogue.task(t).description for t in tasks]))
+
+    actor = None
+    if cfg.experts_from:
+        source = load_bundle(cfg.experts_from, encoder_id=encoder.encoder_id)
+        if not isinstance(source.experts, NetworkExperts):
+            raise ValueError(f"{cfg.experts_from} has scripted experts; SAC needs network ones "
+                             "(use algorithm: gate for scripted experts)")
+        gate = GatingNetwork(contexts.shape[1], source.experts.k, cfg.gate_hidden,
+                             OBS_DIM if cfg.gate_uses_state else 0, cfg.head)
+        gate.fit_normalizer(contexts)
+        actor = LexpolActor(source.experts.net.requires_grad_(True), gate)
+    elif cfg.freeze_experts:
+        raise ValueError("freeze_experts needs experts_from: a bundle with trained experts")
+    agent = SAC(cfg, contexts, actor)
+    n = len(tasks)
+    replay = MultiTaskReplay(n, min(cfg.buffer_per_task, cfg.total_steps), OBS_DIM, ACT_DIM)
+    curve, step, best = LearningCurve(), 0, -1.0
+    ckpt = out / "checkpoint.pt"
+    if ckpt.is_file():
+        state = torch.load(ckpt, weights_only=False)
+        agent.load_state_dict(state["agent"])
+        replay, curve, step, best, rng = (state["replay"], state["curve"], state["step"],
+                                          state["best"], state["rng"])
+
+    envs = make_vector_env(cfg.benchmark, seed=cfg.seed + step, episode_steps=cfg.episode_steps)
+    eval_envs = make_vector_env(cfg.benchmark, seed=cfg.seed + 1000,
+                                episode_steps=cfg.episode_steps, terminate_on_success=True)
+    task_ids = np.arange(n)
+
+    def served() -> GatedPolicy:
+        names = tuple(f"expert-{i}" for i in range(agent.actor.experts.k))
+        return GatedPolicy(NetworkExperts(_cpu_copy(agent.actor.experts), names),
+                           _cpu_copy(agent.actor.gate), encoder.encoder_id, tasks,
+                           {"config": asdict(cfg), "trainer": "sac", "steps_per_task": step})
+
+    def run_eval() -> None:
+        nonlocal best
+        result = evaluate(lambda o: agent.act(o, task_ids, deterministic=True), eval_envs,
+                          cfg.eval_episodes)
+        curve.add(step, result)
+        curve.write_csv(out / "curve.csv")
+        plot_curves({"LEXPOL (SAC)": [curve]}, out / "curve.png", xlabel="steps per task")
+        if result.mean > best:
+            best = result.mean
+        save_bundle(served(), out / "bundle")
+
+    obs, _ = envs.reset()
+    logs: dict[str, float] = {}
+    t0 = time.monotonic()
+    bar = tqdm(total=cfg.total_steps, initial=step, desc="sac", unit="step/task",
+               disable=not progress)
+    while step < cfg.total_steps:
+        if step < cfg.init_steps:
+            action = rng.uniform(-1, 1, size=(n, ACT_DIM)).astype(np.float32)
+        else:
+            action = agent.act(obs, task_ids)
+        next_obs, rew, term, trunc, infos = envs.step(action)
+        done = term | trunc
+        real_next = next_obs.copy()
+        if done.any():  # SAME_STEP autoreset: the true last observation is in final_obs
+            real_next[done] = np.stack(infos["final_obs"][done])
+        replay.add(obs, action, rew, real_next, term.astype(np.float32))
+        obs = next_obs
+        step += 1
+        if step >= cfg.init_steps:
+            logs = agent.update(replay.sample(cfg.batch_per_task, rng))
+        bar.update(1)
+        if step % 100 == 0 and logs:
+            bar.set_postfix(critic=f"{logs['critic_loss']:.3g}", alpha=f"{logs['alpha']:.3g}",
+                            best=f"{best:.2f}")
+        if step % cfg.eval_every == 0 or step == cfg.total_steps:
+            run_eval()
+        if step % cfg.checkpoint_every == 0 or step == cfg.total_steps:
+            torch.save({"agent": agent.state_dict(), "replay": replay, "curve": curve,
+                        "step": step, "best": best, "rng": rng}, ckpt)
+    bar.close()
+    summary = {"best_mean_success": best, "steps_per_task": step,
+               "minutes": round((time.monotonic() - t0) / 60, 2),
+               "final": curve.results[-1].per_task if curve.results else {}}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return summary
+
+
+def _cpu_copy(module: torch.nn.Module) -> torch.nn.Module:
+    return copy.deepcopy(module).float().cpu()
