@@ -22,8 +22,8 @@ lint: setup
 
 ## Main job: train the language gate over MT10's frozen scripted experts and write the bundle.
 mt10-gate: setup
-	.venv/bin/lexpol train training/lexpol/configs/mt10-scripted-gate.yaml
-	.venv/bin/lexpol eval training/bundles/mt10-scripted-gate --routing
+	.venv/bin/lexpol train training/lexpol/configs/mt10-scripted-gate.yaml --bundle training/bundles/mt10-scripted-gate
+	.venv/bin/lexpol eval training/bundles/mt10-scripted-gate --seeds 100 101 102 --heldout --routing --report training/bundles/mt10-scripted-gate/report.json
 
 bench: setup
 	$(PY) scripts/bench_core.py

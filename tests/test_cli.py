@@ -4,7 +4,6 @@ import sys
 
 import pytest
 import yaml
-
 from conftest import COMMITTED_BUNDLE, ROOT
 
 LEXPOL = [sys.executable, "-m", "lexpol.cli"]

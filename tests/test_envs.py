@@ -36,11 +36,13 @@ def test_success_is_read_on_the_autoreset_step():
 def test_episodes_are_150_steps_and_goals_can_be_fixed():
     env = make_single_env("reach-v3", seed=0, resample_goals=False)
     obs0, _ = env.reset()
-    for t in range(1, 200):
-        obs, _, term, trunc, _ = env.step(np.zeros(4))
+    steps = 0
+    for _ in range(200):
+        _, _, term, trunc, _ = env.step(np.zeros(4))
+        steps += 1
         if term or trunc:
             break
-    assert trunc and t == 150
+    assert trunc and steps == 150
     obs1, _ = env.reset()
     np.testing.assert_array_equal(obs0[-3:], obs1[-3:])  # same goal after reset
     env.close()

@@ -98,7 +98,11 @@ def test_blended_log_prob_matches_numerical_density():
     log_std = sum(w[:, i:i + 1] * log_std_k[i] for i in range(3))
     a = action.detach().numpy()
     h = 1e-6
-    cdf = lambda x: norm.cdf((np.arctanh(x) - mu.detach().numpy()) / np.exp(log_std.detach().numpy()))  # noqa: E731
+    mu_np, std_np = mu.detach().numpy(), np.exp(log_std.detach().numpy())
+
+    def cdf(x):
+        return norm.cdf((np.arctanh(x) - mu_np) / std_np)
+
     density = (cdf(a + h) - cdf(a - h)) / (2 * h)
     numeric = np.log(density).sum(-1)
     np.testing.assert_allclose(logp.detach().numpy(), numeric, rtol=1e-4, atol=1e-4)

@@ -63,5 +63,25 @@ def test_frozen_experts_only_the_gate_learns():
     batch = filled_replay().sample(32, np.random.default_rng(0))
     for _ in range(3):
         agent.update(batch)
-    assert all(torch.equal(a, b) for a, b in zip(experts0, agent.actor.experts.parameters()))
-    assert any(not torch.equal(a, b) for a, b in zip(gate0, agent.actor.gate.parameters()))
+    experts1 = list(agent.actor.experts.parameters())
+    gate1 = list(agent.actor.gate.parameters())
+    assert all(torch.equal(a, b) for a, b in zip(experts0, experts1, strict=True))
+    assert any(not torch.equal(a, b) for a, b in zip(gate0, gate1, strict=True))
+
+
+def test_train_sac_smoke_run_checkpoints_and_resumes(tmp_path):
+    """The real loop on reach-v3 with a tiny budget, then resumed to a longer one."""
+    from lexpol.bundle import load_bundle
+    from lexpol.sac import train_sac
+
+    cfg = tiny_config(benchmark="reach-v3", total_steps=200, init_steps=100, eval_every=200,
+                      checkpoint_every=100, eval_episodes=1, out_dir=str(tmp_path / "run"))
+    first = train_sac(cfg, progress=False)
+    assert first["steps_per_task"] == 200
+    assert (tmp_path / "run" / "checkpoint.pt").is_file()
+    cfg.total_steps = 300
+    cfg.eval_every = 300
+    second = train_sac(cfg, progress=False)
+    assert second["steps_per_task"] == 300
+    policy = load_bundle(tmp_path / "run" / "bundle")
+    assert policy.metadata["steps_per_task"] == 300 and len(policy.expert_names) == 3

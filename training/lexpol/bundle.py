@@ -27,7 +27,9 @@ from lexpol.envs import ACT_DIM, OBS_DIM, check_observation
 from lexpol.experts import FrozenExperts, NetworkExperts, ScriptedExperts
 from lexpol.models import GatingNetwork, GaussianExperts
 
-__all__ = ["BUNDLE_FORMAT", "BundleError", "GatedAction", "GatedPolicy", "load_bundle", "save_bundle"]
+__all__ = [
+    "BUNDLE_FORMAT", "BundleError", "GatedAction", "GatedPolicy", "load_bundle", "save_bundle",
+]
 
 BUNDLE_FORMAT = "lexpol-bundle/1"
 MANIFEST = "manifest.json"
@@ -162,7 +164,8 @@ def load_bundle(
              f"bundle {path}: format {manifest.get('format')!r}, expected {BUNDLE_FORMAT!r}")
     try:
         enc, exp, gate_spec = manifest["encoder"], manifest["experts"], manifest["gate"]
-        b_obs, b_act, version = manifest["obs_dim"], manifest["act_dim"], manifest["catalogue_version"]
+        b_obs, b_act = manifest["obs_dim"], manifest["act_dim"]
+        version = manifest["catalogue_version"]
     except KeyError as e:
         raise BundleError(f"bundle {path}: {MANIFEST} lacks the field {e}") from None
     _require(b_obs == obs_dim, f"bundle {path}: observation size {b_obs}, the scene has {obs_dim}")
@@ -203,7 +206,8 @@ def _load_state(module: torch.nn.Module, tensors: dict, prefix: str, path: Path)
     state = {k[len(prefix):]: v for k, v in tensors.items() if k.startswith(prefix)}
     expected = module.state_dict()
     missing = sorted(set(expected) - set(state))
-    _require(not missing, f"bundle {path}: {WEIGHTS} is missing tensors {[prefix + m for m in missing]}")
+    _require(not missing,
+             f"bundle {path}: {WEIGHTS} is missing tensors {[prefix + m for m in missing]}")
     for key, tensor in expected.items():
         got = tuple(state[key].shape)
         _require(got == tuple(tensor.shape),

@@ -60,7 +60,7 @@ class TaskCatalogue:
             ) from None
 
     def benchmark(self, name: str) -> tuple[str, ...]:
-        """Task names of benchmark ``name``: ``MT10``, ``MT50``, a task, or tasks joined by commas."""
+        """Task names of ``name``: ``MT10``, ``MT50``, a task, or task names joined by commas."""
         if name in self.benchmarks:
             return self.benchmarks[name]
         names = tuple(n.strip() for n in name.split(","))

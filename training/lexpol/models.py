@@ -105,7 +105,8 @@ class GaussianExperts(nn.Module):
 
 
 def blend(weights: torch.Tensor, per_expert: torch.Tensor) -> torch.Tensor:
-    """Gate-weighted sum over experts: ``weights (B, k)``, ``per_expert (k, B, d)`` -> ``(B, d)``."""
+    """Gate-weighted sum over experts: ``weights (B, k)``, ``per_expert (k, B, d)`` -> ``(B, d)``.
+    """
     return torch.einsum("bk,kbd->bd", weights, per_expert)
 
 

@@ -1,0 +1,48 @@
+import numpy as np
+import pytest
+
+from lexpol.envs import make_vector_env
+from lexpol.evaluation import (
+    EvalResult,
+    LearningCurve,
+    compare_methods,
+    evaluate,
+    mean_stderr,
+    plot_curves,
+)
+from lexpol.experts import ScriptedExperts
+
+
+def test_evaluate_counts_episodes_per_task():
+    """The scripted reach controller solves reach; zero actions solve neither task."""
+    envs = make_vector_env("reach-v3,peg-insert-side-v3", seed=4, terminate_on_success=True)
+    reach = ScriptedExperts(["reach-v3"])
+    result = evaluate(lambda o: reach.actions(o)[0], envs, episodes=2, reset_seed=4)
+    assert result.per_task["reach-v3"] == 1.0
+    assert result.per_task["peg-insert-side-v3"] == 0.0
+    idle = evaluate(lambda o: np.zeros((len(o), 4)), envs, episodes=1)
+    assert idle.mean == 0.0
+    envs.close()
+
+
+def test_curve_protocol_score_csv_and_plot(tmp_path):
+    curve = LearningCurve()
+    for step, s in [(0, 0.1), (10, 0.7), (20, 0.5)]:
+        curve.add(step, EvalResult({"a": s, "b": s / 2}))
+    assert curve.best == pytest.approx(0.525)  # best mean over evaluations, not the last
+    curve.write_csv(tmp_path / "c.csv")
+    back = LearningCurve.read_csv(tmp_path / "c.csv")
+    assert back.steps == [0, 10, 20] and back.best == pytest.approx(0.525)
+    plot_curves({"x": [curve, back]}, tmp_path / "c.png")
+    assert (tmp_path / "c.png").stat().st_size > 1000
+
+
+def test_mean_stderr_and_welch_bonferroni():
+    m, se = mean_stderr([0.2, 0.4, 0.6])
+    assert m == pytest.approx(0.4) and se == pytest.approx(0.2 / np.sqrt(3))
+    assert mean_stderr([0.5]) == (0.5, 0.0)
+    rows = compare_methods({"lexpol": [0.9, 0.92, 0.88, 0.91], "mtsac": [0.1, 0.15, 0.12, 0.11],
+                            "care": [0.89, 0.93, 0.87, 0.9]}, reference="lexpol")
+    by = {r["method"]: r for r in rows}
+    assert by["mtsac"]["significant"] and not by["care"]["significant"]
+    assert by["care"]["p_bonferroni"] == pytest.approx(min(1.0, 2 * by["care"]["p"]))
