@@ -93,7 +93,7 @@ class GatedPolicy:
         Raises :class:`~lexpol.envs.InvalidObservationError` on NaN/inf or a wrong shape.
         """
         obs = np.atleast_2d(check_observation(obs))
-        ctx = np.broadcast_to(np.atleast_2d(ctx), (len(obs), self.gate.ctx_dim))
+        ctx = np.array(np.broadcast_to(np.atleast_2d(ctx), (len(obs), self.gate.ctx_dim)))
         weights = self.gate_weights(ctx, obs if self.gate.state_dim else None)
         final, per_expert = self.experts.blend(weights, obs)
         return GatedAction(action=final, expert_actions=per_expert, weights=weights)

@@ -11,6 +11,7 @@ Either way a one-hot gate reproduces its expert's action exactly.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from typing import Protocol
 
@@ -21,6 +22,9 @@ from lexpol.catalogue import load_catalogue
 from lexpol.models import GaussianExperts, blend
 
 __all__ = ["FrozenExperts", "NetworkExperts", "ScriptedExperts"]
+
+# MetaWorld warns that some controllers' gains exceed the action range; actions are clipped.
+warnings.filterwarnings("ignore", message="Constant\\(s\\) may be too high")
 
 
 class FrozenExperts(Protocol):
