@@ -322,11 +322,18 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
                            _cpu_copy(agent.actor.gate), encoder.encoder_id, tasks,
                            {"config": asdict(cfg), "trainer": "sac", "steps_per_task": step})
 
+    ep_return = np.zeros(n)
+    finished_returns: list[float] = []
+
     def run_eval() -> None:
         nonlocal best
         result = evaluate(lambda o: agent.act(o, task_ids, deterministic=True), eval_envs,
                           cfg.eval_episodes)
         curve.add(step, result)
+        mean_return = float(np.mean(finished_returns)) if finished_returns else float("nan")
+        with open(out / "returns.csv", "a") as f:  # training episodes since the last evaluation
+            f.write(f"{step},{mean_return:.3f}\n")
+        finished_returns.clear()
         curve.write_csv(out / "curve.csv")
         plot_curves({"LEXPOL (SAC)": [curve]}, out / "curve.png", xlabel="steps per task")
         if result.mean > best:
@@ -349,6 +356,9 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         if done.any():  # SAME_STEP autoreset: the true last observation is in final_obs
             real_next[done] = np.stack(infos["final_obs"][done])
         replay.add(obs, action, rew, real_next, term.astype(np.float32))
+        ep_return += rew
+        finished_returns.extend(ep_return[done].tolist())
+        ep_return[done] = 0.0
         obs = next_obs
         step += 1
         if step >= cfg.init_steps:
