@@ -1,21 +1,28 @@
 # lexpol: the README's commands. Every target sets itself up first (scripts/setup.sh is idempotent).
+SHELL := /bin/bash
 PY := .venv/bin/python
+# The ROS 2 environment (venv, built workspace, localhost-only DDS) for targets that need it.
+ROS := source scripts/ros_env.sh &&
 export MUJOCO_GL ?= egl
 export LEXPOL_CACHE ?= $(CURDIR)/.cache/lexpol
 
-.PHONY: setup test test-slow lint mt10-gate bench clean
+.PHONY: setup demo test test-slow lint mt10-gate bench bench-graph clean
 
 setup:
 	bash scripts/setup.sh
 
+## Main job: the ROS 2 graph with the committed MT10 bundle, ten instructions, one episode each.
+demo: setup
+	$(ROS) lexpol demo
+
 ## Default test suite (CI): lint plus every test not marked slow.
 test: setup
 	.venv/bin/ruff check .
-	$(PY) -m pytest -q -m "not slow" tests
+	$(ROS) python -m pytest -q -m "not slow" tests
 
 ## Opt-in long-budget tests.
 test-slow: setup
-	$(PY) -m pytest -q -m slow tests
+	$(ROS) python -m pytest -q -m slow tests
 
 lint: setup
 	.venv/bin/ruff check .
@@ -27,6 +34,9 @@ mt10-gate: setup
 
 bench: setup
 	$(PY) scripts/bench_core.py
+
+bench-graph: setup
+	$(ROS) python scripts/bench_graph.py
 
 clean:
 	rm -rf runs .pytest_cache .ruff_cache

@@ -11,9 +11,13 @@ STAMPS=$VENV/.lexpol-stamps
 
 log() { printf '[setup] %s\n' "$*"; }
 
-# 1. System packages: python3 with venv and headers, EGL/GL for headless MuJoCo rendering.
+# 1. System packages: python3 with venv and headers (colcon builds C extensions against them),
+#    a C/C++ toolchain and cmake for the interface package, EGL/GL for headless MuJoCo rendering.
 need_apt=()
 python3 -c 'import venv, ensurepip' 2>/dev/null || need_apt+=(python3-venv)
+python3 -c 'import os, sys, sysconfig; sys.exit(not os.path.exists(sysconfig.get_paths()["include"] + "/Python.h"))' || need_apt+=(python3-dev)
+command -v cmake >/dev/null || need_apt+=(cmake)
+command -v g++ >/dev/null || need_apt+=(g++)
 command -v make >/dev/null || need_apt+=(make)
 command -v git >/dev/null || need_apt+=(git)
 ldconfig -p 2>/dev/null | grep -q 'libEGL.so.1' || need_apt+=(libegl1)
@@ -26,7 +30,7 @@ if ((${#need_apt[@]})); then
   log "apt-get install ${need_apt[*]}"
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${need_apt[@]}" python3-dev >/dev/null
+  apt-get install -y -qq --no-install-recommends "${need_apt[@]}" >/dev/null
 fi
 
 # 2. The venv with the pinned Python dependencies.
@@ -48,4 +52,26 @@ if ! "$VENV/bin/python" -c 'import lexpol, sys; sys.exit(0 if lexpol.__file__.st
   log "installing lexpol (editable) from training/"
   "$VENV/bin/python" -m pip install -q --no-deps --no-build-isolation -e training
 fi
-log "ready: $VENV"
+# 4. ROS 2 Jazzy from PyPI (rclpy with Fast DDS, common interfaces, the interface generators,
+#    colcon), then the fix-up of the wheels' CMake files (they name the wheel build machine's paths).
+ros_hash=$(sha256sum requirements-ros.lock scripts/fix_ros_cmake.py | sha256sum | cut -d' ' -f1)
+if [ "$(cat "$STAMPS/ros-deps" 2>/dev/null)" != "$ros_hash" ]; then
+  log "installing ROS 2 Jazzy wheels and colcon (requirements-ros.lock)"
+  "$VENV/bin/python" -m pip install -q -r requirements-ros.lock
+  "$VENV/bin/python" scripts/fix_ros_cmake.py
+  echo "$ros_hash" > "$STAMPS/ros-deps"
+fi
+
+# 5. colcon build of ros_ws (lexpol_msgs, lexpol_nodes), redone when a source file changes.
+src_hash=$(cd ros_ws/src && find . -type f -not -name '*.pyc' -print0 | sort -z | xargs -0 sha256sum | sha256sum | cut -d' ' -f1)
+if [ "$(cat "$STAMPS/ros-build" 2>/dev/null)" != "$src_hash" ] || [ ! -f ros_ws/install/local_setup.bash ]; then
+  log "colcon build of ros_ws"
+  (
+    cd ros_ws
+    export VIRTUAL_ENV=$VENV PATH=$VENV/bin:$PATH AMENT_PREFIX_PATH=$VENV CMAKE_PREFIX_PATH=$VENV
+    colcon --log-level error build --symlink-install --event-handlers console_cohesion- \
+      >"$VENV/colcon-build.log" 2>&1 || { tail -40 "$VENV/colcon-build.log" >&2; exit 1; }
+  )
+  echo "$src_hash" > "$STAMPS/ros-build"
+fi
+log "ready: $VENV (ROS 2 workspace: ros_ws/install)"

@@ -1,9 +1,10 @@
-"""The ``lexpol`` command: train, eval and route (the ROS commands join in lexpol_nodes)."""
+"""The ``lexpol`` command: train, eval and route; up, task, topic and demo drive the ROS graph."""
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import shutil
 import sys
 from pathlib import Path
@@ -151,9 +152,35 @@ def cmd_route(args: argparse.Namespace) -> int:
     return 0
 
 
+ROS_COMMANDS = {
+    "up": "start the ROS 2 graph: context, gating-policy and simulator nodes",
+    "task": 'publish one task description, e.g. lexpol task "open the drawer"',
+    "topic": "list or echo the graph's topics (lexpol topic list|echo TOPIC)",
+    "demo": "bring the graph up, run the demo instructions, print success per instruction",
+}
+
+
+def run_ros_command(argv: list[str]) -> int:
+    """Run a ROS subcommand from lexpol_nodes, first putting the built workspace on the path."""
+    try:
+        import lexpol_msgs  # noqa: F401
+        from lexpol_nodes.tools import main as ros_main
+    except ImportError:
+        root = Path(__file__).resolve().parents[2]
+        built = (root / "ros_ws/install/local_setup.bash").exists()
+        if os.environ.get("LEXPOL_ROS_ENV") or not built:
+            raise SystemExit("lexpol: the ROS 2 workspace is not built: run `make setup`") from None
+        # The generated message libraries must be on LD_LIBRARY_PATH when the process starts.
+        script = f'source "{root}/scripts/ros_env.sh" && LEXPOL_ROS_ENV=1 exec "$0" "$@"'
+        os.execvp("bash", ["bash", "-c", script, sys.executable, "-m", "lexpol.cli", *argv])
+    return ros_main(argv)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="lexpol", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
+    for name, text in ROS_COMMANDS.items():
+        sub.add_parser(name, help=text, add_help=False)
 
     t = sub.add_parser("train", help="train a policy from a config file")
     t.add_argument("config", nargs="?", help="YAML config (see --defaults for every option)")
@@ -187,6 +214,9 @@ def main(argv: list[str] | None = None) -> int:
     from lexpol.catalogue import UnknownTaskError
     from lexpol.encoder import InvalidTaskTextError
 
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in ROS_COMMANDS:
+        return run_ros_command(argv)
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

@@ -1,0 +1,70 @@
+"""Context node: encodes strings from /task_description into a latched /task_context.
+
+Subscribes: /task_description (std_msgs/String)
+Publishes:  /task_context (lexpol_msgs/TaskContext, transient local)
+Parameters: encoder (str, "all-MiniLM-L6-v2": encoder id or local model folder),
+            tasks (str, "MT10": the tasks a text may resolve to)
+A bad string (empty, whitespace, too long, not UTF-8) is rejected with a logged error and the
+last good context stays published.
+"""
+
+import rclpy
+from lexpol_msgs.msg import TaskContext
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from lexpol.encoder import DEFAULT_ENCODER, InvalidTaskTextError, TextEncoder
+from lexpol.serving import ContextResolver
+from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_CONTEXT, TOPIC_TASK
+
+
+class ContextNode(Node):
+    def __init__(self) -> None:
+        super().__init__("context")
+        encoder = self.declare_parameter("encoder", DEFAULT_ENCODER).value
+        tasks = self.declare_parameter("tasks", "MT10").value
+        self.resolver = ContextResolver(TextEncoder(encoder), tasks)
+        self.revision = 0
+        self.pub = self.create_publisher(TaskContext, TOPIC_CONTEXT, LATCHED)
+        # raw=True: the bytes arrive undecoded, so non-UTF-8 text is rejected here, not crashed on
+        self.create_subscription(String, TOPIC_TASK, self.on_text, STREAM, raw=True)
+        self.get_logger().info(f"ready: encoder {self.resolver.encoder.encoder_id}, "
+                               f"resolving to {len(self.resolver.tasks)} tasks")
+
+    def on_text(self, raw: bytes) -> None:
+        text = _cdr_string(raw)
+        try:
+            ctx = self.resolver.resolve(text)
+        except InvalidTaskTextError as e:
+            self.get_logger().error(f"rejected task description: {e}; keeping the last context")
+            return
+        self.revision += 1
+        msg = TaskContext(text=ctx.text, encoder_id=self.resolver.encoder.encoder_id,
+                          embedding=ctx.embedding.tolist(), resolved_task=ctx.task,
+                          similarity=ctx.similarity, revision=self.revision)
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.pub.publish(msg)
+        self.get_logger().info(f"context {self.revision}: {ctx.text!r} -> {ctx.task} "
+                               f"(similarity {ctx.similarity:.2f})")
+
+
+def _cdr_string(raw: bytes) -> bytes:
+    """The payload bytes of a CDR-serialized std_msgs/String (4-byte header, u32 length)."""
+    n = int.from_bytes(raw[4:8], "little")
+    return raw[8:8 + n].rstrip(b"\0")
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = ContextNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

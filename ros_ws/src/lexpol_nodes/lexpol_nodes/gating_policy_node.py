@@ -1,0 +1,111 @@
+"""Gating-policy node: answers every observation with a gated action from a policy bundle.
+
+Subscribes: /observation (lexpol_msgs/Observation), /task_context (lexpol_msgs/TaskContext)
+Publishes:  /gated_action (lexpol_msgs/GatedAction)
+Services:   ~/load_bundle (lexpol_msgs/LoadBundle)
+Parameters: bundle (str, required: policy bundle directory)
+A new context takes effect at the next observation. No context yet, a context from another
+encoder, or a NaN observation: the answer is a hold (zero action, hold=true), with an error
+logged for the bad inputs. A bundle that does not fit refuses to load, naming the mismatch.
+"""
+
+import numpy as np
+import rclpy
+from lexpol_msgs.msg import GatedAction, Observation, TaskContext
+from lexpol_msgs.srv import LoadBundle
+from rclpy.node import Node
+
+from lexpol.bundle import BundleError, GatedPolicy, load_bundle
+from lexpol.envs import InvalidObservationError
+from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_ACTION, TOPIC_CONTEXT, TOPIC_OBSERVATION
+
+
+class GatingPolicyNode(Node):
+    def __init__(self) -> None:
+        super().__init__("gating_policy")
+        path = self.declare_parameter("bundle", "").value
+        self.policy: GatedPolicy | None = None
+        self.task_context: TaskContext | None = None
+        self.embedding: np.ndarray | None = None
+        if path:
+            ok, message = self._load(path)
+            if not ok:
+                raise SystemExit(message)
+        else:
+            self.get_logger().error("no bundle parameter: every answer is a hold until "
+                                    "~/load_bundle is called")
+        self.pub = self.create_publisher(GatedAction, TOPIC_ACTION, STREAM)
+        self.create_subscription(TaskContext, TOPIC_CONTEXT, self.on_context, LATCHED)
+        self.create_subscription(Observation, TOPIC_OBSERVATION, self.on_observation, STREAM)
+        self.create_service(LoadBundle, "~/load_bundle", self.on_load_bundle)
+
+    def _load(self, path: str) -> tuple[bool, str]:
+        try:
+            policy = load_bundle(path)
+        except BundleError as e:
+            self.get_logger().error(f"refused bundle: {e}")
+            return False, str(e)
+        self.policy = policy
+        message = (f"loaded {path}: {policy.experts.k} experts ({', '.join(policy.expert_names)})"
+                   f", encoder {policy.encoder_id}")
+        self.get_logger().info(message)
+        if self.task_context is not None:
+            self.on_context(self.task_context)  # re-check the current context against the new bundle
+        return True, message
+
+    def on_load_bundle(self, request, response):
+        response.ok, response.message = self._load(request.path)
+        return response
+
+    def on_context(self, msg: TaskContext) -> None:
+        self.task_context, self.embedding = msg, None
+        if self.policy is None:
+            return
+        want_id, want_dim = self.policy.encoder_id, self.policy.gate.ctx_dim
+        if msg.encoder_id != want_id or len(msg.embedding) != want_dim:
+            self.get_logger().error(
+                f"context {msg.revision} is from encoder {msg.encoder_id!r} "
+                f"({len(msg.embedding)}-d); the bundle needs {want_id!r} ({want_dim}-d): holding")
+            return
+        self.embedding = np.asarray(msg.embedding, dtype=np.float32)
+
+    def on_observation(self, obs: Observation) -> None:
+        out = GatedAction(observation_stamp=obs.header.stamp, episode_id=obs.episode_id,
+                          step=obs.step, hold=True, action=[0.0, 0.0, 0.0, 0.0])
+        if self.policy is not None:
+            out.expert_names = list(self.policy.expert_names)
+        if self.policy is not None and self.embedding is not None:
+            try:
+                answer = self.policy.act(np.asarray(obs.state, dtype=np.float32)[None],
+                                         self.embedding)
+            except InvalidObservationError as e:
+                self.get_logger().error(f"observation {obs.episode_id}/{obs.step}: {e}; holding")
+            else:
+                out.hold = False
+                out.action = answer.action[0].astype(np.float32).tolist()
+                out.expert_actions = answer.expert_actions[:, 0].astype(np.float32).ravel().tolist()
+                out.gate_weights = answer.weights[0].astype(np.float32).tolist()
+                out.context_revision = self.task_context.revision
+        out.header.stamp = self.get_clock().now().to_msg()
+        self.pub.publish(out)
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    try:
+        node = GatingPolicyNode()
+    except SystemExit as e:
+        print(f"gating_policy: {e}", flush=True)
+        rclpy.try_shutdown()
+        raise
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,184 @@
+"""Simulator node: a MetaWorld scene in MuJoCo, stepped by the gated actions it receives.
+
+Publishes:  /observation (lexpol_msgs/Observation), /joint_states (sensor_msgs/JointState),
+            /camera/image (sensor_msgs/Image, when camera_enabled), /episode_summary
+            (lexpol_msgs/EpisodeSummary)
+Subscribes: /gated_action (lexpol_msgs/GatedAction), /task_context (lexpol_msgs/TaskContext)
+Services:   ~/reset_episode (lexpol_msgs/ResetEpisode), ~/set_scene (lexpol_msgs/SetScene)
+Parameters (defaults):
+  task "reach-v3"          initial scene
+  follow_context true      switch scene to each new context's resolved task and start an episode
+  mode "lockstep"          lockstep: step when the action for the current observation arrives;
+                           fixed_rate: step at rate_hz with the latest action
+  rate_hz 50.0             step rate in fixed_rate mode
+  action_timeout_s 1.0     lockstep: republish the observation (arm holds) after this long
+  episode_steps 150        episode length
+  terminate_on_success true  end an episode at its first success
+  seed 0                   scene seed
+  camera_enabled false, camera_name "corner", camera_width 128, camera_height 128,
+  camera_rate_hz 10.0      camera images (software rendering, shadows and MSAA off)
+"""
+
+import time
+
+import numpy as np
+import rclpy
+from lexpol_msgs.msg import EpisodeSummary, GatedAction, Observation, TaskContext
+from lexpol_msgs.srv import ResetEpisode, SetScene
+from rclpy.node import Node
+from sensor_msgs.msg import Image, JointState
+
+from lexpol.catalogue import UnknownTaskError
+from lexpol.serving import EpisodeRunner, StepRecord
+from lexpol_nodes.qos import (
+    LATCHED,
+    STREAM,
+    TOPIC_ACTION,
+    TOPIC_CONTEXT,
+    TOPIC_EPISODE,
+    TOPIC_IMAGE,
+    TOPIC_JOINTS,
+    TOPIC_OBSERVATION,
+)
+
+
+class SimulatorNode(Node):
+    def __init__(self) -> None:
+        super().__init__("simulator")
+        p = self.declare_parameter
+        task = p("task", "reach-v3").value
+        self.follow_context = p("follow_context", True).value
+        self.mode = p("mode", "lockstep").value
+        if self.mode not in ("lockstep", "fixed_rate"):
+            raise SystemExit(f"mode must be 'lockstep' or 'fixed_rate', not {self.mode!r}")
+        rate_hz = p("rate_hz", 50.0).value
+        self.action_timeout = p("action_timeout_s", 1.0).value
+        self.camera_period = 1.0 / max(p("camera_rate_hz", 10.0).value, 1e-3)
+        self.runner = EpisodeRunner(
+            task, seed=p("seed", 0).value, episode_steps=p("episode_steps", 150).value,
+            terminate_on_success=p("terminate_on_success", True).value,
+            render=p("camera_enabled", False).value, camera=p("camera_name", "corner").value,
+            width=p("camera_width", 128).value, height=p("camera_height", 128).value)
+        self.instruction, self.context_revision = "", 0
+        self.latest_action = np.zeros(4)
+        self.last_publish = 0.0
+        self.last_image = 0.0
+
+        self.obs_pub = self.create_publisher(Observation, TOPIC_OBSERVATION, STREAM)
+        self.joint_pub = self.create_publisher(JointState, TOPIC_JOINTS, STREAM)
+        self.image_pub = self.create_publisher(Image, TOPIC_IMAGE, STREAM)
+        self.episode_pub = self.create_publisher(EpisodeSummary, TOPIC_EPISODE, LATCHED)
+        self.create_subscription(GatedAction, TOPIC_ACTION, self.on_action, STREAM)
+        self.create_subscription(TaskContext, TOPIC_CONTEXT, self.on_context, LATCHED)
+        self.create_service(ResetEpisode, "~/reset_episode", self.on_reset)
+        self.create_service(SetScene, "~/set_scene", self.on_set_scene)
+        if self.mode == "fixed_rate":
+            self.create_timer(1.0 / rate_hz, self.on_tick)
+        else:
+            self.create_timer(min(0.1, self.action_timeout / 2), self.on_watchdog)
+        self.start_episode()
+
+    # --- episodes -------------------------------------------------------------------------
+    def start_episode(self, task: str | None = None, seed: int | None = None) -> StepRecord:
+        rec = self.runner.reset(task, seed)
+        self.get_logger().info(f"episode {rec.episode_id}: {rec.task}")
+        self.publish(rec)
+        return rec
+
+    def publish(self, rec: StepRecord) -> None:
+        now = self.get_clock().now().to_msg()
+        msg = Observation(task=rec.task, episode_id=rec.episode_id, step=rec.step,
+                          state=rec.state.tolist(), reward=rec.reward, success=rec.success,
+                          done=rec.done)
+        msg.header.stamp, msg.header.frame_id = now, "world"
+        self.obs_pub.publish(msg)
+        names, pos, vel = self.runner.joint_state()
+        joints = JointState(name=names, position=pos.tolist(), velocity=vel.tolist())
+        joints.header.stamp = now
+        self.joint_pub.publish(joints)
+        wall = time.monotonic()
+        self.last_publish = wall
+        if self.runner.render_opts and wall - self.last_image >= self.camera_period:
+            self.last_image = wall
+            rgb = self.runner.render()
+            img = Image(height=rgb.shape[0], width=rgb.shape[1], encoding="rgb8",
+                        step=rgb.shape[1] * 3, data=rgb.tobytes())
+            img.header.stamp, img.header.frame_id = now, "camera"
+            self.image_pub.publish(img)
+
+    def advance(self, action: np.ndarray) -> None:
+        rec = self.runner.step(action)
+        self.publish(rec)
+        if rec.done:
+            summary = EpisodeSummary(episode_id=rec.episode_id, task=rec.task, steps=rec.step,
+                                     success=rec.episode_success,
+                                     total_reward=rec.total_reward,
+                                     instruction=self.instruction,
+                                     context_revision=self.context_revision)
+            summary.header.stamp = self.get_clock().now().to_msg()
+            self.episode_pub.publish(summary)
+            self.get_logger().info(f"episode {rec.episode_id} ({rec.task}) ended after "
+                                   f"{rec.step} steps: success={rec.episode_success}")
+            self.start_episode()
+
+    # --- callbacks ------------------------------------------------------------------------
+    def on_action(self, msg: GatedAction) -> None:
+        last = self.runner.last
+        if not msg.hold and len(msg.action) == 4:
+            self.latest_action = np.asarray(msg.action, dtype=np.float64)
+        if self.mode != "lockstep" or msg.hold:
+            return  # a hold: the arm stays; the watchdog republishes the observation
+        if (msg.episode_id, msg.step) != (last.episode_id, last.step):
+            return  # a stale answer to an earlier observation
+        self.advance(self.latest_action)
+
+    def on_tick(self) -> None:
+        self.advance(self.latest_action)
+
+    def on_watchdog(self) -> None:
+        if time.monotonic() - self.last_publish >= self.action_timeout:
+            self.publish(self.runner.last)  # no action in time: hold the arm, ask again
+
+    def on_context(self, msg: TaskContext) -> None:
+        self.instruction, self.context_revision = msg.text, msg.revision
+        if self.follow_context and msg.resolved_task:
+            try:
+                self.start_episode(msg.resolved_task)
+            except UnknownTaskError as e:
+                self.get_logger().error(f"context {msg.revision}: {e}")
+
+    def on_reset(self, request, response):
+        try:
+            rec = self.start_episode(request.task or None,
+                                     None if request.seed < 0 else request.seed)
+        except UnknownTaskError as e:
+            response.ok, response.message = False, str(e)
+            return response
+        response.ok, response.message, response.episode_id = True, "reset", rec.episode_id
+        return response
+
+    def on_set_scene(self, request, response):
+        try:
+            self.start_episode(request.task)
+        except UnknownTaskError as e:
+            response.ok, response.message = False, str(e)
+            return response
+        response.ok, response.message = True, f"scene {request.task}"
+        return response
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = SimulatorNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
+        pass
+    finally:
+        node.runner.close()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,225 @@
+"""The live ROS 2 graph: real nodes in their own processes over real DDS, real MuJoCo.
+
+Each test module run uses its own ROS_DOMAIN_ID and localhost-only discovery.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from conftest import COMMITTED_BUNDLE, ROOT
+
+os.environ["ROS_DOMAIN_ID"] = str(1 + os.getpid() % 100)
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+
+rclpy = pytest.importorskip("rclpy", reason="run through `make test`, which sources the ROS env")
+from lexpol_msgs.msg import GatedAction, Observation, TaskContext  # noqa: E402
+from lexpol_msgs.srv import LoadBundle  # noqa: E402
+from lexpol_nodes.qos import (  # noqa: E402
+    LATCHED,
+    STREAM,
+    TOPIC_ACTION,
+    TOPIC_CONTEXT,
+    TOPIC_EPISODE,
+    TOPIC_OBSERVATION,
+)
+from lexpol_nodes.tools import Graph  # noqa: E402
+
+from lexpol_msgs.msg import EpisodeSummary  # noqa: E402, I001
+
+REPORT = json.loads((COMMITTED_BUNDLE / "report.json").read_text())
+TASKS = REPORT["matrix"]["tasks"]
+SOLVES = np.array(REPORT["matrix"]["solves"])
+
+
+def publish_from_another_process(text: str) -> None:
+    out = subprocess.run([sys.executable, "-m", "lexpol.cli", "task", text], cwd=ROOT,
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+
+
+class Probe:
+    """A test-side node that records what the graph publishes."""
+
+    def __init__(self) -> None:
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx)
+        self.node = rclpy.create_node("probe", context=self.ctx)
+        deep = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE)  # drop nothing
+        self.contexts: list[tuple[float, TaskContext]] = []
+        self.observations: list[tuple[float, Observation]] = []
+        self.actions: list[GatedAction] = []
+        self.episodes: list[EpisodeSummary] = []
+        n = self.node
+        n.create_subscription(TaskContext, TOPIC_CONTEXT,
+                              lambda m: self.contexts.append((time.monotonic(), m)), LATCHED)
+        n.create_subscription(Observation, TOPIC_OBSERVATION,
+                              lambda m: self.observations.append((time.monotonic(), m)), deep)
+        n.create_subscription(GatedAction, TOPIC_ACTION, self.actions.append, deep)
+        n.create_subscription(EpisodeSummary, TOPIC_EPISODE, self.episodes.append, LATCHED)
+        self.obs_pub = n.create_publisher(Observation, TOPIC_OBSERVATION, STREAM)
+        # spin in the background so blocking test steps (subprocesses) lose no message
+        self.executor = SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(n)
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _spin(self) -> None:
+        try:
+            self.executor.spin()
+        except Exception:  # shutdown while spinning
+            pass
+
+    @staticmethod
+    def spin_until(cond, timeout: float, what: str) -> None:
+        end = time.monotonic() + timeout
+        while not cond():
+            if time.monotonic() > end:
+                raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+            time.sleep(0.02)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.ctx)
+        self.thread.join(timeout=5)
+
+
+@pytest.fixture()
+def graph_factory(tmp_path):
+    graphs, probes = [], []
+
+    def make(sim_params: dict | None = None, task: str = "reach-v3"):
+        g = Graph(str(COMMITTED_BUNDLE), task, sim_params, log_dir=tmp_path)
+        graphs.append(g)
+        p = Probe()
+        probes.append(p)
+        p.spin_until(lambda: p.node.count_publishers(TOPIC_ACTION) > 0
+                     and p.node.count_subscribers("/task_description") > 0, 90, "the graph")
+        return g, p
+
+    yield make
+    for p in probes:
+        p.close()
+    for g in graphs:
+        g.stop()
+
+
+def log_of(tmp_path, node: str) -> str:
+    return (tmp_path / f"{node}.log").read_text()
+
+
+def test_graph_solves_a_published_task(graph_factory):
+    graph, probe = graph_factory()
+    publish_from_another_process("Open a drawer.")
+    probe.spin_until(lambda: probe.contexts, 30, "the task context")
+    ctx = probe.contexts[-1][1]
+    assert ctx.resolved_task == "drawer-open-v3" and len(ctx.embedding) == 384
+    probe.spin_until(lambda: any(e.context_revision == ctx.revision for e in probe.episodes),
+                     60, "the episode for the context")
+    episode = next(e for e in probe.episodes if e.context_revision == ctx.revision)
+    assert episode.task == "drawer-open-v3" and episode.success
+    time.sleep(0.5)
+    answered = {(a.episode_id, a.step) for a in probe.actions}
+    observed = {(o.episode_id, o.step) for _, o in probe.observations
+                if o.episode_id == episode.episode_id}
+    assert len(observed) == episode.steps + 1  # steps 0..N, none missed by the probe
+    assert set(observed) <= answered  # an action answered every observation
+    weights = np.mean([a.gate_weights for a in probe.actions
+                       if a.episode_id == episode.episode_id and not a.hold], axis=0)
+    dominant = probe.actions[-1].expert_names[int(weights.argmax())]
+    assert SOLVES[TASKS.index("drawer-open-v3"), TASKS.index(dominant)], dominant
+    assert graph.alive()
+
+
+def test_gate_switches_at_the_first_step_after_a_new_context(graph_factory):
+    # fixed-rate, scene pinned: reach is routed to one expert, peg-insert-side only to its own
+    graph, probe = graph_factory({"follow_context": False, "mode": "fixed_rate",
+                                  "rate_hz": 50.0, "terminate_on_success": False})
+    publish_from_another_process("Reach a goal position.")
+    probe.spin_until(lambda: any(a.context_revision == 1 for a in probe.actions), 30,
+                     "actions under the first context")
+    time.sleep(0.5)
+    publish_from_another_process("Insert a peg sideways.")
+    probe.spin_until(lambda: any(c.revision == 2 for _, c in probe.contexts), 30, "context 2")
+    t_ctx = next(t for t, c in probe.contexts if c.revision == 2)
+    probe.spin_until(lambda: any(a.context_revision == 2 for a in probe.actions), 10,
+                     "actions under the second context")
+    time.sleep(0.3)
+    revs = [a.context_revision for a in probe.actions if not a.hold]
+    first = revs.index(2)
+    assert all(r == 2 for r in revs[first:])  # once switched, it stays switched
+    acts = [a for a in probe.actions if not a.hold]
+    before, after = acts[first - 1], acts[first]
+    names = list(after.expert_names)
+    assert names[int(np.argmax(before.gate_weights))] != names[int(np.argmax(after.gate_weights))]
+    assert names[int(np.argmax(after.gate_weights))] == "peg-insert-side-v3"
+    # the switch happened at the first observation published after the context arrived
+    # (observations are 20 ms apart here; allow the one already in flight)
+    first_after = [o for t, o in probe.observations if t > t_ctx]
+    assert after.episode_id == before.episode_id and after.step > 0  # mid-episode
+    assert (after.episode_id, after.step) <= (first_after[1].episode_id, first_after[1].step)
+    assert graph.alive()
+
+
+def test_bad_inputs_are_logged_and_the_graph_keeps_running(graph_factory, tmp_path):
+    graph, probe = graph_factory()
+    publish_from_another_process("Reach a goal position.")
+    probe.spin_until(lambda: probe.contexts, 30, "the first context")
+    from lexpol_nodes.tools import publish_task
+
+    for bad in ["", "   \t ", "x" * 100_000]:
+        assert publish_task(bad)
+    assert publish_task(b"\xff\xfeopen the drawer")  # not UTF-8
+    time.sleep(1.0)
+    log = log_of(tmp_path, "context_node")
+    assert log.count("rejected task description") == 4
+    assert "empty or whitespace" in log and "100000 characters" in log
+    assert "not valid UTF-8" in log
+    # a NaN observation: the gate holds and says why
+    nan = Observation(task="reach-v3", episode_id=999_999, step=7, state=[float("nan")] * 39)
+    probe.obs_pub.publish(nan)
+    probe.spin_until(lambda: any(a.episode_id == 999_999 for a in probe.actions), 10,
+                     "the answer to the NaN observation")
+    answer = next(a for a in probe.actions if a.episode_id == 999_999)
+    assert answer.hold and list(answer.action) == [0.0] * 4
+    # a wrong bundle is refused by name and the old one keeps serving
+    bad = tmp_path / "bad-bundle"
+    shutil.copytree(COMMITTED_BUNDLE, bad)
+    manifest = json.loads((bad / "manifest.json").read_text())
+    manifest["obs_dim"] = 12
+    (bad / "manifest.json").write_text(json.dumps(manifest))
+    client = probe.node.create_client(LoadBundle, "/gating_policy/load_bundle")
+    assert client.wait_for_service(timeout_sec=10)
+    future = client.call_async(LoadBundle.Request(path=str(bad)))
+    probe.spin_until(future.done, 20, "the load_bundle response")
+    assert not future.result().ok and "observation size 12" in future.result().message
+    # still alive and still answering with the good bundle and the last good context
+    publish_from_another_process("Open a drawer.")
+    n_before = len(probe.episodes)
+    probe.spin_until(lambda: len(probe.episodes) > n_before and probe.episodes[-1].success,
+                     60, "another successful episode")
+    assert probe.contexts[-1][1].revision == 2  # the four bad strings never became contexts
+    assert graph.alive()
+
+
+def test_gating_node_refuses_a_bundle_that_does_not_fit(tmp_path):
+    bad = tmp_path / "bad"
+    shutil.copytree(COMMITTED_BUNDLE, bad)
+    (bad / "weights.safetensors").unlink()
+    out = subprocess.run([sys.executable, "-m", "lexpol_nodes.gating_policy_node", "--ros-args",
+                          "-p", f"bundle:={bad}"], capture_output=True, text=True, timeout=60)
+    assert out.returncode != 0
+    assert "missing weights.safetensors" in out.stdout + out.stderr

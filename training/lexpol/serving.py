@@ -1,0 +1,172 @@
+"""ROS-free logic behind the graph's nodes: resolving task texts and running episodes.
+
+The ROS nodes in ``ros_ws/src/lexpol_nodes`` only wire topics, parameters and timers to these.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lexpol.catalogue import load_catalogue
+from lexpol.encoder import TextEncoder, check_task_text
+from lexpol.envs import EPISODE_STEPS, make_single_env
+
+__all__ = ["ContextResolver", "EpisodeRunner", "ResolvedContext", "StepRecord"]
+
+
+@dataclass(frozen=True)
+class ResolvedContext:
+    """An accepted task description."""
+
+    text: str
+    embedding: np.ndarray
+    task: str
+    """The known task whose catalogue text is nearest to ``text``."""
+    similarity: float
+    """Cosine similarity to that nearest text."""
+
+
+class ContextResolver:
+    """Encodes task descriptions and resolves each to the nearest known task.
+
+    :param encoder: the frozen text encoder.
+    :param tasks: benchmark or task names the texts may resolve to (``MT10``, ``MT50``, ...).
+    """
+
+    def __init__(self, encoder: TextEncoder, tasks: str = "MT10") -> None:
+        catalogue = load_catalogue()
+        self.encoder = encoder
+        self.tasks = catalogue.benchmark(tasks)
+        texts, owners = [], []
+        for name in self.tasks:
+            for text in catalogue.task(name).training_texts:
+                texts.append(text)
+                owners.append(name)
+        self._index = encoder.encode(texts)
+        self._owners = owners
+
+    def resolve(self, text: str | bytes) -> ResolvedContext:
+        """Encode ``text``; raises :class:`~lexpol.encoder.InvalidTaskTextError` on bad text."""
+        clean = check_task_text(text)
+        emb = self.encoder.encode(clean)
+        sims = self._index @ emb
+        best = int(sims.argmax())
+        return ResolvedContext(clean, emb, self._owners[best], float(sims[best]))
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """One observation of the simulator."""
+
+    task: str
+    episode_id: int
+    step: int
+    state: np.ndarray
+    reward: float
+    success: bool
+    done: bool
+    total_reward: float
+    episode_success: bool
+    """Whether the episode has succeeded at any step so far."""
+
+
+class EpisodeRunner:
+    """A MetaWorld scene with episode bookkeeping, for the simulator node.
+
+    :param task: initial scene (MetaWorld task name).
+    :param seed: seed of the scene's goals and resets.
+    :param episode_steps: episode length.
+    :param terminate_on_success: end an episode at its first successful step.
+    :param render: make camera images available through :meth:`render`.
+    :param camera: MetaWorld camera name.
+    :param width: image width.
+    :param height: image height.
+    """
+
+    def __init__(self, task: str, seed: int = 0, episode_steps: int = EPISODE_STEPS,
+                 terminate_on_success: bool = True, render: bool = False,
+                 camera: str = "corner", width: int = 128, height: int = 128) -> None:
+        self.seed, self.episode_steps = seed, episode_steps
+        self.terminate_on_success = terminate_on_success
+        self.render_opts = dict(render_mode="rgb_array", camera_name=camera, width=width,
+                                height=height) if render else {}
+        self.env = None
+        self.task = ""
+        self.episode_id = 0
+        self._open(task)
+
+    def _open(self, task: str) -> None:
+        env = make_single_env(task, seed=self.seed, episode_steps=self.episode_steps,
+                              terminate_on_success=self.terminate_on_success,
+                              **self.render_opts)  # raises UnknownTaskError before closing old
+        if self.env is not None:
+            self.env.close()
+        self.env, self.task = env, task
+        if self.render_opts:
+            _fast_rendering(env)
+
+    def reset(self, task: str | None = None, seed: int | None = None) -> StepRecord:
+        """Start a new episode, in scene ``task`` when given."""
+        if task and task != self.task:
+            self._open(task)
+        obs, _ = self.env.reset(seed=seed)
+        self.episode_id += 1
+        self._step, self._total, self._succeeded = 0, 0.0, False
+        self._last = StepRecord(self.task, self.episode_id, 0, obs.astype(np.float32), 0.0,
+                                False, False, 0.0, False)
+        return self._last
+
+    @property
+    def last(self) -> StepRecord:
+        return self._last
+
+    def step(self, action: np.ndarray) -> StepRecord:
+        """Apply ``action`` (clipped to [-1, 1]); the episode must not be done."""
+        if self._last.done:
+            raise RuntimeError("episode is done: reset first")
+        action = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+        if action.shape != (4,) or not np.isfinite(action).all():
+            raise ValueError(f"action must be 4 finite numbers, got {action!r}")
+        obs, reward, term, trunc, info = self.env.step(action)
+        done = bool(term or trunc)
+        success = bool(info.get("success", 0.0))  # a single env does not autoreset
+        self._step += 1
+        self._total += float(reward)
+        self._succeeded |= success
+        self._last = StepRecord(self.task, self.episode_id, self._step, obs.astype(np.float32),
+                                float(reward), success, done, self._total, self._succeeded)
+        return self._last
+
+    def joint_state(self) -> tuple[list[str], np.ndarray, np.ndarray]:
+        """Names, positions and velocities of the arm's and gripper's joints."""
+        model, data = self.env.unwrapped.model, self.env.unwrapped.data
+        names, pos, vel = [], [], []
+        for j in range(model.njnt):
+            name = model.joint(j).name
+            if name.startswith("right_j") or name in ("r_close", "l_close"):
+                names.append(name)
+                pos.append(data.qpos[model.jnt_qposadr[j]])
+                vel.append(data.qvel[model.jnt_dofadr[j]])
+        return names, np.array(pos), np.array(vel)
+
+    def render(self) -> np.ndarray:
+        """An RGB image ``(height, width, 3)`` uint8 from the configured camera."""
+        if not self.render_opts:
+            raise RuntimeError("rendering is off for this scene")
+        return self.env.render()
+
+    def close(self) -> None:
+        if self.env is not None:
+            self.env.close()
+
+
+def _fast_rendering(env) -> None:
+    """Shadows, reflections and MSAA off: about 10x faster software rendering."""
+    model = env.unwrapped.model
+    model.vis.quality.shadowsize = 0
+    model.vis.quality.offsamples = 0
+    for i in range(model.nlight):
+        model.light_castshadow[i] = 0
+    model.mat_reflectance[:] = 0
