@@ -15,14 +15,18 @@ import time
 
 import numpy as np
 import pytest
-
 from conftest import COMMITTED_BUNDLE, ROOT
 
 os.environ["ROS_DOMAIN_ID"] = str(1 + os.getpid() % 100)
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 
 rclpy = pytest.importorskip("rclpy", reason="run through `make test`, which sources the ROS env")
-from lexpol_msgs.msg import GatedAction, Observation, TaskContext  # noqa: E402
+from lexpol_msgs.msg import (  # noqa: E402
+    EpisodeSummary,  # noqa: E402, I001
+    GatedAction,
+    Observation,
+    TaskContext,
+)
 from lexpol_msgs.srv import LoadBundle  # noqa: E402
 from lexpol_nodes.qos import (  # noqa: E402
     LATCHED,
@@ -33,8 +37,6 @@ from lexpol_nodes.qos import (  # noqa: E402
     TOPIC_OBSERVATION,
 )
 from lexpol_nodes.tools import Graph  # noqa: E402
-
-from lexpol_msgs.msg import EpisodeSummary  # noqa: E402, I001
 
 REPORT = json.loads((COMMITTED_BUNDLE / "report.json").read_text())
 TASKS = REPORT["matrix"]["tasks"]

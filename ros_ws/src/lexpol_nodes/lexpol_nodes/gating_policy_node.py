@@ -50,7 +50,7 @@ class GatingPolicyNode(Node):
                    f", encoder {policy.encoder_id}")
         self.get_logger().info(message)
         if self.task_context is not None:
-            self.on_context(self.task_context)  # re-check the current context against the new bundle
+            self.on_context(self.task_context)  # re-check the context against the new bundle
         return True, message
 
     def on_load_bundle(self, request, response):

@@ -1,0 +1,118 @@
+"""Graph benchmark: prints, in one run,
+1. lockstep steps/s through ROS 2 (simulator and gating-policy nodes in their own processes,
+   Fast DDS on localhost) versus the same loop in one process (EpisodeRunner + GatedPolicy),
+   and their ratio (goal >= 0.5);
+2. p50/p99 observation-to-action latency: the gating node's GatedAction stamp minus the stamp of
+   the Observation it answers (DDS delivery of the observation + the gated policy).
+Same scene (drawer-open, committed MT10 bundle), same episode handling. Run with the ROS env
+sourced (`make bench-graph`). The load average is printed: other work skews both sides.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import threading
+import time
+
+import numpy as np
+
+os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+TEXT = "Open a drawer."
+
+
+def in_process(bundle: str, seconds: float) -> float:
+    from lexpol.bundle import load_bundle
+    from lexpol.encoder import TextEncoder
+    from lexpol.serving import ContextResolver, EpisodeRunner
+
+    policy = load_bundle(bundle)
+    ctx = ContextResolver(TextEncoder()).resolve(TEXT)
+    runner = EpisodeRunner(ctx.task)
+    rec, steps = runner.reset(), 0
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        action = policy.act(rec.state[None], ctx.embedding).action[0]
+        rec = runner.step(action)
+        steps += 1
+        if rec.done:
+            rec = runner.reset()
+    rate = steps / (time.perf_counter() - t0)
+    runner.close()
+    return rate
+
+
+def through_ros(bundle: str, seconds: float) -> tuple[float, np.ndarray, int]:
+    import rclpy
+    from lexpol_msgs.msg import GatedAction, Observation
+    from lexpol_nodes.qos import TOPIC_ACTION, TOPIC_OBSERVATION
+    from lexpol_nodes.tools import Graph, publish_task
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    graph = Graph(bundle, quiet=True)
+    try:
+        deep = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
+        ctx = rclpy.Context()
+        rclpy.init(context=ctx)
+        node = rclpy.create_node("bench", context=ctx)
+        obs_keys: list[tuple[int, int]] = []
+        latencies: list[float] = []
+        recording = threading.Event()
+
+        def on_obs(m: Observation) -> None:
+            if recording.is_set():
+                obs_keys.append((m.episode_id, m.step))
+
+        def on_action(m: GatedAction) -> None:
+            if recording.is_set() and not m.hold:
+                a, o = m.header.stamp, m.observation_stamp
+                latencies.append((a.sec - o.sec) + (a.nanosec - o.nanosec) * 1e-9)
+
+        node.create_subscription(Observation, TOPIC_OBSERVATION, on_obs, deep)
+        node.create_subscription(GatedAction, TOPIC_ACTION, on_action, deep)
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(node)
+        threading.Thread(target=ex.spin, daemon=True).start()
+        end = time.monotonic() + 90
+        while node.count_publishers(TOPIC_ACTION) == 0 or \
+                node.count_subscribers("/task_description") == 0:
+            if time.monotonic() > end:
+                raise RuntimeError("graph did not come up")
+            time.sleep(0.1)
+        assert publish_task(TEXT)
+        time.sleep(3.0)  # the scene switch and the first episodes
+        recording.set()
+        t0 = time.monotonic()
+        time.sleep(seconds)
+        recording.clear()
+        elapsed = time.monotonic() - t0
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+        return len(set(obs_keys)) / elapsed, np.array(latencies), len(obs_keys)
+    finally:
+        graph.stop()
+
+
+def main() -> None:
+    from lexpol_nodes.tools import _default_bundle
+
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--seconds", type=float, default=20.0, help="measuring window of each side")
+    p.add_argument("--bundle", default=_default_bundle())
+    args = p.parse_args()
+    print(f"load average {os.getloadavg()[0]:.2f}; scene from {TEXT!r}; window {args.seconds} s")
+    local = in_process(args.bundle, args.seconds)
+    ros, lat, n = through_ros(args.bundle, args.seconds)
+    print(f"lockstep steps/s: through ROS {ros:7.1f}   in-process {local:7.1f}   "
+          f"ratio ROS/in-process = {ros / local:.2f} (goal >= 0.5)")
+    p50, p99 = np.percentile(lat * 1e3, [50, 99])
+    print(f"observation-to-action latency over {len(lat)} actions: p50 {p50:.2f} ms, "
+          f"p99 {p99:.2f} ms (goal p99 <= 2 ms)")
+
+
+if __name__ == "__main__":
+    main()
