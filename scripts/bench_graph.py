@@ -31,10 +31,11 @@ def in_process(bundle: str, seconds: float) -> float:
     policy = load_bundle(bundle)
     ctx = ContextResolver(TextEncoder()).resolve(TEXT)
     runner = EpisodeRunner(ctx.task)
+    weights = policy.gate_weights(ctx.embedding)  # cached per context, as the gating node does
     rec, steps = runner.reset(), 0
     t0 = time.perf_counter()
     while time.perf_counter() - t0 < seconds:
-        action = policy.act(rec.state[None], ctx.embedding).action[0]
+        action = policy.act(rec.state[None], ctx.embedding, weights).action[0]
         rec = runner.step(action)
         steps += 1
         if rec.done:
@@ -46,8 +47,8 @@ def in_process(bundle: str, seconds: float) -> float:
 
 def through_ros(bundle: str, seconds: float) -> tuple[float, np.ndarray, int]:
     import rclpy
-    from lexpol_msgs.msg import GatedAction, Observation
-    from lexpol_nodes.qos import TOPIC_ACTION, TOPIC_OBSERVATION
+    from lexpol_msgs.msg import GatedAction
+    from lexpol_nodes.qos import TOPIC_ACTION
     from lexpol_nodes.tools import Graph, publish_task
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -62,16 +63,14 @@ def through_ros(bundle: str, seconds: float) -> tuple[float, np.ndarray, int]:
         latencies: list[float] = []
         recording = threading.Event()
 
-        def on_obs(m: Observation) -> None:
-            if recording.is_set():
-                obs_keys.append((m.episode_id, m.step))
-
+        # only the actions are watched (one per observation), so the probe adds no subscriber
+        # to the simulator's observations
         def on_action(m: GatedAction) -> None:
             if recording.is_set() and not m.hold:
+                obs_keys.append((m.episode_id, m.step))
                 a, o = m.header.stamp, m.observation_stamp
                 latencies.append((a.sec - o.sec) + (a.nanosec - o.nanosec) * 1e-9)
 
-        node.create_subscription(Observation, TOPIC_OBSERVATION, on_obs, deep)
         node.create_subscription(GatedAction, TOPIC_ACTION, on_action, deep)
         ex = SingleThreadedExecutor(context=ctx)
         ex.add_node(node)

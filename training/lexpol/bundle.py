@@ -87,14 +87,20 @@ class GatedPolicy:
         obs_t = None if obs is None else torch.as_tensor(np.atleast_2d(obs), dtype=torch.float32)
         return self.gate(ctx_t, obs_t).numpy()
 
-    def act(self, obs: np.ndarray, ctx: np.ndarray) -> GatedAction:
+    def act(self, obs: np.ndarray, ctx: np.ndarray,
+            weights: np.ndarray | None = None) -> GatedAction:
         """Blend the experts' actions for ``obs (B, obs_dim)`` under contexts ``(B, ctx_dim)``.
 
+        :param weights: gate weights ``(k,)`` or ``(B, k)`` computed earlier for ``ctx`` (a
+            context-only gate gives the same weights at every step; servers cache them).
         Raises :class:`~lexpol.envs.InvalidObservationError` on NaN/inf or a wrong shape.
         """
         obs = np.atleast_2d(check_observation(obs))
-        ctx = np.array(np.broadcast_to(np.atleast_2d(ctx), (len(obs), self.gate.ctx_dim)))
-        weights = self.gate_weights(ctx, obs if self.gate.state_dim else None)
+        if weights is None or self.gate.state_dim:
+            ctx = np.array(np.broadcast_to(np.atleast_2d(ctx), (len(obs), self.gate.ctx_dim)))
+            weights = self.gate_weights(ctx, obs if self.gate.state_dim else None)
+        else:
+            weights = np.broadcast_to(np.atleast_2d(weights), (len(obs), self.gate.k))
         final, per_expert = self.experts.blend(weights, obs)
         return GatedAction(action=final, expert_actions=per_expert, weights=weights)
 

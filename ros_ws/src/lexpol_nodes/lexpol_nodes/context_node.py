@@ -8,7 +8,6 @@ A bad string (empty, whitespace, too long, not UTF-8) is rejected with a logged 
 last good context stays published.
 """
 
-import rclpy
 from lexpol_msgs.msg import TaskContext
 from rclpy.node import Node
 from std_msgs.msg import String
@@ -16,6 +15,7 @@ from std_msgs.msg import String
 from lexpol.encoder import DEFAULT_ENCODER, InvalidTaskTextError, TextEncoder
 from lexpol.serving import ContextResolver
 from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_CONTEXT, TOPIC_TASK
+from lexpol_nodes.runtime import run_node
 
 
 class ContextNode(Node):
@@ -55,15 +55,7 @@ def _cdr_string(raw: bytes) -> bytes:
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = ContextNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(ContextNode, args=args)
 
 
 if __name__ == "__main__":

@@ -10,7 +10,6 @@ logged for the bad inputs. A bundle that does not fit refuses to load, naming th
 """
 
 import numpy as np
-import rclpy
 from lexpol_msgs.msg import GatedAction, Observation, TaskContext
 from lexpol_msgs.srv import LoadBundle
 from rclpy.node import Node
@@ -18,6 +17,7 @@ from rclpy.node import Node
 from lexpol.bundle import BundleError, GatedPolicy, load_bundle
 from lexpol.envs import InvalidObservationError
 from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_ACTION, TOPIC_CONTEXT, TOPIC_OBSERVATION
+from lexpol_nodes.runtime import run_node
 
 
 class GatingPolicyNode(Node):
@@ -27,6 +27,7 @@ class GatingPolicyNode(Node):
         self.policy: GatedPolicy | None = None
         self.task_context: TaskContext | None = None
         self.embedding: np.ndarray | None = None
+        self.weights: np.ndarray | None = None  # cached for context-only gates
         if path:
             ok, message = self._load(path)
             if not ok:
@@ -58,7 +59,7 @@ class GatingPolicyNode(Node):
         return response
 
     def on_context(self, msg: TaskContext) -> None:
-        self.task_context, self.embedding = msg, None
+        self.task_context, self.embedding, self.weights = msg, None, None
         if self.policy is None:
             return
         want_id, want_dim = self.policy.encoder_id, self.policy.gate.ctx_dim
@@ -68,6 +69,8 @@ class GatingPolicyNode(Node):
                 f"({len(msg.embedding)}-d); the bundle needs {want_id!r} ({want_dim}-d): holding")
             return
         self.embedding = np.asarray(msg.embedding, dtype=np.float32)
+        if not self.policy.gate.state_dim:
+            self.weights = self.policy.gate_weights(self.embedding)
 
     def on_observation(self, obs: Observation) -> None:
         out = GatedAction(observation_stamp=obs.header.stamp, episode_id=obs.episode_id,
@@ -76,35 +79,22 @@ class GatingPolicyNode(Node):
             out.expert_names = list(self.policy.expert_names)
         if self.policy is not None and self.embedding is not None:
             try:
-                answer = self.policy.act(np.asarray(obs.state, dtype=np.float32)[None],
-                                         self.embedding)
+                answer = self.policy.act(np.frombuffer(obs.state, dtype=np.float32)[None],
+                                         self.embedding, self.weights)
             except InvalidObservationError as e:
                 self.get_logger().error(f"observation {obs.episode_id}/{obs.step}: {e}; holding")
             else:
                 out.hold = False
-                out.action = answer.action[0].astype(np.float32).tolist()
-                out.expert_actions = answer.expert_actions[:, 0].astype(np.float32).ravel().tolist()
-                out.gate_weights = answer.weights[0].astype(np.float32).tolist()
+                out.action = answer.action[0].astype(np.float32)
+                out.expert_actions = answer.expert_actions[:, 0].astype(np.float32).ravel()
+                out.gate_weights = answer.weights[0].astype(np.float32)
                 out.context_revision = self.task_context.revision
         out.header.stamp = self.get_clock().now().to_msg()
         self.pub.publish(out)
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    try:
-        node = GatingPolicyNode()
-    except SystemExit as e:
-        print(f"gating_policy: {e}", flush=True)
-        rclpy.try_shutdown()
-        raise
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(GatingPolicyNode, args=args)
 
 
 if __name__ == "__main__":

@@ -17,12 +17,12 @@ Parameters (defaults):
   seed 0                   scene seed
   camera_enabled false, camera_name "corner", camera_width 128, camera_height 128,
   camera_rate_hz 10.0      camera images (software rendering, shadows and MSAA off)
+  joint_state_rate_hz 50.0 /joint_states rate (0: with every observation)
 """
 
 import time
 
 import numpy as np
-import rclpy
 from lexpol_msgs.msg import EpisodeSummary, GatedAction, Observation, TaskContext
 from lexpol_msgs.srv import ResetEpisode, SetScene
 from rclpy.node import Node
@@ -40,6 +40,7 @@ from lexpol_nodes.qos import (
     TOPIC_JOINTS,
     TOPIC_OBSERVATION,
 )
+from lexpol_nodes.runtime import run_node
 
 
 class SimulatorNode(Node):
@@ -54,6 +55,9 @@ class SimulatorNode(Node):
         rate_hz = p("rate_hz", 50.0).value
         self.action_timeout = p("action_timeout_s", 1.0).value
         self.camera_period = 1.0 / max(p("camera_rate_hz", 10.0).value, 1e-3)
+        joint_rate = p("joint_state_rate_hz", 50.0).value
+        self.joint_period = 1.0 / joint_rate if joint_rate > 0 else 0.0
+        self.last_joints = 0.0
         self.runner = EpisodeRunner(
             task, seed=p("seed", 0).value, episode_steps=p("episode_steps", 150).value,
             terminate_on_success=p("terminate_on_success", True).value,
@@ -88,16 +92,18 @@ class SimulatorNode(Node):
     def publish(self, rec: StepRecord) -> None:
         now = self.get_clock().now().to_msg()
         msg = Observation(task=rec.task, episode_id=rec.episode_id, step=rec.step,
-                          state=rec.state.tolist(), reward=rec.reward, success=rec.success,
+                          state=rec.state, reward=rec.reward, success=rec.success,
                           done=rec.done)
         msg.header.stamp, msg.header.frame_id = now, "world"
         self.obs_pub.publish(msg)
-        names, pos, vel = self.runner.joint_state()
-        joints = JointState(name=names, position=pos.tolist(), velocity=vel.tolist())
-        joints.header.stamp = now
-        self.joint_pub.publish(joints)
         wall = time.monotonic()
         self.last_publish = wall
+        if wall - self.last_joints >= self.joint_period:
+            self.last_joints = wall
+            names, pos, vel = self.runner.joint_state()
+            joints = JointState(name=names, position=pos, velocity=vel)
+            joints.header.stamp = now
+            self.joint_pub.publish(joints)
         if self.runner.render_opts and wall - self.last_image >= self.camera_period:
             self.last_image = wall
             rgb = self.runner.render()
@@ -168,16 +174,7 @@ class SimulatorNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = SimulatorNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
-        pass
-    finally:
-        node.runner.close()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(SimulatorNode, cleanup=lambda node: node.runner.close(), args=args)
 
 
 if __name__ == "__main__":
