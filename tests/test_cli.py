@@ -13,8 +13,12 @@ def run(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([*LEXPOL, *args], capture_output=True, text=True, cwd=ROOT, timeout=300)
 
 
-def test_console_script_is_installed():
-    assert (ROOT / ".venv" / "bin" / "lexpol").exists() or "lexpol" in sys.argv[0]
+def test_console_script_lists_every_command():
+    out = subprocess.run([str(ROOT / ".venv" / "bin" / "lexpol"), "--help"], capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    for command in ("train", "eval", "route", "up", "task", "topic", "demo"):
+        assert command in out.stdout
 
 
 @pytest.mark.skipif(not COMMITTED_BUNDLE.is_dir(), reason="bundle not trained yet")
