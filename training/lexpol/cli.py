@@ -157,6 +157,7 @@ ROS_COMMANDS = {
     "task": 'publish one task description, e.g. lexpol task "open the drawer"',
     "topic": "list or echo the graph's topics (lexpol topic list|echo TOPIC)",
     "demo": "bring the graph up, run the demo instructions, print success per instruction",
+    "replay": "republish a bag with its timing, or re-run a policy on it (--policy BUNDLE)",
 }
 
 
@@ -174,6 +175,32 @@ def run_ros_command(argv: list[str]) -> int:
         script = f'source "{root}/scripts/ros_env.sh" && LEXPOL_ROS_ENV=1 exec "$0" "$@"'
         os.execvp("bash", ["bash", "-c", script, sys.executable, "-m", "lexpol.cli", *argv])
     return ros_main(argv)
+
+
+def cmd_bag(args: argparse.Namespace) -> int:
+    from lexpol.bags import bag_info, repair
+
+    if args.action == "repair":
+        r = repair(args.bag)
+        print(f"repaired {args.bag}: {r.messages} messages kept "
+              f"({', '.join(f'{t} {n}' for t, n in sorted(r.topics.items()))}); "
+              f"{r.lost_tail_bytes} bytes of torn tail dropped; metadata.yaml rewritten")
+        return 0
+    info = bag_info(args.bag)
+    print(f"{args.bag}: {info['count']} messages, {(info['end'] - info['start']) / 1e9:.1f} s")
+    for topic, t in sorted(info["topics"].items()):
+        print(f"  {topic:20s} {t['type']:32s} {t['count']:8d}")
+    return 0
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    from lexpol.review import write_rerun
+
+    out = Path(args.output or Path(args.bag).with_suffix(".rrd"))
+    counts = write_rerun(args.bag, out, spawn=args.spawn)
+    print(f"wrote {out} ({sum(counts.values())} messages from {len(counts)} topics); open it with "
+          f"`rerun {out}`")
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -201,6 +228,17 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--report", help="write everything measured as JSON here")
     e.set_defaults(func=cmd_eval)
 
+    b = sub.add_parser("bag", help="inspect or repair a recorded bag")
+    b.add_argument("action", choices=["info", "repair"])
+    b.add_argument("bag", help="bag directory (or .mcap file for info)")
+    b.set_defaults(func=cmd_bag)
+
+    v = sub.add_parser("view", help="write a Rerun recording (.rrd) of a bag")
+    v.add_argument("bag")
+    v.add_argument("-o", "--output", help="the .rrd to write (default: BAG.rrd)")
+    v.add_argument("--spawn", action="store_true", help="also open the Rerun viewer")
+    v.set_defaults(func=cmd_view)
+
     r = sub.add_parser("route", help="print the gate's weight on each expert for a text")
     r.add_argument("bundle")
     r.add_argument("text")
@@ -210,6 +248,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from lexpol.bags import BagError
     from lexpol.bundle import BundleError
     from lexpol.catalogue import UnknownTaskError
     from lexpol.encoder import InvalidTaskTextError
@@ -220,7 +259,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (BundleError, UnknownTaskError, InvalidTaskTextError, FileNotFoundError,
+    except (BagError, BundleError, UnknownTaskError, InvalidTaskTextError, FileNotFoundError,
             ValueError) as e:
         print(f"lexpol {args.command}: error: {e}", file=sys.stderr)
         return 2

@@ -24,6 +24,7 @@ setup(
             "simulator_node = lexpol_nodes.simulator_node:main",
             "context_node = lexpol_nodes.context_node:main",
             "gating_policy_node = lexpol_nodes.gating_policy_node:main",
+            "recorder_node = lexpol_nodes.recorder_node:main",
         ],
     },
 )

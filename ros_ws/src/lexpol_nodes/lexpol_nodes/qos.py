@@ -17,3 +17,14 @@ TOPIC_ACTION = "/gated_action"
 TOPIC_JOINTS = "/joint_states"
 TOPIC_IMAGE = "/camera/image"
 TOPIC_EPISODE = "/episode_summary"
+
+# The graph's topics: ROS type name and whether the topic is latched (transient local).
+GRAPH_TOPICS = {
+    TOPIC_TASK: ("std_msgs/msg/String", False),
+    TOPIC_CONTEXT: ("lexpol_msgs/msg/TaskContext", True),
+    TOPIC_OBSERVATION: ("lexpol_msgs/msg/Observation", False),
+    TOPIC_ACTION: ("lexpol_msgs/msg/GatedAction", False),
+    TOPIC_JOINTS: ("sensor_msgs/msg/JointState", False),
+    TOPIC_IMAGE: ("sensor_msgs/msg/Image", False),
+    TOPIC_EPISODE: ("lexpol_msgs/msg/EpisodeSummary", True),
+}

@@ -33,14 +33,20 @@ class Graph:
     """The lexpol nodes, each in its own process; stop() ends them all cleanly."""
 
     def __init__(self, bundle: str, task: str = "reach-v3", sim_params: dict | None = None,
-                 quiet: bool = False, log_dir: Path | None = None) -> None:
+                 quiet: bool = False, log_dir: Path | None = None,
+                 record: dict | None = None) -> None:
         params = {
             "context_node": {},
             "gating_policy_node": {"bundle": bundle},
             "simulator_node": {"task": task} | (sim_params or {}),
         }
+        nodes = list(NODES)
+        if record is not None:  # recorder parameters, e.g. {"output_dir": "bags"}
+            params["recorder_node"] = record
+            nodes.insert(0, "recorder_node")  # first, so it hears the first messages
         self.procs: list[subprocess.Popen] = []
-        for node in NODES:
+        self.names = nodes
+        for node in nodes:
             args = [f"{k}:={v}" for k, v in params[node].items()]
             cmd = [sys.executable, "-m", f"lexpol_nodes.{node}", "--ros-args"]
             for a in args:
@@ -70,7 +76,8 @@ class Graph:
 
 
 def cmd_up(args: argparse.Namespace) -> int:
-    graph = Graph(args.bundle, args.task)
+    record = {"output_dir": args.record, "split": args.split} if args.record else None
+    graph = Graph(args.bundle, args.task, record=record)
     print(f"lexpol up: {len(graph.procs)} nodes (Ctrl-C stops all); bundle {args.bundle}",
           flush=True)
     stop = threading.Event()
@@ -213,7 +220,7 @@ DEMO_INSTRUCTIONS = (
 
 
 def run_demo(bundle: str, instructions=DEMO_INSTRUCTIONS, episode_timeout: float = 60.0,
-             quiet: bool = True) -> list[dict]:
+             quiet: bool = True, record: dict | None = None) -> list[dict]:
     """Bring the graph up, run one episode per instruction, shut down; the per-instruction rows."""
     import numpy as np
     import rclpy
@@ -229,7 +236,7 @@ def run_demo(bundle: str, instructions=DEMO_INSTRUCTIONS, episode_timeout: float
         TOPIC_TASK,
     )
 
-    graph = Graph(bundle, quiet=quiet)
+    graph = Graph(bundle, quiet=quiet, record=record)
     rclpy.init()
     node = rclpy.create_node("lexpol_demo")
     contexts: dict[str, TaskContext] = {}
@@ -250,7 +257,8 @@ def run_demo(bundle: str, instructions=DEMO_INSTRUCTIONS, episode_timeout: float
     rows = []
     try:
         end = time.monotonic() + 90
-        while pub.get_subscription_count() == 0 or node.count_publishers(TOPIC_ACTION) == 0:
+        listeners = 2 if record is not None else 1  # the context node (and the recorder)
+        while pub.get_subscription_count() < listeners or node.count_publishers(TOPIC_ACTION) == 0:
             if time.monotonic() > end or not graph.alive():
                 raise RuntimeError("the graph did not come up (see the node logs above)")
             rclpy.spin_once(node, timeout_sec=0.1)
@@ -283,11 +291,67 @@ def run_demo(bundle: str, instructions=DEMO_INSTRUCTIONS, episode_timeout: float
 
 def cmd_demo(args: argparse.Namespace) -> int:
     t0 = time.monotonic()
-    rows = run_demo(args.bundle, quiet=not args.verbose)
+    record = {"output_dir": args.record, "bag_name": "demo"} if args.record else None
+    rows = run_demo(args.bundle, quiet=not args.verbose, record=record)
     ok = sum(r["success"] for r in rows)
     print(f"\n{ok}/{len(rows)} instructions succeeded in {time.monotonic() - t0:.0f} s "
           f"(bundle {args.bundle})")
     return 0 if ok >= args.require else 1
+
+
+# --- lexpol replay ----------------------------------------------------------------------------
+def cmd_replay(args: argparse.Namespace) -> int:
+    from lexpol.bags import BagError, read_messages
+
+    if args.policy:
+        from lexpol.review import replay_policy
+
+        try:
+            r = replay_policy(args.bag, args.policy)
+        except (BagError, ValueError) as e:
+            print(f"lexpol replay: error: {e}", file=sys.stderr)
+            return 2
+        print(f"{args.policy} on {args.bag}: {r.actions} actions, mean |diff| "
+              f"{r.mean_abs_diff:.3g}, max |diff| {r.max_abs_diff:.3g}, identical "
+              f"{r.identical_fraction:.1%}")
+        return 0
+    import rclpy
+
+    from lexpol_nodes.qos import GRAPH_TOPICS, LATCHED, STREAM
+
+    topics = set(args.topics) if args.topics else None
+    try:
+        messages = list(read_messages(args.bag, topics))
+    except BagError as e:
+        print(f"lexpol replay: error: {e}", file=sys.stderr)
+        return 2
+    node = _node("lexpol_replay")
+    pubs = {}
+    for m in messages:
+        if m.topic not in pubs:
+            latched = GRAPH_TOPICS.get(m.topic, ("", False))[1]
+            pubs[m.topic] = node.create_publisher(_message_class(m.type_name), m.topic,
+                                                  LATCHED if latched else STREAM)
+    _spin_for(node, 1.0)  # discovery
+    try:
+        while True:
+            start_wall, start_bag = time.monotonic(), messages[0].log_time_ns
+            for m in messages:
+                due = start_wall + (m.log_time_ns - start_bag) * 1e-9 / args.rate
+                delay = due - time.monotonic()
+                if delay > 0:
+                    time.sleep(delay)
+                pubs[m.topic].publish(m.data)  # serialized CDR, republished as recorded
+            print(f"replayed {len(messages)} messages on {len(pubs)} topics", flush=True)
+            if not args.loop:
+                break
+    except KeyboardInterrupt:
+        pass
+    finally:
+        _spin_for(node, 0.3)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
 
 
 def add_subcommands(sub) -> None:
@@ -295,6 +359,9 @@ def add_subcommands(sub) -> None:
     u = sub.add_parser("up", help="start the ROS 2 graph (one process per node)")
     u.add_argument("--bundle", default=_default_bundle(), help="policy bundle for the gate")
     u.add_argument("--task", default="reach-v3", help="initial scene")
+    u.add_argument("--record", metavar="DIR", help="also run the recorder, writing bags to DIR")
+    u.add_argument("--split", choices=["session", "episode"], default="session",
+                   help="with --record: one bag, or one per episode")
     u.set_defaults(func=cmd_up)
     t = sub.add_parser("task", help="publish one task description to /task_description")
     t.add_argument("text")
@@ -308,10 +375,19 @@ def add_subcommands(sub) -> None:
     tp.add_argument("--max-array", type=int, default=8, help="echo: array items shown")
     tp.add_argument("--discovery", type=float, default=1.5, help="seconds of DDS discovery")
     tp.set_defaults(func=cmd_topic)
+    r = sub.add_parser("replay", help="republish a bag with its timing (like ros2 bag play)")
+    r.add_argument("bag")
+    r.add_argument("--rate", type=float, default=1.0, help="playback speed factor")
+    r.add_argument("--loop", action="store_true", help="play again and again")
+    r.add_argument("--topics", nargs="+", help="only these topics")
+    r.add_argument("--policy", help="instead: re-run this bundle on the recorded observations "
+                   "and report how far its actions are from the recorded ones")
+    r.set_defaults(func=cmd_replay)
     d = sub.add_parser("demo", help="bring the graph up and run the demo instructions")
     d.add_argument("--bundle", default=_default_bundle())
     d.add_argument("--require", type=int, default=9, help="successes needed for exit status 0")
     d.add_argument("--verbose", action="store_true", help="show the nodes' logs")
+    d.add_argument("--record", metavar="DIR", help="record the demo into DIR/demo")
     d.set_defaults(func=cmd_demo)
 
 

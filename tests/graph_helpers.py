@@ -1,0 +1,82 @@
+"""Shared by the ROS tests: an isolated DDS domain, a background-spinning probe node, and
+publishing a task string from a separate process."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import threading
+import time
+
+# one DDS domain per test run, localhost only (set before any rclpy use in this process)
+os.environ["ROS_DOMAIN_ID"] = str(1 + os.getpid() % 100)
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+
+import rclpy  # noqa: E402
+from conftest import ROOT  # noqa: E402
+from lexpol_msgs.msg import EpisodeSummary, GatedAction, Observation, TaskContext  # noqa: E402
+from lexpol_nodes.qos import (  # noqa: E402
+    LATCHED,
+    STREAM,
+    TOPIC_ACTION,
+    TOPIC_CONTEXT,
+    TOPIC_EPISODE,
+    TOPIC_OBSERVATION,
+)
+
+
+def publish_from_another_process(text: str) -> None:
+    out = subprocess.run([sys.executable, "-m", "lexpol.cli", "task", text], cwd=ROOT,
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+
+
+class Probe:
+    """A test-side node that records what the graph publishes."""
+
+    def __init__(self) -> None:
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx)
+        self.node = rclpy.create_node("probe", context=self.ctx)
+        deep = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE)  # drop nothing
+        self.contexts: list[tuple[float, TaskContext]] = []
+        self.observations: list[tuple[float, Observation]] = []
+        self.actions: list[GatedAction] = []
+        self.episodes: list[EpisodeSummary] = []
+        n = self.node
+        n.create_subscription(TaskContext, TOPIC_CONTEXT,
+                              lambda m: self.contexts.append((time.monotonic(), m)), LATCHED)
+        n.create_subscription(Observation, TOPIC_OBSERVATION,
+                              lambda m: self.observations.append((time.monotonic(), m)), deep)
+        n.create_subscription(GatedAction, TOPIC_ACTION, self.actions.append, deep)
+        n.create_subscription(EpisodeSummary, TOPIC_EPISODE, self.episodes.append, LATCHED)
+        self.obs_pub = n.create_publisher(Observation, TOPIC_OBSERVATION, STREAM)
+        # spin in the background so blocking test steps (subprocesses) lose no message
+        self.executor = SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(n)
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _spin(self) -> None:
+        try:
+            self.executor.spin()
+        except Exception:  # shutdown while spinning
+            pass
+
+    @staticmethod
+    def spin_until(cond, timeout: float, what: str) -> None:
+        end = time.monotonic() + timeout
+        while not cond():
+            if time.monotonic() > end:
+                raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+            time.sleep(0.02)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.ctx)
+        self.thread.join(timeout=5)

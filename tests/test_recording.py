@@ -1,0 +1,166 @@
+"""Recording, repair, replay and review of bags: real recorder node, independent readers."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import graph_helpers  # noqa: F401,E402  (the isolated DDS domain; fails loudly without ROS env)
+import numpy as np
+import pytest
+from conftest import COMMITTED_BUNDLE, ROOT
+
+from lexpol.bags import BagError, BagWriter, bag_info, msg_definition, read_messages, repair
+
+SAMPLE = ROOT / "bags" / "sample" / "demo"
+RERUN = str(ROOT / ".venv" / "bin" / "rerun")
+
+
+def anyreader_messages(bag: Path):
+    from rosbags.highlevel import AnyReader
+
+    with AnyReader([bag]) as reader:
+        return [(c.topic, t, reader.deserialize(raw, c.msgtype))
+                for c, t, raw in reader.messages()]
+
+
+def test_schema_spells_dependencies_as_fields_do():
+    text = msg_definition("lexpol_msgs/msg/GatedAction")
+    assert "\nMSG: std_msgs/Header\n" in text and "\nMSG: builtin_interfaces/Time\n" in text
+    assert "std_msgs/msg/Header" not in text
+    assert text.count("=" * 80) == 2
+
+
+def test_sample_bag_reads_with_rosbags_and_rerun(tmp_path):
+    msgs = anyreader_messages(SAMPLE)
+    meta_count = bag_info(SAMPLE)["count"]
+    assert len(msgs) == meta_count > 100
+    topics = {t for t, _, _ in msgs}
+    assert {"/observation", "/gated_action", "/task_context", "/episode_summary"} <= topics
+    action = next(m for t, _, m in msgs if t == "/gated_action" and not m.hold)
+    assert len(action.expert_names) == 10 and abs(float(np.sum(action.gate_weights)) - 1) < 1e-4
+    rrd = tmp_path / "raw.rrd"
+    out = subprocess.run([RERUN, "mcap", "convert", str(next(SAMPLE.glob("*.mcap"))), "-o",
+                          str(rrd)], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    out = subprocess.run([RERUN, "rrd", "verify", str(rrd)], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0 and "verified without error" in out.stdout + out.stderr
+
+
+def test_view_writes_a_verified_recording(tmp_path):
+    from lexpol.review import write_rerun
+
+    counts = write_rerun(SAMPLE, tmp_path / "demo.rrd")
+    assert counts["/gated_action"] > 0 and counts["/task_context"] > 0
+    out = subprocess.run([RERUN, "rrd", "verify", str(tmp_path / "demo.rrd")],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    import rerun as rr
+
+    chunks = list(rr.chunk.RrdReader(str(tmp_path / "demo.rrd")).stream().to_chunks())
+    paths = {str(c.entity_path) for c in chunks}
+    assert any(p.startswith("/gate/") for p in paths) and "/task" in paths
+
+
+def test_policy_replay_matches_the_recording():
+    from lexpol.review import replay_policy
+
+    report = replay_policy(SAMPLE, COMMITTED_BUNDLE)
+    assert report.actions > 100 and report.identical_fraction == 1.0
+
+
+def test_bad_files_give_clear_errors(tmp_path):
+    mcap = next(SAMPLE.glob("*.mcap")).read_bytes()
+    text = tmp_path / "notes.txt"
+    text.write_text("hello")
+    with pytest.raises(BagError, match="is not an MCAP bag"):
+        list(read_messages(text))
+    with pytest.raises(BagError, match="no .mcap file"):
+        list(read_messages(tmp_path))
+    with pytest.raises(BagError, match="does not exist"):
+        list(read_messages(tmp_path / "nope.mcap"))
+    truncated = tmp_path / "truncated"
+    truncated.mkdir()
+    (truncated / "t_0.mcap").write_bytes(mcap[: len(mcap) // 2])
+    with pytest.raises(BagError, match="truncated or corrupt.*lexpol bag repair"):
+        list(read_messages(truncated))
+    report = repair(truncated)
+    assert report.messages > 0 and (truncated / "metadata.yaml").is_file()
+    assert len(anyreader_messages(truncated)) == report.messages
+    corrupt = tmp_path / "corrupt.mcap"
+    middle = len(mcap) // 2
+    corrupt.write_bytes(mcap[:middle] + bytes(4096) + mcap[middle + 4096:])
+    with pytest.raises(BagError, match="truncated or corrupt"):
+        list(read_messages(corrupt))
+
+
+def test_unknown_message_type_is_refused_by_name(tmp_path):
+    from lexpol.review import decode_bag
+
+    w = BagWriter(tmp_path / "twist")
+    w.add_topic("/cmd_vel", "geometry_msgs/msg/Twist")
+    w.write("/cmd_vel", bytes(4 + 48))
+    w.close()
+    with pytest.raises(BagError, match="'geometry_msgs/msg/Twist', which lexpol cannot review"):
+        list(decode_bag(tmp_path / "twist"))
+    with pytest.raises(BagError, match="unknown message type 'fly_msgs/msg/Wing'"):
+        BagWriter(tmp_path / "wing").add_topic("/w", "fly_msgs/msg/Wing")
+
+
+def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
+    from graph_helpers import Probe, publish_from_another_process
+    from lexpol_nodes.tools import Graph
+
+    graph = Graph(str(COMMITTED_BUNDLE), sim_params={"terminate_on_success": False,
+                                                     "mode": "fixed_rate", "rate_hz": 100.0},
+                  log_dir=tmp_path, record={"output_dir": str(tmp_path), "bag_name": "killed"})
+    probe = Probe()
+    try:
+        probe.spin_until(lambda: probe.node.count_subscribers("/task_description") >= 2, 90,
+                         "the graph and the recorder")
+        publish_from_another_process("Open a drawer.")
+        probe.spin_until(lambda: len(probe.observations) > 300, 30, "observations")
+        recorder = graph.procs[graph.names.index("recorder_node")]
+        t_kill = time.monotonic()
+        os.kill(recorder.pid, signal.SIGKILL)
+        recorder.wait()
+        old = {(o.episode_id, o.step) for t, o in probe.observations if t < t_kill - 1.0}
+    finally:
+        probe.close()
+        graph.stop()
+    bag = tmp_path / "killed"
+    assert not (bag / "metadata.yaml").exists()  # the recorder never got to close it
+    report = repair(bag)
+    recorded = {(m.episode_id, m.step) for topic, _, m in anyreader_messages(bag)
+                if topic == "/observation"}
+    assert len(old) > 100
+    assert old <= recorded, sorted(old - recorded)[:5]
+    assert report.messages == bag_info(bag)["count"]
+
+
+def test_replay_republishes_with_timing():
+    from graph_helpers import Probe
+
+    probe = Probe()
+    try:
+        info = bag_info(SAMPLE)
+        expected = info["topics"]["/observation"]["count"]
+        duration = (info["end"] - info["start"]) / 1e9
+        t0 = time.monotonic()
+        out = subprocess.run([sys.executable, "-m", "lexpol.cli", "replay", str(SAMPLE),
+                              "--topics", "/observation", "--rate", "4"], cwd=ROOT,
+                             capture_output=True, text=True, timeout=120)
+        elapsed = time.monotonic() - t0
+        assert out.returncode == 0, out.stderr
+        probe.spin_until(lambda: len(probe.observations) >= expected, 10, "all observations")
+        assert len(probe.observations) == expected
+        stamps = [t for t, _ in probe.observations]
+        assert stamps[-1] - stamps[0] == pytest.approx(duration / 4, rel=0.25, abs=0.5)
+        assert elapsed > duration / 4
+    finally:
+        probe.close()

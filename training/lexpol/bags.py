@@ -1,0 +1,339 @@
+"""rosbag2-compatible MCAP bags, written and read without ROS.
+
+A bag is a directory with ``metadata.yaml`` (rosbag2's ``rosbag2_bagfile_information``) and one
+``.mcap`` file holding serialized CDR messages under ``ros2msg`` schemas. Schemas are built from
+the installed ``.msg`` files: the type's own text, then each dependency after a line of 80 ``=``
+and ``MSG: pkg/Type``, spelled as the field spells it (``std_msgs/Header``, not
+``std_msgs/msg/Header``: Rerun only resolves the short form). Chunks are zstd-compressed and
+flushed at least every ``flush_period`` seconds, so after a crash the file is readable up to the
+last flushed chunk; :func:`repair` then rebuilds the summary and ``metadata.yaml``.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+__all__ = [
+    "BagError",
+    "BagMessage",
+    "BagWriter",
+    "bag_info",
+    "msg_definition",
+    "read_messages",
+    "repair",
+]
+
+SEPARATOR = "=" * 80
+BUILTIN_TYPES = {
+    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
+    "uint32", "int64", "uint64", "string", "wstring",
+}
+
+
+class BagError(ValueError):
+    """A file or directory that is not a readable bag, or a message type that is unknown."""
+
+
+def _msg_file(type_name: str) -> Path:
+    pkg, _, name = type_name.replace("/msg/", "/").partition("/")
+    prefixes = [p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    for prefix in prefixes:
+        path = Path(prefix) / "share" / pkg / "msg" / f"{name}.msg"
+        if path.is_file():
+            return path
+    raise BagError(f"unknown message type {type_name!r}: no {pkg}/msg/{name}.msg under "
+                   f"AMENT_PREFIX_PATH ({len(prefixes)} prefixes)")
+
+
+def _field_types(text: str, pkg: str) -> list[str]:
+    """Non-builtin field types of a .msg text, as spelled (``Header`` -> ``std_msgs/Header``)."""
+    out = []
+    for line in text.splitlines():
+        line = line.split("#", 1)[0].strip()
+        if not line or re.match(r"^\S+\s+\w+\s*=", line):
+            continue  # blank, comment or constant
+        base = re.sub(r"\[.*?\]$", "", line.split()[0]).split("<=")[0]
+        if base in BUILTIN_TYPES:
+            continue
+        if base == "Header":
+            base = "std_msgs/Header"
+        elif "/" not in base:
+            base = f"{pkg}/{base}"
+        out.append(base)
+    return out
+
+
+def msg_definition(type_name: str) -> str:
+    """The ``ros2msg`` schema text of ``type_name`` (``pkg/msg/Type`` or ``pkg/Type``)."""
+    pkg, _, _ = type_name.partition("/")
+    root = _msg_file(type_name).read_text()
+    parts, seen = [root.rstrip("\n")], set()
+    todo = _field_types(root, pkg)
+    while todo:
+        dep = todo.pop(0)
+        if dep in seen:
+            continue
+        seen.add(dep)
+        text = _msg_file(dep).read_text()
+        parts.append(f"{SEPARATOR}\nMSG: {dep}\n{text.rstrip(chr(10))}")
+        todo.extend(_field_types(text, dep.split("/")[0]))
+    return "\n".join(parts) + "\n"
+
+
+def qos_profiles(latched: bool) -> list[dict]:
+    """rosbag2's offered-QoS list for a reliable topic, transient local when ``latched``."""
+    forever = {"sec": 2147483647, "nsec": 4294967295}
+    return [{"history": "keep_last", "depth": 1 if latched else 10, "reliability": "reliable",
+             "durability": "transient_local" if latched else "volatile", "deadline": forever,
+             "lifespan": forever, "liveliness": "automatic",
+             "liveliness_lease_duration": forever, "avoid_ros_namespace_conventions": False}]
+
+
+class BagWriter:
+    """Writes one rosbag2-compatible MCAP bag directory.
+
+    :param path: the bag directory (created; must not hold a bag already).
+    :param compression: ``zstd`` (default), ``lz4`` or ``none``.
+    :param flush_period: longest time in seconds between chunk flushes to disk.
+    """
+
+    def __init__(self, path: str | Path, compression: str = "zstd",
+                 flush_period: float = 1.0) -> None:
+        from mcap.writer import CompressionType, Writer
+
+        self.path = Path(path)
+        if (self.path / "metadata.yaml").exists():
+            raise BagError(f"{self.path} already holds a bag")
+        self.path.mkdir(parents=True, exist_ok=True)
+        self.file_path = self.path / f"{self.path.name}_0.mcap"
+        self._file = open(self.file_path, "wb")  # noqa: SIM115 (closed in close())
+        kinds = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
+                 "none": CompressionType.NONE}
+        self._writer = Writer(self._file, compression=kinds[compression])
+        self._writer.start(profile="ros2", library="lexpol")
+        self.flush_period = flush_period
+        self._last_flush = time.monotonic()
+        self._channels: dict[str, int] = {}
+        self._types: dict[str, str] = {}
+        self._counts: dict[str, int] = {}
+        self.closed = False
+
+    def add_topic(self, topic: str, type_name: str, latched: bool = False) -> None:
+        """Declare ``topic`` carrying ``type_name`` (``pkg/msg/Type``) before writing to it.
+
+        :param latched: the topic is transient local (players should re-offer it that way).
+        """
+        if topic in self._channels:
+            return
+        schema = self._writer.register_schema(type_name, "ros2msg",
+                                              msg_definition(type_name).encode())
+        meta = {"offered_qos_profiles": yaml.safe_dump(qos_profiles(latched))}
+        self._channels[topic] = self._writer.register_channel(topic, "cdr", schema, meta)
+        self._types[topic] = type_name
+        self._counts[topic] = 0
+
+    def write(self, topic: str, data: bytes, log_time_ns: int | None = None) -> None:
+        """Append one serialized CDR message."""
+        now = time.time_ns() if log_time_ns is None else log_time_ns
+        channel = self._channels[topic]
+        self._writer.add_message(channel, log_time=now, data=data, publish_time=now,
+                                 sequence=self._counts[topic])
+        self._counts[topic] += 1
+        self.maybe_flush()
+
+    def maybe_flush(self) -> None:
+        """Flush the open chunk to disk when ``flush_period`` has passed since the last flush."""
+        if time.monotonic() - self._last_flush >= self.flush_period:
+            self.flush()
+
+    def flush(self) -> None:
+        self._writer.flush()
+        self._file.flush()
+        os.fsync(self._file.fileno())
+        self._last_flush = time.monotonic()
+
+    @property
+    def message_count(self) -> int:
+        return sum(self._counts.values())
+
+    def close(self) -> Path:
+        """Write the index and summary, then ``metadata.yaml``; returns the bag directory."""
+        if not self.closed:
+            self._writer.finish()
+            self._file.close()
+            self.closed = True
+            write_metadata(self.path)
+        return self.path
+
+
+@dataclass(frozen=True)
+class BagMessage:
+    topic: str
+    type_name: str
+    log_time_ns: int
+    data: bytes
+    """Serialized CDR."""
+    schema_text: str
+
+
+def _mcap_file(path: str | Path) -> Path:
+    path = Path(path)
+    if path.is_dir():
+        files = sorted(path.glob("*.mcap"))
+        if not files:
+            raise BagError(f"{path} is not a bag: no .mcap file in it")
+        return files[0]
+    if not path.is_file():
+        raise BagError(f"{path} does not exist")
+    with open(path, "rb") as f:
+        magic = f.read(8)
+    if magic != b"\x89MCAP0\r\n":
+        raise BagError(f"{path} is not an MCAP bag (its first bytes are {magic[:8]!r})")
+    return path
+
+
+def read_messages(path: str | Path, topics: set[str] | None = None) -> Iterator[BagMessage]:
+    """Messages of a bag (directory or .mcap) in log-time order.
+
+    Raises :class:`BagError` for a missing, non-MCAP, truncated or corrupt file, with a hint to
+    ``lexpol bag repair`` where a repair can help.
+    """
+    from mcap.exceptions import McapError
+    from mcap.reader import make_reader
+
+    file = _mcap_file(path)
+    with open(file, "rb") as f:
+        try:
+            reader = make_reader(f)
+            for schema, channel, message in reader.iter_messages(
+                    topics=list(topics) if topics else None, log_time_order=True):
+                yield BagMessage(channel.topic, schema.name if schema else "", message.log_time,
+                                 message.data, schema.data.decode() if schema else "")
+        except (McapError, EOFError, ValueError, KeyError, OSError) as e:
+            raise BagError(f"{file} is truncated or corrupt ({type(e).__name__}: {e}); "
+                           f"`lexpol bag repair {Path(path)}` recovers what was flushed") from None
+
+
+def _summarise(file: Path) -> dict:
+    """Per-topic counts, types and time range, read from the file's summary."""
+    from mcap.reader import make_reader
+
+    with open(file, "rb") as f:
+        summary = make_reader(f).get_summary()
+    if summary is None:
+        raise BagError(f"{file} has no summary (was the recorder killed?): run `lexpol bag repair`")
+    counts = summary.statistics.channel_message_counts if summary.statistics else {}
+    topics = {}
+    for cid, ch in summary.channels.items():
+        schema = summary.schemas.get(ch.schema_id)
+        qos = yaml.safe_load(ch.metadata.get("offered_qos_profiles", "") or "[]") or []
+        topics[ch.topic] = {"type": schema.name if schema else "", "count": counts.get(cid, 0),
+                            "qos": qos}
+    stats = summary.statistics
+    return {"topics": topics, "start": stats.message_start_time if stats else 0,
+            "end": stats.message_end_time if stats else 0,
+            "count": stats.message_count if stats else 0}
+
+
+def write_metadata(bag_dir: str | Path) -> Path:
+    """Write rosbag2's ``metadata.yaml`` for the bag's .mcap file."""
+    bag_dir = Path(bag_dir)
+    file = _mcap_file(bag_dir)
+    s = _summarise(file)
+    info = {"rosbag2_bagfile_information": {
+        "version": 9,
+        "storage_identifier": "mcap",
+        "duration": {"nanoseconds": max(0, s["end"] - s["start"])},
+        "starting_time": {"nanoseconds_since_epoch": s["start"]},
+        "message_count": s["count"],
+        "topics_with_message_count": [
+            {"topic_metadata": {"name": name, "type": t["type"], "serialization_format": "cdr",
+                                "offered_qos_profiles": t["qos"], "type_description_hash": ""},
+             "message_count": t["count"]}
+            for name, t in sorted(s["topics"].items())],
+        "compression_format": "",
+        "compression_mode": "",
+        "relative_file_paths": [file.name],
+        "files": [{"path": file.name, "starting_time": {"nanoseconds_since_epoch": s["start"]},
+                   "duration": {"nanoseconds": max(0, s["end"] - s["start"])},
+                   "message_count": s["count"]}],
+        "custom_data": {},
+        "ros_distro": "jazzy",
+    }}
+    out = bag_dir / "metadata.yaml"
+    out.write_text(yaml.safe_dump(info, sort_keys=False))
+    return out
+
+
+def bag_info(path: str | Path) -> dict:
+    """Topics with types and counts, message count and duration of a bag."""
+    return _summarise(_mcap_file(path))
+
+
+@dataclass(frozen=True)
+class RepairReport:
+    messages: int
+    topics: dict[str, int]
+    lost_tail_bytes: int
+    """Bytes after the last readable record (an unflushed or half-written chunk)."""
+
+
+def repair(bag_dir: str | Path) -> RepairReport:
+    """Rebuild a bag whose recorder died: keep every readable record, rewrite index, summary
+    and ``metadata.yaml``. The original file is kept as ``*.mcap.orig``."""
+    from mcap.exceptions import McapError
+    from mcap.records import Channel, Message, Schema
+    from mcap.stream_reader import StreamReader
+    from mcap.writer import CompressionType, Writer
+
+    bag_dir = Path(bag_dir)
+    file = _mcap_file(bag_dir)
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    messages: list[Message] = []
+    size = file.stat().st_size
+    read_upto = 0
+    with open(file, "rb") as f:
+        reader = StreamReader(f, skip_magic=False, emit_chunks=False)
+        try:
+            for record in reader.records:
+                if isinstance(record, Schema):
+                    schemas[record.id] = record
+                elif isinstance(record, Channel):
+                    channels[record.id] = record
+                elif isinstance(record, Message):
+                    messages.append(record)
+                read_upto = f.tell()
+        except (McapError, EOFError, ValueError, OSError, KeyError):
+            pass  # the torn tail
+    if not messages:
+        raise BagError(f"{file}: no readable message to recover")
+    tmp = file.with_suffix(".mcap.tmp")
+    counts: dict[str, int] = {}
+    with open(tmp, "wb") as out:
+        w = Writer(out, compression=CompressionType.ZSTD)
+        w.start(profile="ros2", library="lexpol repair")
+        schema_ids = {sid: w.register_schema(s.name, s.encoding, s.data)
+                      for sid, s in schemas.items()}
+        channel_ids = {cid: w.register_channel(c.topic, c.message_encoding,
+                                               schema_ids.get(c.schema_id, 0), c.metadata)
+                       for cid, c in channels.items()}
+        for m in sorted(messages, key=lambda m: m.log_time):
+            if m.channel_id not in channel_ids:
+                continue
+            w.add_message(channel_ids[m.channel_id], log_time=m.log_time, data=m.data,
+                          publish_time=m.publish_time, sequence=m.sequence)
+            topic = channels[m.channel_id].topic
+            counts[topic] = counts.get(topic, 0) + 1
+        w.finish()
+    file.rename(file.with_suffix(".mcap.orig"))
+    tmp.rename(file)
+    write_metadata(bag_dir)
+    return RepairReport(sum(counts.values()), counts, max(0, size - read_upto))

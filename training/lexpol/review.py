@@ -1,0 +1,142 @@
+"""Reviewing recorded bags without ROS: a Rerun recording, and re-running a policy on a bag.
+
+Messages are decoded from the schemas embedded in the bag (``mcap_ros2``), so a bag recorded
+elsewhere reviews the same.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from lexpol.bags import BagError, read_messages
+
+__all__ = ["PolicyReplayReport", "decode_bag", "replay_policy", "write_rerun"]
+
+KNOWN = {
+    "lexpol_msgs/msg/Observation", "lexpol_msgs/msg/GatedAction", "lexpol_msgs/msg/TaskContext",
+    "lexpol_msgs/msg/EpisodeSummary", "sensor_msgs/msg/JointState", "sensor_msgs/msg/Image",
+    "std_msgs/msg/String",
+}
+
+
+def decode_bag(path: str | Path, topics: set[str] | None = None):
+    """Yield ``(topic, type_name, log_time_ns, decoded message)`` of a bag.
+
+    Raises :class:`~lexpol.bags.BagError` for an unreadable bag or a message type that is not
+    the graph's (its schema is embedded, but lexpol does not know how to review it).
+    """
+    from mcap_ros2.decoder import DecoderFactory
+
+    factory = DecoderFactory()
+    decoders = {}
+    for m in read_messages(path, topics):
+        if m.type_name not in KNOWN:
+            raise BagError(f"{path}: topic {m.topic} has message type {m.type_name!r}, which "
+                           f"lexpol cannot review (known: {sorted(KNOWN)})")
+        if m.type_name not in decoders:
+            from mcap.records import Schema
+
+            # the factory caches decoders by schema id: one id per type
+            schema = Schema(id=len(decoders) + 1, name=m.type_name, encoding="ros2msg",
+                            data=m.schema_text.encode())
+            decoders[m.type_name] = factory.decoder_for("cdr", schema)
+        yield m.topic, m.type_name, m.log_time_ns, decoders[m.type_name](m.data)
+
+
+def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False) -> dict[str, int]:
+    """Write a Rerun recording of a lexpol bag: camera, joints, gate weights per expert,
+    actions, reward, success markers and the task text, with a saved layout."""
+    import rerun as rr
+    import rerun.blueprint as rrb
+
+    counts: dict[str, int] = defaultdict(int)
+    rec = rr.RecordingStream("lexpol_review")
+    rec.save(str(rrd))
+    t0 = None
+    for topic, type_name, t_ns, msg in decode_bag(bag):
+        t0 = t_ns if t0 is None else t0
+        rec.set_time("time", duration=(t_ns - t0) * 1e-9)
+        counts[topic] += 1
+        if type_name.endswith("Observation"):
+            rec.set_time("step", sequence=int(msg.step))
+            rec.log("reward", rr.Scalars(float(msg.reward)))
+            rec.log("success", rr.Scalars(float(msg.success)))
+            if msg.done:
+                rec.log("events", rr.TextLog(
+                    f"episode {msg.episode_id} ended at step {msg.step}: "
+                    f"{'success' if msg.success else 'no success'}",
+                    level="INFO" if msg.success else "WARN"))
+        elif type_name.endswith("GatedAction") and not msg.hold:
+            for name, w in zip(msg.expert_names, msg.gate_weights, strict=True):
+                rec.log(f"gate/{name}", rr.Scalars(float(w)))
+            for i, a in enumerate(msg.action):
+                rec.log(f"action/{i}", rr.Scalars(float(a)))
+        elif type_name.endswith("TaskContext"):
+            rec.log("task", rr.TextDocument(
+                f"**{msg.text}**\n\nresolved task: {msg.resolved_task} (similarity "
+                f"{msg.similarity:.2f}), revision {msg.revision}", media_type="text/markdown"))
+            rec.log("events", rr.TextLog(f"task: {msg.text!r} -> {msg.resolved_task}"))
+        elif type_name.endswith("JointState"):
+            for name, q in zip(msg.name, msg.position, strict=True):
+                rec.log(f"joints/{name}", rr.Scalars(float(q)))
+        elif type_name.endswith("Image"):
+            img = np.frombuffer(bytes(msg.data), np.uint8).reshape(msg.height, msg.width, -1)
+            rec.log("camera", rr.Image(img))
+        elif type_name.endswith("EpisodeSummary"):
+            rec.log("events", rr.TextLog(
+                f"summary: episode {msg.episode_id} {msg.task} {msg.steps} steps "
+                f"success={msg.success} ({msg.instruction!r})"))
+    rec.send_blueprint(rrb.Blueprint(rrb.Horizontal(
+        rrb.Vertical(rrb.Spatial2DView(origin="camera", name="camera"),
+                     rrb.TextDocumentView(origin="task", name="task"),
+                     rrb.TextLogView(origin="events", name="events")),
+        rrb.Vertical(rrb.TimeSeriesView(origin="gate", name="gate weight per expert"),
+                     rrb.TimeSeriesView(origin="action", name="action"),
+                     rrb.TimeSeriesView(origin="joints", name="arm joints"),
+                     rrb.TimeSeriesView(origin="/", contents=["reward", "success"],
+                                        name="reward and success")))))
+    rec.flush()
+    if spawn:
+        rr.spawn()
+    return dict(counts)
+
+
+@dataclass(frozen=True)
+class PolicyReplayReport:
+    """How far a policy's actions are from the ones recorded in a bag."""
+
+    actions: int
+    mean_abs_diff: float
+    max_abs_diff: float
+    identical_fraction: float
+    """Share of actions within 1e-5 of the recorded one in every dimension."""
+
+
+def replay_policy(bag: str | Path, bundle: str | Path) -> PolicyReplayReport:
+    """Re-run ``bundle`` on the recorded observations under the recorded contexts and compare
+    its actions with the recorded gated actions (a regression check between two bundles)."""
+    from lexpol.bundle import load_bundle
+
+    policy = load_bundle(bundle)
+    context: dict[int, np.ndarray] = {}
+    obs: dict[tuple[int, int], np.ndarray] = {}
+    diffs = []
+    for _, type_name, _, msg in decode_bag(bag):
+        if type_name.endswith("TaskContext"):
+            context[int(msg.revision)] = np.asarray(msg.embedding, np.float32)
+        elif type_name.endswith("Observation"):
+            obs[(msg.episode_id, msg.step)] = np.asarray(msg.state, np.float32)
+        elif type_name.endswith("GatedAction") and not msg.hold:
+            key = (msg.episode_id, msg.step)
+            if key in obs and msg.context_revision in context:
+                mine = policy.act(obs[key][None], context[msg.context_revision]).action[0]
+                diffs.append(np.abs(mine - np.asarray(msg.action, np.float32)))
+    if not diffs:
+        raise BagError(f"{bag}: no recorded observation/action/context triple to compare")
+    d = np.stack(diffs)
+    return PolicyReplayReport(len(d), float(d.mean()), float(d.max()),
+                              float((d.max(1) <= 1e-5).mean()))
