@@ -6,7 +6,7 @@ ROS := source scripts/ros_env.sh &&
 export MUJOCO_GL ?= egl
 export LEXPOL_CACHE ?= $(CURDIR)/.cache/lexpol
 
-.PHONY: setup demo test test-slow lint mt10-gate bench bench-graph clean
+.PHONY: setup demo test test-slow lint mt10-gate bench bench-graph bench-recorder clean
 
 setup:
 	bash scripts/setup.sh
@@ -40,3 +40,6 @@ bench-graph: setup
 
 clean:
 	rm -rf runs .pytest_cache .ruff_cache
+
+bench-recorder: setup
+	$(ROS) python scripts/bench_recorder.py

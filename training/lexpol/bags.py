@@ -205,7 +205,6 @@ def read_messages(path: str | Path, topics: set[str] | None = None) -> Iterator[
     Raises :class:`BagError` for a missing, non-MCAP, truncated or corrupt file, with a hint to
     ``lexpol bag repair`` where a repair can help.
     """
-    from mcap.exceptions import McapError
     from mcap.reader import make_reader
 
     file = _mcap_file(path)
@@ -216,7 +215,7 @@ def read_messages(path: str | Path, topics: set[str] | None = None) -> Iterator[
                     topics=list(topics) if topics else None, log_time_order=True):
                 yield BagMessage(channel.topic, schema.name if schema else "", message.log_time,
                                  message.data, schema.data.decode() if schema else "")
-        except (McapError, EOFError, ValueError, KeyError, OSError) as e:
+        except Exception as e:  # mcap, zstd and lz4 each raise their own errors on bad bytes
             raise BagError(f"{file} is truncated or corrupt ({type(e).__name__}: {e}); "
                            f"`lexpol bag repair {Path(path)}` recovers what was flushed") from None
 
@@ -288,7 +287,6 @@ class RepairReport:
 def repair(bag_dir: str | Path) -> RepairReport:
     """Rebuild a bag whose recorder died: keep every readable record, rewrite index, summary
     and ``metadata.yaml``. The original file is kept as ``*.mcap.orig``."""
-    from mcap.exceptions import McapError
     from mcap.records import Channel, Message, Schema
     from mcap.stream_reader import StreamReader
     from mcap.writer import CompressionType, Writer
@@ -311,8 +309,8 @@ def repair(bag_dir: str | Path) -> RepairReport:
                 elif isinstance(record, Message):
                     messages.append(record)
                 read_upto = f.tell()
-        except (McapError, EOFError, ValueError, OSError, KeyError):
-            pass  # the torn tail
+        except Exception:  # noqa: S110  the torn tail (mcap, zstd or lz4 error)
+            pass
     if not messages:
         raise BagError(f"{file}: no readable message to recover")
     tmp = file.with_suffix(".mcap.tmp")
