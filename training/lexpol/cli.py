@@ -197,7 +197,9 @@ def cmd_view(args: argparse.Namespace) -> int:
     from lexpol.review import write_rerun
 
     out = Path(args.output or Path(args.bag).with_suffix(".rrd"))
-    counts = write_rerun(args.bag, out, spawn=args.spawn)
+    display = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    spawn = not args.no_viewer and bool(display)
+    counts = write_rerun(args.bag, out, spawn=spawn)
     print(f"wrote {out} ({sum(counts.values())} messages from {len(counts)} topics); open it with "
           f"`rerun {out}`")
     return 0
@@ -236,7 +238,8 @@ def build_parser() -> argparse.ArgumentParser:
     v = sub.add_parser("view", help="write a Rerun recording (.rrd) of a bag")
     v.add_argument("bag")
     v.add_argument("-o", "--output", help="the .rrd to write (default: BAG.rrd)")
-    v.add_argument("--spawn", action="store_true", help="also open the Rerun viewer")
+    v.add_argument("--no-viewer", action="store_true",
+                   help="do not open the Rerun viewer (it opens when there is a display)")
     v.set_defaults(func=cmd_view)
 
     r = sub.add_parser("route", help="print the gate's weight on each expert for a text")
