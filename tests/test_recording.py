@@ -153,11 +153,12 @@ def test_replay_republishes_with_timing():
         duration = (info["end"] - info["start"]) / 1e9
         t0 = time.monotonic()
         out = subprocess.run([sys.executable, "-m", "lexpol.cli", "replay", str(SAMPLE),
-                              "--topics", "/observation", "--rate", "4"], cwd=ROOT,
+                              "--topics", "/observation", "--rate", "4",
+                              "--wait-for-subscribers", "20"], cwd=ROOT,
                              capture_output=True, text=True, timeout=120)
         elapsed = time.monotonic() - t0
         assert out.returncode == 0, out.stderr
-        probe.spin_until(lambda: len(probe.observations) >= expected, 10, "all observations")
+        probe.spin_until(lambda: len(probe.observations) >= expected, 30, "all observations")
         assert len(probe.observations) == expected
         stamps = [t for t, _ in probe.observations]
         assert stamps[-1] - stamps[0] == pytest.approx(duration / 4, rel=0.25, abs=0.5)

@@ -145,10 +145,13 @@ class SAC:
     :param cfg: hyperparameters.
     :param contexts: frozen context embedding per task, ``(n_tasks, ctx_dim)``.
     :param actor: the actor to train (built from ``cfg`` when ``None``).
+    :param obs_dim: observation size (MetaWorld's 39 by default).
+    :param act_dim: action size (MetaWorld's 4 by default).
     """
 
     def __init__(self, cfg: SACConfig, contexts: torch.Tensor,
-                 actor: LexpolActor | None = None) -> None:
+                 actor: LexpolActor | None = None, obs_dim: int = OBS_DIM,
+                 act_dim: int = ACT_DIM) -> None:
         self.cfg = cfg
         self.device = torch.device(
             ("cuda" if torch.cuda.is_available() else "cpu") if cfg.device == "auto"
@@ -156,14 +159,14 @@ class SAC:
         n_tasks, ctx_dim = contexts.shape
         if actor is None:
             gate = GatingNetwork(ctx_dim, cfg.num_experts, cfg.gate_hidden,
-                                 OBS_DIM if cfg.gate_uses_state else 0, cfg.head)
+                                 obs_dim if cfg.gate_uses_state else 0, cfg.head)
             gate.fit_normalizer(contexts)
-            actor = LexpolActor(GaussianExperts(cfg.num_experts, OBS_DIM, ACT_DIM,
+            actor = LexpolActor(GaussianExperts(cfg.num_experts, obs_dim, act_dim,
                                                 cfg.expert_hidden), gate)
         self.actor = actor.to(self.device)
         self.contexts = contexts.to(self.device)
-        self.critic = TwinCritic(OBS_DIM, ctx_dim, ACT_DIM, cfg.critic_hidden).to(self.device)
-        self.critic_target = TwinCritic(OBS_DIM, ctx_dim, ACT_DIM, cfg.critic_hidden).to(
+        self.critic = TwinCritic(obs_dim, ctx_dim, act_dim, cfg.critic_hidden).to(self.device)
+        self.critic_target = TwinCritic(obs_dim, ctx_dim, act_dim, cfg.critic_hidden).to(
             self.device)
         self.critic_target.load_state_dict(self.critic.state_dict())
         self.critic_target.requires_grad_(False)
@@ -177,7 +180,7 @@ class SAC:
         self.log_alpha = torch.full((n_alpha,), float(np.log(cfg.init_temperature)),
                                     device=self.device, requires_grad=True)
         self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha_lr, betas=cfg.betas)
-        self.target_entropy = -float(ACT_DIM)
+        self.target_entropy = -float(act_dim)
 
     def _autocast(self):
         if not self.cfg.bf16:

@@ -333,6 +333,14 @@ def cmd_replay(args: argparse.Namespace) -> int:
             pubs[m.topic] = node.create_publisher(_message_class(m.type_name), m.topic,
                                                   LATCHED if latched else STREAM)
     _spin_for(node, 1.0)  # discovery
+    if args.wait_for_subscribers:
+        end = time.monotonic() + args.wait_for_subscribers
+        while any(p.get_subscription_count() == 0 for p in pubs.values()):
+            if time.monotonic() > end:
+                print("lexpol replay: not every topic has a subscriber; playing anyway",
+                      file=sys.stderr)
+                break
+            _spin_for(node, 0.05)
     try:
         while True:
             start_wall, start_bag = time.monotonic(), messages[0].log_time_ns
@@ -380,6 +388,8 @@ def add_subcommands(sub) -> None:
     r.add_argument("--rate", type=float, default=1.0, help="playback speed factor")
     r.add_argument("--loop", action="store_true", help="play again and again")
     r.add_argument("--topics", nargs="+", help="only these topics")
+    r.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="SECONDS",
+                   help="first wait up to this long for a subscriber on every topic")
     r.add_argument("--policy", help="instead: re-run this bundle on the recorded observations "
                    "and report how far its actions are from the recorded ones")
     r.set_defaults(func=cmd_replay)

@@ -1,0 +1,317 @@
+"""The T-maze composition experiment: frozen single-task SAC experts composed by a language gate.
+
+A point agent moves in a T: a horizontal bar (the blue goal at its left end, the red goal at its
+right end) on a vertical stem; it starts anywhere in the T. Tasks: "go to the blue goal", "go to
+the red goal", and the composite "go to the red goal, then the blue goal" (a reward on reaching red,
+a later one on reaching blue, a penalty for blue first or for taking too long). The observation is
+``(x, y, red_reached)``: without the flag the way back from red to blue would look the same as the
+way to red.
+
+Setting 1 (`run_experiment`): one SAC expert per simple task, trained and frozen; then the LEXPOL
+gate (context plus state) is trained by SAC on the composite over them, experts fixed.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
+from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor
+from lexpol.sac import SAC, MultiTaskReplay, SACConfig
+
+__all__ = ["TASK_TEXTS", "TMazeConfig", "TMazeEnv", "gate_map", "plot_gate_maps", "run_experiment"]
+
+TASK_TEXTS = {
+    "blue": "go to the blue goal",
+    "red": "go to the red goal",
+    "red-then-blue": "go to the red goal, then the blue goal",
+}
+BAR_Y = (0.7, 1.0)
+STEM_X = (-0.15, 0.15)
+BLUE = np.array([-0.9, 0.85])
+RED = np.array([0.9, 0.85])
+GOAL_RADIUS = 0.1
+STEP = 0.06
+
+
+def inside(x: float, y: float) -> bool:
+    """Is ``(x, y)`` in the T?"""
+    in_bar = -1.0 <= x <= 1.0 and BAR_Y[0] <= y <= BAR_Y[1]
+    in_stem = STEM_X[0] <= x <= STEM_X[1] and -1.0 <= y < BAR_Y[0]
+    return in_bar or in_stem
+
+
+def path_distance(p: np.ndarray, goal: np.ndarray) -> float:
+    """Distance along the T: up the stem to the bar, then along it."""
+    if p[1] >= BAR_Y[0]:
+        return float(np.linalg.norm(p - goal))
+    return float((goal[1] - p[1]) + abs(goal[0] - p[0]))
+
+
+class TMazeEnv(gym.Env):
+    """The T-maze (gymnasium API).
+
+    :param task: ``blue``, ``red`` or ``red-then-blue``.
+    :param max_steps: episode length.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, task: str = "red-then-blue", max_steps: int = 150) -> None:
+        if task not in TASK_TEXTS:
+            raise ValueError(f"unknown T-maze task {task!r}; use one of {list(TASK_TEXTS)}")
+        self.task, self.max_steps = task, max_steps
+        self.observation_space = gym.spaces.Box(-1.0, 1.0, (3,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+
+    def _obs(self) -> np.ndarray:
+        return np.array([*self.pos, float(self.red_reached)], dtype=np.float32)
+
+    def _subgoal(self) -> np.ndarray:
+        if self.task == "blue":
+            return BLUE
+        if self.task == "red":
+            return RED
+        return BLUE if self.red_reached else RED
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        while True:
+            p = self.np_random.uniform([-1.0, -1.0], [1.0, 1.0])
+            far = min(np.linalg.norm(p - BLUE), np.linalg.norm(p - RED)) > 2 * GOAL_RADIUS
+            if inside(*p) and far:
+                break
+        if options and "pos" in options:
+            p = np.asarray(options["pos"], dtype=float)
+        self.pos, self.red_reached, self.t = p, False, 0
+        return self._obs(), {}
+
+    def step(self, action):
+        a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0) * STEP
+        goal = self._subgoal()
+        before = path_distance(self.pos, goal)
+        for move in (a, np.array([a[0], 0.0]), np.array([0.0, a[1]])):  # slide along walls
+            if inside(*(self.pos + move)):
+                self.pos = self.pos + move
+                break
+        self.t += 1
+        reward = 10.0 * (before - path_distance(self.pos, goal)) - 0.01
+        terminated, success = False, False
+        at_blue = np.linalg.norm(self.pos - BLUE) < GOAL_RADIUS
+        at_red = np.linalg.norm(self.pos - RED) < GOAL_RADIUS
+        if self.task == "blue" and at_blue or self.task == "red" and at_red:
+            reward, terminated, success = reward + 10.0, True, True
+        elif self.task == "red-then-blue":
+            if at_red and not self.red_reached:
+                self.red_reached = True
+                reward += 10.0
+            elif at_blue and self.red_reached:
+                reward, terminated, success = reward + 10.0, True, True
+            elif at_blue:
+                reward, terminated = reward - 10.0, True  # the wrong order
+        truncated = not terminated and self.t >= self.max_steps
+        if truncated:
+            reward -= 5.0  # taking too long
+        return self._obs(), float(reward), terminated, truncated, {"success": success}
+
+
+@dataclass
+class TMazeConfig:
+    """Options of the T-maze experiment (`lexpol tmaze`)."""
+
+    expert_steps: int = 8000
+    """SAC steps per simple-task expert."""
+    gate_steps: int = 12000
+    """SAC steps of the gate on the composite task (experts frozen)."""
+    hidden: tuple[int, ...] = (64, 64)
+    """Hidden sizes of experts and critics."""
+    batch: int = 256
+    """SAC batch size."""
+    init_steps: int = 1000
+    """Uniform-random steps before learning."""
+    eval_every: int = 2000
+    """Evaluate (20 episodes) every this many steps."""
+    encoder: str = DEFAULT_ENCODER
+    """Text encoder for the task texts."""
+    seed: int = 0
+    """Seed of torch, numpy and the environment."""
+    out_dir: str = "runs/tmaze"
+    """Where experts, gate, curves and figures go."""
+
+
+def evaluate_tmaze(act, task: str, episodes: int = 20, seed: int = 10_000) -> float:
+    """Success rate of ``act(obs) -> action`` on ``task``."""
+    env = TMazeEnv(task)
+    wins = 0
+    for ep in range(episodes):
+        obs, _ = env.reset(seed=seed + ep)
+        done = False
+        while not done:
+            obs, _, term, trunc, info = env.step(act(obs))
+            done = term or trunc
+        wins += info["success"]
+    return wins / episodes
+
+
+def _train(agent: SAC, task: str, steps: int, cfg: TMazeConfig, label: str,
+           rng: np.random.Generator) -> list[tuple[int, float]]:
+    env = TMazeEnv(task)
+    replay = MultiTaskReplay(1, steps, 3, 2)
+    obs, _ = env.reset(seed=int(rng.integers(1 << 30)))
+    curve = []
+    zero = np.zeros(1, dtype=int)
+    for step in tqdm(range(1, steps + 1), desc=label, unit="step", mininterval=2.0):
+        if step <= cfg.init_steps:
+            action = rng.uniform(-1, 1, 2).astype(np.float32)
+        else:
+            action = agent.act(obs[None], zero)[0]
+        nxt, rew, term, trunc, _ = env.step(action)
+        replay.add(obs[None], action[None], np.array([rew]), nxt[None], np.array([float(term)]))
+        obs = nxt
+        if term or trunc:
+            obs, _ = env.reset(seed=int(rng.integers(1 << 30)))
+        if step > cfg.init_steps:
+            agent.update(replay.sample(cfg.batch, rng))
+        if step % cfg.eval_every == 0:
+            curve.append((step, evaluate_tmaze(
+                lambda o: agent.act(o[None], zero, deterministic=True)[0], task)))
+    return curve
+
+
+def _sac_config(cfg: TMazeConfig, **kw) -> SACConfig:
+    return SACConfig(expert_hidden=cfg.hidden, critic_hidden=cfg.hidden, batch_per_task=cfg.batch,
+                     init_steps=cfg.init_steps, device="cpu", per_task_alpha=False, **kw)
+
+
+def stack_experts(experts: list[GaussianExperts]) -> GaussianExperts:
+    """One stacked module from several single-expert modules (weights copied)."""
+    out = GaussianExperts(len(experts), experts[0].obs_dim, experts[0].act_dim, experts[0].hidden)
+    with torch.no_grad():
+        for i, e in enumerate(experts):
+            for w_out, w_in in zip(out.net.weights, e.net.weights, strict=True):
+                w_out[i].copy_(w_in[0])
+            for b_out, b_in in zip(out.net.biases, e.net.biases, strict=True):
+                b_out[i].copy_(b_in[0])
+    return out
+
+
+def gate_map(actor: LexpolActor, ctx: torch.Tensor, red_reached: bool,
+             resolution: int = 0.04) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Gate weights over a grid of the T: ``(xs, ys, weights[y, x, k])``, NaN outside the T."""
+    xs = np.arange(-1.0 + resolution / 2, 1.0, resolution)
+    ys = np.arange(-1.0 + resolution / 2, 1.0, resolution)
+    weights = np.full((len(ys), len(xs), actor.gate.k), np.nan)
+    pts = [(j, i, x, y) for j, y in enumerate(ys) for i, x in enumerate(xs) if inside(x, y)]
+    obs = torch.tensor([[x, y, float(red_reached)] for _, _, x, y in pts], dtype=torch.float32)
+    with torch.no_grad():
+        w = actor.gate(ctx.expand(len(obs), -1), obs).numpy()
+    for (j, i, _, _), wk in zip(pts, w, strict=True):
+        weights[j, i] = wk
+    return xs, ys, weights
+
+
+def plot_gate_maps(actor: LexpolActor, ctx: torch.Tensor, names: list[str], path: Path,
+                   title: str) -> None:
+    """Two panels (before and after red is reached): colour = dominant expert, intensity = its
+    gate weight."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    colours = {"blue": np.array([0.15, 0.35, 0.95]), "red": np.array([0.9, 0.15, 0.15])}
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.5))
+    for ax, flag in zip(axes, (False, True), strict=True):
+        xs, ys, w = gate_map(actor, ctx, flag)
+        img = np.ones((*w.shape[:2], 3))
+        valid = ~np.isnan(w[..., 0])
+        dom = np.nanargmax(np.where(valid[..., None], w, -1), axis=-1)
+        for k, name in enumerate(names):
+            sel = valid & (dom == k)
+            strength = w[..., k][sel][:, None]
+            img[sel] = 1 - strength * (1 - colours[name])
+        img[~valid] = 0.2
+        ax.imshow(img, origin="lower", extent=(-1, 1, -1, 1))
+        ax.add_patch(plt.Circle(BLUE, GOAL_RADIUS, fill=False, color="navy", lw=2))
+        ax.add_patch(plt.Circle(RED, GOAL_RADIUS, fill=False, color="darkred", lw=2))
+        ax.set_title("before red is reached" if not flag else "after red (way back to blue)")
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.suptitle(f"{title}\ncolour: dominant expert (blue / red), intensity: its gate weight")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def run_experiment(cfg: TMazeConfig) -> dict:
+    """Setting 1: train the two experts, freeze them, train the gate on the composite; write
+    ``experts.pt``, ``gate.pt``, ``summary.json``, ``gate_map.png`` and ``curves.png``."""
+    out = Path(cfg.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    torch.manual_seed(cfg.seed)
+    rng = np.random.default_rng(cfg.seed)
+    encoder = TextEncoder(cfg.encoder)
+    ctx = {t: torch.as_tensor(encoder.encode(text))[None] for t, text in TASK_TEXTS.items()}
+    t0 = time.monotonic()
+    curves: dict[str, list] = {}
+    experts = []
+    for task in ("blue", "red"):
+        agent = SAC(_sac_config(cfg, num_experts=1), ctx[task], obs_dim=3, act_dim=2)
+        curves[task] = _train(agent, task, cfg.expert_steps, cfg, f"expert {task}", rng)
+        experts.append(copy.deepcopy(agent.actor.experts))
+    expert_minutes = (time.monotonic() - t0) / 60
+    stacked = stack_experts(experts)
+    torch.save(stacked.state_dict(), out / "experts.pt")
+    gate = GatingNetwork(ctx["red-then-blue"].shape[1], 2, state_dim=3)
+    gate.fit_normalizer(torch.cat(list(ctx.values())))
+    actor = LexpolActor(stacked, gate)
+    agent = SAC(_sac_config(cfg, freeze_experts=True, gate_uses_state=True),
+                ctx["red-then-blue"], actor=actor, obs_dim=3, act_dim=2)
+    t1 = time.monotonic()
+    curves["red-then-blue"] = _train(agent, "red-then-blue", cfg.gate_steps, cfg, "gate", rng)
+    gate_minutes = (time.monotonic() - t1) / 60
+    torch.save(gate.state_dict(), out / "gate.pt")
+    plot_gate_maps(actor, ctx["red-then-blue"], ["blue", "red"], out / "gate_map.png",
+                   "LEXPOL gate over frozen SAC experts, task: " + TASK_TEXTS["red-then-blue"])
+    _plot_success(curves, out / "curves.png")
+    zero = np.zeros(1, dtype=int)
+    summary = {
+        "config": asdict(cfg),
+        "expert_success": {t: curves[t][-1][1] for t in ("blue", "red")},
+        "composite_success_final": curves["red-then-blue"][-1][1],
+        "composite_success_best": max(s for _, s in curves["red-then-blue"]),
+        "composite_success_100": evaluate_tmaze(
+            lambda o: agent.act(o[None], zero, deterministic=True)[0], "red-then-blue", 100),
+        "expert_minutes": round(expert_minutes, 2),
+        "gate_minutes": round(gate_minutes, 2),
+        "curves": curves,
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return summary
+
+
+def _plot_success(curves: dict[str, list], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label, pts in curves.items():
+        if pts:
+            ax.plot(*zip(*pts, strict=True), marker="o", label=TASK_TEXTS[label])
+    ax.set(xlabel="SAC steps", ylabel="success (20 episodes)", ylim=(-0.02, 1.02))
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
