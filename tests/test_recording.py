@@ -117,7 +117,8 @@ def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
     from lexpol_nodes.tools import Graph
 
     graph = Graph(str(COMMITTED_BUNDLE), sim_params={"terminate_on_success": False,
-                                                     "mode": "fixed_rate", "rate_hz": 100.0},
+                                                     "mode": "fixed_rate", "rate_hz": 100.0,
+                                                     "camera_enabled": True},
                   log_dir=tmp_path, record={"output_dir": str(tmp_path), "bag_name": "killed"})
     probe = Probe()
     try:
@@ -136,11 +137,17 @@ def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
     bag = tmp_path / "killed"
     assert not (bag / "metadata.yaml").exists()  # the recorder never got to close it
     report = repair(bag)
-    recorded = {(m.episode_id, m.step) for topic, _, m in anyreader_messages(bag)
-                if topic == "/observation"}
+    messages = anyreader_messages(bag)
+    recorded = {(m.episode_id, m.step) for topic, _, m in messages if topic == "/observation"}
     assert len(old) > 100
     assert old <= recorded, sorted(old - recorded)[:5]
     assert report.messages == bag_info(bag)["count"]
+    # the camera came through too, and the review shows it
+    image = next(m for topic, _, m in messages if topic == "/camera/image")
+    assert (image.height, image.width, image.encoding) == (128, 128, "rgb8")
+    from lexpol.review import write_rerun
+
+    assert write_rerun(bag, tmp_path / "killed.rrd")["/camera/image"] > 0
 
 
 def test_replay_republishes_with_timing():

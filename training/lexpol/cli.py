@@ -205,6 +205,19 @@ def cmd_view(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_tmaze(args: argparse.Namespace) -> int:
+    from lexpol.config import load_config
+    from lexpol.tmaze import TMazeConfig, run_experiment
+
+    cfg = load_config(TMazeConfig, args.config, out_dir=args.out)
+    s = run_experiment(cfg)
+    print(f"experts: blue {s['expert_success']['blue']:.2f}, red {s['expert_success']['red']:.2f} "
+          f"({s['expert_minutes']} min); composite with the gate over the frozen experts: "
+          f"{s['composite_success_100']:.2f} over 100 episodes ({s['gate_minutes']} min)")
+    print(f"figures: {cfg.out_dir}/gate_map.png, {cfg.out_dir}/curves.png")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="lexpol", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -241,6 +254,11 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--no-viewer", action="store_true",
                    help="do not open the Rerun viewer (it opens when there is a display)")
     v.set_defaults(func=cmd_view)
+
+    tm = sub.add_parser("tmaze", help="T-maze: frozen SAC experts composed by the gate + figure")
+    tm.add_argument("config", nargs="?", help="YAML overriding TMazeConfig's defaults")
+    tm.add_argument("--out", help="output folder (default runs/tmaze)")
+    tm.set_defaults(func=cmd_tmaze)
 
     r = sub.add_parser("route", help="print the gate's weight on each expert for a text")
     r.add_argument("bundle")

@@ -5,7 +5,9 @@ right end) on a vertical stem; it starts anywhere in the T. Tasks: "go to the bl
 the red goal", and the composite "go to the red goal, then the blue goal" (a reward on reaching red,
 a later one on reaching blue, a penalty for blue first or for taking too long). The observation is
 ``(x, y, red_reached)``: without the flag the way back from red to blue would look the same as the
-way to red.
+way to red. In the simple tasks the flag means nothing and is a random bit fixed per episode, so
+their experts learn to ignore it (trained with it always 0, the blue expert failed on the way back,
+where the gate hands it a state with the flag set).
 
 Setting 1 (`run_experiment`): one SAC expert per simple task, trained and frozen; then the LEXPOL
 gate (context plus state) is trained by SAC on the composite over them, experts fixed.
@@ -28,7 +30,10 @@ from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
 from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor
 from lexpol.sac import SAC, MultiTaskReplay, SACConfig
 
-__all__ = ["TASK_TEXTS", "TMazeConfig", "TMazeEnv", "gate_map", "plot_gate_maps", "run_experiment"]
+__all__ = [
+    "TASK_TEXTS", "TMazeConfig", "TMazeEnv", "gate_map", "load_actor", "plot_gate_maps",
+    "run_experiment",
+]
 
 TASK_TEXTS = {
     "blue": "go to the blue goal",
@@ -92,7 +97,8 @@ class TMazeEnv(gym.Env):
                 break
         if options and "pos" in options:
             p = np.asarray(options["pos"], dtype=float)
-        self.pos, self.red_reached, self.t = p, False, 0
+        flag = self.task != "red-then-blue" and bool(self.np_random.integers(2))
+        self.pos, self.red_reached, self.t = p, flag, 0
         return self._obs(), {}
 
     def step(self, action):
@@ -138,6 +144,9 @@ class TMazeConfig:
     """SAC batch size."""
     init_steps: int = 1000
     """Uniform-random steps before learning."""
+    init_temperature: float = 0.05
+    """Initial SAC temperature: rewards here are ~0.6 per step, and SAC's usual 1.0 drowned them
+    (measured: experts reached success 1.0, then fell to 0 as the entropy term took over)."""
     eval_every: int = 2000
     """Evaluate (20 episodes) every this many steps."""
     encoder: str = DEFAULT_ENCODER
@@ -189,7 +198,8 @@ def _train(agent: SAC, task: str, steps: int, cfg: TMazeConfig, label: str,
 
 def _sac_config(cfg: TMazeConfig, **kw) -> SACConfig:
     return SACConfig(expert_hidden=cfg.hidden, critic_hidden=cfg.hidden, batch_per_task=cfg.batch,
-                     init_steps=cfg.init_steps, device="cpu", per_task_alpha=False, **kw)
+                     init_steps=cfg.init_steps, init_temperature=cfg.init_temperature,
+                     device="cpu", per_task_alpha=False, **kw)
 
 
 def stack_experts(experts: list[GaussianExperts]) -> GaussianExperts:
@@ -205,7 +215,7 @@ def stack_experts(experts: list[GaussianExperts]) -> GaussianExperts:
 
 
 def gate_map(actor: LexpolActor, ctx: torch.Tensor, red_reached: bool,
-             resolution: int = 0.04) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+             resolution: float = 0.04) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Gate weights over a grid of the T: ``(xs, ys, weights[y, x, k])``, NaN outside the T."""
     xs = np.arange(-1.0 + resolution / 2, 1.0, resolution)
     ys = np.arange(-1.0 + resolution / 2, 1.0, resolution)
@@ -297,6 +307,21 @@ def run_experiment(cfg: TMazeConfig) -> dict:
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
+
+
+def load_actor(out_dir: str | Path, encoder: TextEncoder | None = None
+               ) -> tuple[LexpolActor, torch.Tensor]:
+    """The trained T-maze actor (frozen experts + gate) and the composite task's context."""
+    out = Path(out_dir)
+    summary = json.loads((out / "summary.json").read_text())
+    hidden = tuple(summary["config"]["hidden"])
+    experts = GaussianExperts(2, 3, 2, hidden)
+    experts.load_state_dict(torch.load(out / "experts.pt", weights_only=True))
+    gate = GatingNetwork(384, 2, state_dim=3)
+    gate.load_state_dict(torch.load(out / "gate.pt", weights_only=True))
+    encoder = encoder or TextEncoder(summary["config"]["encoder"])
+    ctx = torch.as_tensor(encoder.encode(TASK_TEXTS["red-then-blue"]))[None]
+    return LexpolActor(experts, gate).eval(), ctx
 
 
 def _plot_success(curves: dict[str, list], path: Path) -> None:

@@ -1,0 +1,49 @@
+"""The T-maze: environment mechanics, and the committed gate composing the frozen experts."""
+
+import numpy as np
+import pytest
+import torch
+from conftest import ROOT
+
+from lexpol.tmaze import BLUE, RED, TASK_TEXTS, TMazeEnv, inside, load_actor
+
+TMAZE = ROOT / "training" / "bundles" / "tmaze"
+
+
+def test_walls_rewards_and_order():
+    assert inside(0.0, -0.9) and inside(-0.95, 0.85) and not inside(0.5, 0.0)
+    env = TMazeEnv("red-then-blue")
+    obs, _ = env.reset(seed=0, options={"pos": [0.0, 0.0]})
+    obs, _, _, _, _ = env.step([1.0, 0.0])  # into the stem's wall: no move sideways
+    assert obs[0] == pytest.approx(0.0) and obs[2] == 0.0
+    env.reset(seed=0, options={"pos": BLUE + [0.12, 0.0]})
+    _, reward, term, _, info = env.step([-1.0, 0.0])  # blue before red: the wrong order
+    assert term and not info["success"] and reward < -5
+    env.reset(seed=0, options={"pos": RED - [0.12, 0.0]})
+    obs, reward, term, _, _ = env.step([1.0, 0.0])
+    assert obs[2] == 1.0 and reward > 5 and not term  # red reached, now back to blue
+    env.pos = BLUE + [0.12, 0.0]
+    _, reward, term, _, info = env.step([-1.0, 0.0])
+    assert term and info["success"] and reward > 5
+    with pytest.raises(ValueError, match="unknown T-maze task"):
+        TMazeEnv("green")
+    assert set(TASK_TEXTS) == {"blue", "red", "red-then-blue"}
+
+
+def test_time_limit_is_penalised():
+    env = TMazeEnv("blue", max_steps=3)
+    env.reset(seed=1, options={"pos": [0.0, -0.9]})
+    for _ in range(3):
+        _, reward, term, trunc, _ = env.step([0.0, 0.0])
+    assert trunc and not term and reward < -4
+
+
+def test_dominant_expert_differs_before_red_and_on_the_way_back(encoder):
+    actor, ctx = load_actor(TMAZE, encoder)
+    red_arm = [[x, 0.85] for x in np.linspace(0.25, 0.75, 6)]
+    with torch.no_grad():
+        before = actor.gate(ctx.expand(6, -1), torch.tensor([[*p, 0.0] for p in red_arm])).numpy()
+        after = actor.gate(ctx.expand(6, -1), torch.tensor([[*p, 1.0] for p in red_arm])).numpy()
+    # experts: 0 = "go to the blue goal", 1 = "go to the red goal"
+    assert (before.argmax(1) == 1).all(), before
+    assert (after.argmax(1) == 0).all(), after
