@@ -13,9 +13,9 @@ TMAZE = ROOT / "training" / "bundles" / "tmaze"
 def test_walls_rewards_and_order():
     assert inside(0.0, -0.9) and inside(-0.95, 0.85) and not inside(0.5, 0.0)
     env = TMazeEnv("red-then-blue")
-    obs, _ = env.reset(seed=0, options={"pos": [0.0, 0.0]})
+    obs, _ = env.reset(seed=0, options={"pos": [0.12, 0.0]})
     obs, _, _, _, _ = env.step([1.0, 0.0])  # into the stem's wall: no move sideways
-    assert obs[0] == pytest.approx(0.0) and obs[2] == 0.0
+    assert obs[0] == pytest.approx(0.12) and obs[2] == 0.0
     env.reset(seed=0, options={"pos": BLUE + [0.12, 0.0]})
     _, reward, term, _, info = env.step([-1.0, 0.0])  # blue before red: the wrong order
     assert term and not info["success"] and reward < -5
@@ -42,8 +42,10 @@ def test_dominant_expert_differs_before_red_and_on_the_way_back(encoder):
     actor, ctx = load_actor(TMAZE, encoder)
     red_arm = [[x, 0.85] for x in np.linspace(0.25, 0.75, 6)]
     with torch.no_grad():
-        before = actor.gate(ctx.expand(6, -1), torch.tensor([[*p, 0.0] for p in red_arm])).numpy()
-        after = actor.gate(ctx.expand(6, -1), torch.tensor([[*p, 1.0] for p in red_arm])).numpy()
+        state = torch.tensor([[*p, 0.0] for p in red_arm], dtype=torch.float32)
+        before = actor.gate(ctx.expand(6, -1), state).numpy()
+        state[:, 2] = 1.0  # the same places, once red has been reached
+        after = actor.gate(ctx.expand(6, -1), state).numpy()
     # experts: 0 = "go to the blue goal", 1 = "go to the red goal"
     assert (before.argmax(1) == 1).all(), before
     assert (after.argmax(1) == 0).all(), after

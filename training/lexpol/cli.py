@@ -210,6 +210,15 @@ def cmd_tmaze(args: argparse.Namespace) -> int:
     from lexpol.tmaze import TMazeConfig, run_experiment
 
     cfg = load_config(TMazeConfig, args.config, out_dir=args.out)
+    if args.end_to_end:
+        from lexpol.tmaze import run_end_to_end
+
+        e = run_end_to_end(cfg)
+        print(f"end to end: simple tasks {e['simple_task_success_final']}, composite with a new "
+              f"gate over its frozen experts {e['composite_success_100']:.2f} "
+              f"({e['e2e_minutes']} + {e['gate_minutes']} min); action cosine to the separately "
+              f"trained experts: {json.dumps(e['action_cosine_e2e_vs_separate'])}")
+        return 0
     s = run_experiment(cfg)
     print(f"experts: blue {s['expert_success']['blue']:.2f}, red {s['expert_success']['red']:.2f} "
           f"({s['expert_minutes']} min); composite with the gate over the frozen experts: "
@@ -258,6 +267,8 @@ def build_parser() -> argparse.ArgumentParser:
     tm = sub.add_parser("tmaze", help="T-maze: frozen SAC experts composed by the gate + figure")
     tm.add_argument("config", nargs="?", help="YAML overriding TMazeConfig's defaults")
     tm.add_argument("--out", help="output folder (default runs/tmaze)")
+    tm.add_argument("--end-to-end", action="store_true",
+                    help="setting 2 (needs setting 1's experts in the output folder)")
     tm.set_defaults(func=cmd_tmaze)
 
     r = sub.add_parser("route", help="print the gate's weight on each expert for a text")

@@ -11,6 +11,9 @@ where the gate hands it a state with the flag set).
 
 Setting 1 (`run_experiment`): one SAC expert per simple task, trained and frozen; then the LEXPOL
 gate (context plus state) is trained by SAC on the composite over them, experts fixed.
+Setting 2 (`run_end_to_end`): LEXPOL (k=2) trained end to end on both simple tasks at once, its
+experts then frozen and a new gate trained on the composite; its experts' actions are compared
+with setting 1's.
 """
 
 from __future__ import annotations
@@ -306,6 +309,105 @@ def run_experiment(cfg: TMazeConfig) -> dict:
         "curves": curves,
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return summary
+
+
+def _train_two_tasks(agent: SAC, steps: int, cfg: TMazeConfig,
+                     rng: np.random.Generator) -> list[tuple[int, float, float]]:
+    """End-to-end LEXPOL on "blue" and "red" together: one env per task, one replay per task."""
+    tasks = ("blue", "red")
+    envs = [TMazeEnv(t) for t in tasks]
+    replay = MultiTaskReplay(2, steps, 3, 2)
+    obs = np.stack([e.reset(seed=int(rng.integers(1 << 30)))[0] for e in envs])
+    ids = np.arange(2)
+    curve = []
+    for step in tqdm(range(1, steps + 1), desc="end-to-end", unit="step", mininterval=2.0):
+        if step <= cfg.init_steps:
+            actions = rng.uniform(-1, 1, (2, 2)).astype(np.float32)
+        else:
+            actions = agent.act(obs, ids)
+        results = [e.step(a) for e, a in zip(envs, actions, strict=True)]
+        nxt = np.stack([r[0] for r in results])
+        replay.add(obs, actions, np.array([r[1] for r in results]), nxt,
+                   np.array([float(r[2]) for r in results]))
+        obs = nxt.copy()
+        for i, (e, r) in enumerate(zip(envs, results, strict=True)):
+            if r[2] or r[3]:
+                obs[i] = e.reset(seed=int(rng.integers(1 << 30)))[0]
+        if step > cfg.init_steps:
+            agent.update(replay.sample(cfg.batch // 2, rng))
+        if step % cfg.eval_every == 0:
+            curve.append((step, *(evaluate_tmaze(
+                lambda o, i=i: agent.act(o[None], np.array([i]), deterministic=True)[0], t)
+                for i, t in enumerate(tasks))))
+    return curve
+
+
+def expert_similarity(a: GaussianExperts, b: GaussianExperts, n: int = 2000,
+                      seed: int = 0) -> np.ndarray:
+    """Mean cosine similarity of deterministic actions, ``[i, j]`` for a's expert i and b's j,
+    over states drawn uniformly in the T (both flag values)."""
+    rng = np.random.default_rng(seed)
+    pts = []
+    while len(pts) < n:
+        x, y = rng.uniform(-1, 1, 2)
+        if inside(x, y):
+            pts.append([x, y, float(rng.integers(2))])
+    obs = torch.tensor(pts, dtype=torch.float32)
+    with torch.no_grad():
+        act_a, act_b = torch.tanh(a(obs)[0]), torch.tanh(b(obs)[0])
+    cos = torch.nn.functional.cosine_similarity(act_a[:, None], act_b[None], dim=-1)
+    return cos.mean(-1).numpy()
+
+
+def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None) -> dict:
+    """Setting 2; writes ``e2e_*`` files into ``out_dir``. Compares with the experts saved by
+    :func:`run_experiment` (``separate_experts``, default ``out_dir/experts.pt``)."""
+    out = Path(cfg.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    torch.manual_seed(cfg.seed + 1)
+    rng = np.random.default_rng(cfg.seed + 1)
+    encoder = TextEncoder(cfg.encoder)
+    ctx = {t: torch.as_tensor(encoder.encode(text))[None] for t, text in TASK_TEXTS.items()}
+    simple = torch.cat([ctx["blue"], ctx["red"]])
+    t0 = time.monotonic()
+    e2e = SAC(_sac_config(cfg, num_experts=2), simple, obs_dim=3, act_dim=2)
+    curve = _train_two_tasks(e2e, 2 * cfg.expert_steps, cfg, rng)
+    e2e_minutes = (time.monotonic() - t0) / 60
+    experts = copy.deepcopy(e2e.actor.experts)
+    torch.save(experts.state_dict(), out / "e2e_experts.pt")
+    with torch.no_grad():
+        simple_weights = e2e.actor.gate(simple).numpy()
+    gate = GatingNetwork(ctx["red-then-blue"].shape[1], 2, state_dim=3)
+    gate.fit_normalizer(torch.cat(list(ctx.values())))
+    actor = LexpolActor(experts, gate)
+    agent = SAC(_sac_config(cfg, freeze_experts=True, gate_uses_state=True),
+                ctx["red-then-blue"], actor=actor, obs_dim=3, act_dim=2)
+    t1 = time.monotonic()
+    gate_curve = _train(agent, "red-then-blue", cfg.gate_steps, cfg, "e2e gate", rng)
+    gate_minutes = (time.monotonic() - t1) / 60
+    torch.save(gate.state_dict(), out / "e2e_gate.pt")
+    plot_gate_maps(actor, ctx["red-then-blue"], ["blue", "red"], out / "e2e_gate_map.png",
+                   "LEXPOL trained end to end, experts frozen, new gate: "
+                   + TASK_TEXTS["red-then-blue"])
+    separate = GaussianExperts(2, 3, 2, cfg.hidden)
+    separate.load_state_dict(torch.load(Path(separate_experts or out / "experts.pt"),
+                                        weights_only=True))
+    sim = expert_similarity(experts, separate)
+    zero = np.zeros(1, dtype=int)
+    summary = {
+        "simple_task_success_final": {"blue": curve[-1][1], "red": curve[-1][2]},
+        "simple_task_gate_weights": {"blue": simple_weights[0].tolist(),
+                                     "red": simple_weights[1].tolist()},
+        "composite_success_100": evaluate_tmaze(
+            lambda o: agent.act(o[None], zero, deterministic=True)[0], "red-then-blue", 100),
+        "action_cosine_e2e_vs_separate": {
+            f"e2e expert {i}": {"blue expert": float(sim[i, 0]), "red expert": float(sim[i, 1])}
+            for i in range(2)},
+        "e2e_minutes": round(e2e_minutes, 2), "gate_minutes": round(gate_minutes, 2),
+        "curve_simple": curve, "curve_composite": gate_curve,
+    }
+    (out / "e2e_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
 
 
