@@ -49,3 +49,29 @@ def test_dominant_expert_differs_before_red_and_on_the_way_back(encoder):
     # experts: 0 = "go to the blue goal", 1 = "go to the red goal"
     assert (before.argmax(1) == 1).all(), before
     assert (after.argmax(1) == 0).all(), after
+
+
+def test_the_graph_hosts_the_tmaze(tmp_path):
+    """Simulator, context and gating-policy nodes run the T-maze with the committed bundle."""
+    from graph_helpers import Probe, publish_from_another_process
+    from lexpol_nodes.tools import Graph
+
+    graph = Graph(str(TMAZE / "bundle"), "tmaze-red-then-blue", log_dir=tmp_path)
+    probe = Probe()
+    try:
+        probe.spin_until(lambda: probe.node.count_subscribers("/task_description") > 0
+                         and probe.node.count_publishers("/gated_action") > 0, 90, "the graph")
+        publish_from_another_process("go to the red goal, then the blue goal")
+        probe.spin_until(lambda: probe.contexts, 30, "the context")
+        ctx = probe.contexts[-1][1]
+        assert ctx.resolved_task == "tmaze-red-then-blue"
+        probe.spin_until(lambda: sum(e.context_revision == ctx.revision
+                                     for e in probe.episodes) >= 3, 60, "three episodes")
+        episodes = [e for e in probe.episodes if e.context_revision == ctx.revision][:3]
+        assert all(e.success and e.task == "tmaze-red-then-blue" for e in episodes)
+        acts = [a for a in probe.actions if not a.hold and a.episode_id == episodes[0].episode_id]
+        assert len(acts[0].action) == 2 and list(acts[0].expert_names) == ["go-blue", "go-red"]
+        assert graph.alive()
+    finally:
+        probe.close()
+        graph.stop()

@@ -69,12 +69,17 @@ class GatedPolicy:
         encoder_id: str,
         tasks: tuple[str, ...] = (),
         metadata: dict[str, Any] | None = None,
+        obs_dim: int = OBS_DIM,
+        act_dim: int = ACT_DIM,
     ) -> None:
         if experts.k != gate.k:
             raise BundleError(f"{experts.k} experts but the gate has {gate.k} outputs")
         self.experts, self.gate = experts, gate.eval()
         self.encoder_id, self.tasks = encoder_id, tasks
         self.metadata = metadata or {}
+        if isinstance(experts, NetworkExperts):
+            obs_dim, act_dim = experts.net.obs_dim, experts.net.act_dim
+        self.obs_dim, self.act_dim = obs_dim, act_dim
 
     @property
     def expert_names(self) -> tuple[str, ...]:
@@ -95,7 +100,7 @@ class GatedPolicy:
             context-only gate gives the same weights at every step; servers cache them).
         Raises :class:`~lexpol.envs.InvalidObservationError` on NaN/inf or a wrong shape.
         """
-        obs = np.atleast_2d(check_observation(obs))
+        obs = np.atleast_2d(check_observation(obs, self.obs_dim))
         if weights is None or self.gate.state_dim:
             ctx = np.array(np.broadcast_to(np.atleast_2d(ctx), (len(obs), self.gate.ctx_dim)))
             weights = self.gate_weights(ctx, obs if self.gate.state_dim else None)
@@ -124,8 +129,8 @@ def save_bundle(policy: GatedPolicy, path: str | Path) -> Path:
         "format": BUNDLE_FORMAT,
         "catalogue_version": load_catalogue().version,
         "encoder": {"id": policy.encoder_id, "embedding_dim": gate.ctx_dim},
-        "obs_dim": OBS_DIM,
-        "act_dim": ACT_DIM,
+        "obs_dim": policy.obs_dim,
+        "act_dim": policy.act_dim,
         "experts": expert_spec,
         "gate": {"hidden": list(gate.hidden), "state_dim": gate.state_dim,
                  "head": list(gate.head_sizes) if gate.head_sizes else None},
@@ -155,7 +160,7 @@ def load_bundle(
     :param path: the bundle directory.
     :param encoder_id: refuse a bundle trained on another encoder (``None``: accept any).
     :param embedding_dim: refuse a bundle whose embedding size differs (``None``: accept any).
-    :param obs_dim: observation size of the scene it will drive.
+    :param obs_dim: observation size of the scene it will drive (MetaWorld's by default).
     :param act_dim: action size of the scene it will drive.
     """
     path = Path(path)
@@ -205,7 +210,7 @@ def load_bundle(
     else:
         raise BundleError(f"bundle {path}: unknown expert kind {exp['kind']!r}")
     return GatedPolicy(experts, gate, enc["id"], tuple(manifest.get("tasks", ())),
-                       manifest.get("metadata", {}))
+                       manifest.get("metadata", {}), b_obs, b_act)
 
 
 def _load_state(module: torch.nn.Module, tensors: dict, prefix: str, path: Path) -> None:

@@ -33,8 +33,8 @@ class Task:
     """Canonical natural-language description."""
     paraphrases: tuple[str, ...]
     """Training paraphrases of the description."""
-    scripted_policy: str
-    """Class name of the task's scripted controller in ``metaworld.policies``."""
+    scripted_policy: str | None
+    """Class name of the task's scripted controller in ``metaworld.policies`` (None: none)."""
 
     @property
     def training_texts(self) -> tuple[str, ...]:
@@ -82,7 +82,7 @@ def load_catalogue() -> TaskCatalogue:
             name=name,
             description=entry["description"].strip(),
             paraphrases=tuple(p.strip() for p in entry.get("paraphrases", [])),
-            scripted_policy=entry["scripted_policy"],
+            scripted_policy=entry.get("scripted_policy"),
         )
         for name, entry in raw["tasks"].items()
     }

@@ -122,9 +122,16 @@ def make_single_env(
     width: int = 128,
     height: int = 128,
 ) -> gym.Env:
-    """A single MetaWorld task (for serving and tests), same conventions as the vector env."""
-    _register()
+    """A single task (for serving and tests): a MetaWorld task, same conventions as the vector
+    env, or a T-maze task (``tmaze-red-then-blue``, ...; see :mod:`lexpol.tmaze`)."""
     load_catalogue().task(task)  # raises UnknownTaskError with the known names
+    if task.startswith("tmaze-"):
+        from lexpol.tmaze import TMazeEnv
+
+        env = TMazeEnv(task.removeprefix("tmaze-"))
+        env.reset(seed=seed)
+        return env
+    _register()
     env = gym.make(
         "Meta-World/MT1",
         env_name=task,

@@ -59,6 +59,9 @@ class ScriptedExperts:
 
         catalogue = load_catalogue()
         self.names = tuple(tasks)
+        missing = [t for t in self.names if not catalogue.task(t).scripted_policy]
+        if missing:
+            raise ValueError(f"no scripted controller for {missing}")
         self._policies = [
             getattr(mw_policies, catalogue.task(t).scripted_policy)() for t in self.names
         ]

@@ -91,7 +91,7 @@ class EpisodeRunner:
         self.seed, self.episode_steps = seed, episode_steps
         self.terminate_on_success = terminate_on_success
         self.render_opts = dict(render_mode="rgb_array", camera_name=camera, width=width,
-                                height=height) if render else {}
+                                height=height) if render and not task.startswith("tmaze-") else {}
         self.env = None
         self.task = ""
         self.episode_id = 0
@@ -127,8 +127,8 @@ class EpisodeRunner:
         if self._last.done:
             raise RuntimeError("episode is done: reset first")
         action = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-        if action.shape != (4,) or not np.isfinite(action).all():
-            raise ValueError(f"action must be 4 finite numbers, got {action!r}")
+        if action.shape != (self.act_dim,) or not np.isfinite(action).all():
+            raise ValueError(f"action must be {self.act_dim} finite numbers, got {action!r}")
         obs, reward, term, trunc, info = self.env.step(action)
         done = bool(term or trunc)
         success = bool(info.get("success", 0.0))  # a single env does not autoreset
@@ -139,8 +139,14 @@ class EpisodeRunner:
                                 float(reward), success, done, self._total, self._succeeded)
         return self._last
 
+    @property
+    def act_dim(self) -> int:
+        return int(self.env.action_space.shape[0])
+
     def joint_state(self) -> tuple[list[str], np.ndarray, np.ndarray]:
-        """Names, positions and velocities of the arm's and gripper's joints."""
+        """Names, positions and velocities of the arm's and gripper's joints (none in a T-maze)."""
+        if not hasattr(self.env.unwrapped, "model"):
+            return [], np.zeros(0), np.zeros(0)
         model, data = self.env.unwrapped.model, self.env.unwrapped.data
         names, pos, vel = [], [], []
         for j in range(model.njnt):

@@ -309,6 +309,7 @@ def run_experiment(cfg: TMazeConfig) -> dict:
         "curves": curves,
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    export_bundle(out)
     return summary
 
 
@@ -424,6 +425,19 @@ def load_actor(out_dir: str | Path, encoder: TextEncoder | None = None
     encoder = encoder or TextEncoder(summary["config"]["encoder"])
     ctx = torch.as_tensor(encoder.encode(TASK_TEXTS["red-then-blue"]))[None]
     return LexpolActor(experts, gate).eval(), ctx
+
+
+def export_bundle(out_dir: str | Path) -> Path:
+    """Write ``out_dir/bundle``: the trained T-maze actor as a policy bundle, which the
+    gating-policy node serves in the simulator's ``tmaze-*`` scenes."""
+    from lexpol.bundle import GatedPolicy, save_bundle
+    from lexpol.experts import NetworkExperts
+
+    actor, _ = load_actor(out_dir)
+    served = GatedPolicy(NetworkExperts(actor.experts, ["go-blue", "go-red"]), actor.gate,
+                         TextEncoder().encoder_id, ("tmaze-red-then-blue",),
+                         {"trainer": "lexpol tmaze"})
+    return save_bundle(served, Path(out_dir) / "bundle")
 
 
 def _plot_success(curves: dict[str, list], path: Path) -> None:

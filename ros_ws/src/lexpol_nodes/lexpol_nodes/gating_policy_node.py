@@ -3,7 +3,8 @@
 Subscribes: /observation (lexpol_msgs/Observation), /task_context (lexpol_msgs/TaskContext)
 Publishes:  /gated_action (lexpol_msgs/GatedAction)
 Services:   ~/load_bundle (lexpol_msgs/LoadBundle)
-Parameters: bundle (str, required: policy bundle directory)
+Parameters: bundle (str, required: policy bundle directory),
+            obs_dim (int, 39) and act_dim (int, 4): the scene's sizes (the T-maze: 3 and 2)
 A new context takes effect at the next observation. No context yet, a context from another
 encoder, or a NaN observation: the answer is a hold (zero action, hold=true), with an error
 logged for the bad inputs. A bundle that does not fit refuses to load, naming the mismatch.
@@ -24,6 +25,8 @@ class GatingPolicyNode(Node):
     def __init__(self) -> None:
         super().__init__("gating_policy")
         path = self.declare_parameter("bundle", "").value
+        self.obs_dim = self.declare_parameter("obs_dim", 39).value
+        self.act_dim = self.declare_parameter("act_dim", 4).value
         self.policy: GatedPolicy | None = None
         self.task_context: TaskContext | None = None
         self.embedding: np.ndarray | None = None
@@ -42,7 +45,7 @@ class GatingPolicyNode(Node):
 
     def _load(self, path: str) -> tuple[bool, str]:
         try:
-            policy = load_bundle(path)
+            policy = load_bundle(path, obs_dim=self.obs_dim, act_dim=self.act_dim)
         except BundleError as e:
             self.get_logger().error(f"refused bundle: {e}")
             return False, str(e)
@@ -74,7 +77,7 @@ class GatingPolicyNode(Node):
 
     def on_observation(self, obs: Observation) -> None:
         out = GatedAction(observation_stamp=obs.header.stamp, episode_id=obs.episode_id,
-                          step=obs.step, hold=True, action=[0.0, 0.0, 0.0, 0.0])
+                          step=obs.step, hold=True, action=[0.0] * self.act_dim)
         if self.policy is not None:
             out.expert_names = list(self.policy.expert_names)
         if self.policy is not None and self.embedding is not None:

@@ -64,7 +64,7 @@ class SimulatorNode(Node):
             render=p("camera_enabled", False).value, camera=p("camera_name", "corner").value,
             width=p("camera_width", 128).value, height=p("camera_height", 128).value)
         self.instruction, self.context_revision = "", 0
-        self.latest_action = np.zeros(4)
+        self.latest_action = np.zeros(self.runner.act_dim)
         self.last_publish = 0.0
         self.last_image = 0.0
 
@@ -85,6 +85,8 @@ class SimulatorNode(Node):
     # --- episodes -------------------------------------------------------------------------
     def start_episode(self, task: str | None = None, seed: int | None = None) -> StepRecord:
         rec = self.runner.reset(task, seed)
+        if len(self.latest_action) != self.runner.act_dim:  # a scene of another kind
+            self.latest_action = np.zeros(self.runner.act_dim)
         self.get_logger().info(f"episode {rec.episode_id}: {rec.task}")
         self.publish(rec)
         return rec
@@ -130,7 +132,7 @@ class SimulatorNode(Node):
     # --- callbacks ------------------------------------------------------------------------
     def on_action(self, msg: GatedAction) -> None:
         last = self.runner.last
-        if not msg.hold and len(msg.action) == 4:
+        if not msg.hold and len(msg.action) == self.runner.act_dim:
             self.latest_action = np.asarray(msg.action, dtype=np.float64)
         if self.mode != "lockstep" or msg.hold:
             return  # a hold: the arm stays; the watchdog republishes the observation

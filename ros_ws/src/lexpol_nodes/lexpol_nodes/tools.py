@@ -40,6 +40,9 @@ class Graph:
             "gating_policy_node": {"bundle": bundle},
             "simulator_node": {"task": task} | (sim_params or {}),
         }
+        if task.startswith("tmaze-"):  # the 2-D T-maze scene: its own sizes and task texts
+            params["context_node"]["tasks"] = "TMAZE"
+            params["gating_policy_node"] |= {"obs_dim": 3, "act_dim": 2}
         nodes = list(NODES)
         if record is not None:  # recorder parameters, e.g. {"output_dir": "bags"}
             params["recorder_node"] = record
