@@ -361,6 +361,12 @@ def expert_similarity(a: GaussianExperts, b: GaussianExperts, n: int = 2000,
     return cos.mean(-1).numpy()
 
 
+def skill_names(similarity: np.ndarray) -> list[str]:
+    """Name each end-to-end expert after the separately trained skill it is most like
+    (``similarity[i, j]``: e2e expert i vs. the blue (j=0) and red (j=1) experts)."""
+    return ["blue" if row[0] >= row[1] else "red" for row in similarity]
+
+
 def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None) -> dict:
     """Setting 2; writes ``e2e_*`` files into ``out_dir``. Compares with the experts saved by
     :func:`run_experiment` (``separate_experts``, default ``out_dir/experts.pt``)."""
@@ -388,13 +394,13 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
     gate_curve = _train(agent, "red-then-blue", cfg.gate_steps, cfg, "e2e gate", rng)
     gate_minutes = (time.monotonic() - t1) / 60
     torch.save(gate.state_dict(), out / "e2e_gate.pt")
-    plot_gate_maps(actor, ctx["red-then-blue"], ["blue", "red"], out / "e2e_gate_map.png",
-                   "LEXPOL trained end to end, experts frozen, new gate: "
-                   + TASK_TEXTS["red-then-blue"])
     separate = GaussianExperts(2, 3, 2, cfg.hidden)
     separate.load_state_dict(torch.load(Path(separate_experts or out / "experts.pt"),
                                         weights_only=True))
     sim = expert_similarity(experts, separate)
+    plot_gate_maps(actor, ctx["red-then-blue"], skill_names(sim), out / "e2e_gate_map.png",
+                   "LEXPOL trained end to end, experts frozen, new gate: "
+                   + TASK_TEXTS["red-then-blue"])
     zero = np.zeros(1, dtype=int)
     summary = {
         "simple_task_success_final": {"blue": curve[-1][1], "red": curve[-1][2]},
@@ -409,7 +415,15 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
         "curve_simple": curve, "curve_composite": gate_curve,
     }
     (out / "e2e_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    plot_end_to_end_curves(summary, out / "e2e_curves.png")
     return summary
+
+
+def plot_end_to_end_curves(summary: dict, path: Path) -> None:
+    """Setting 2's success curves (simple tasks end to end, then the composite's new gate)."""
+    simple = summary["curve_simple"]
+    _plot_success({"blue": [(s, b) for s, b, _ in simple], "red": [(s, r) for s, _, r in simple],
+                   "red-then-blue": summary["curve_composite"]}, path)
 
 
 def load_actor(out_dir: str | Path, encoder: TextEncoder | None = None
