@@ -1,4 +1,6 @@
-"""QoS profiles shared by the lexpol nodes and tools."""
+"""QoS profiles, topic names and message types shared by the lexpol nodes and tools."""
+
+import importlib
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -28,3 +30,9 @@ GRAPH_TOPICS = {
     TOPIC_IMAGE: ("sensor_msgs/msg/Image", False),
     TOPIC_EPISODE: ("lexpol_msgs/msg/EpisodeSummary", True),
 }
+
+
+def message_class(type_name: str):
+    """The Python class of a ROS message type ``pkg/msg/Type``."""
+    pkg, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)

@@ -17,15 +17,8 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from lexpol.bags import BagWriter
-from lexpol_nodes.qos import GRAPH_TOPICS, TOPIC_EPISODE
+from lexpol_nodes.qos import GRAPH_TOPICS, TOPIC_EPISODE, message_class
 from lexpol_nodes.runtime import run_node
-
-
-def _message_class(type_name: str):
-    import importlib
-
-    pkg, kind, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
 
 
 class RecorderNode(Node):
@@ -51,7 +44,7 @@ class RecorderNode(Node):
             qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                              else DurabilityPolicy.VOLATILE)
-            self.create_subscription(_message_class(type_name), topic,
+            self.create_subscription(message_class(type_name), topic,
                                      lambda data, t=topic: self.on_message(t, data), qos, raw=True)
         self.create_timer(self.flush_period / 2, lambda: self.writer.maybe_flush())
         self.get_logger().info(f"recording {len(self.topics)} topics to {self.writer.path}")

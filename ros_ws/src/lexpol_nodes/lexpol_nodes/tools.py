@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import array
-import importlib
 import os
 import signal
 import subprocess
@@ -150,11 +149,6 @@ def cmd_task(args: argparse.Namespace) -> int:
 
 
 # --- lexpol topic -----------------------------------------------------------------------------
-def _message_class(type_name: str):
-    pkg, kind, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
-
-
 def _to_plain(msg, max_array: int = 8):
     if hasattr(msg, "get_fields_and_field_types"):
         return {f: _to_plain(getattr(msg, f), max_array) for f in msg.get_fields_and_field_types()}
@@ -181,9 +175,9 @@ def cmd_topic(args: argparse.Namespace) -> int:
             print(f"lexpol topic echo: no topic {args.topic!r}; known: {sorted(topics)}",
                   file=sys.stderr)
             return 1
-        from lexpol_nodes.qos import LATCHED, STREAM
+        from lexpol_nodes.qos import LATCHED, STREAM, message_class
 
-        cls = _message_class(topics[args.topic][0])
+        cls = message_class(topics[args.topic][0])
         seen = [0]
 
         def show(msg) -> None:
@@ -320,7 +314,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
         return 0
     import rclpy
 
-    from lexpol_nodes.qos import GRAPH_TOPICS, LATCHED, STREAM
+    from lexpol_nodes.qos import GRAPH_TOPICS, LATCHED, STREAM, message_class
 
     topics = set(args.topics) if args.topics else None
     try:
@@ -333,7 +327,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
     for m in messages:
         if m.topic not in pubs:
             latched = GRAPH_TOPICS.get(m.topic, ("", False))[1]
-            pubs[m.topic] = node.create_publisher(_message_class(m.type_name), m.topic,
+            pubs[m.topic] = node.create_publisher(message_class(m.type_name), m.topic,
                                                   LATCHED if latched else STREAM)
     _spin_for(node, 1.0)  # discovery
     if args.wait_for_subscribers:
