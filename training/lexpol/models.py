@@ -213,6 +213,10 @@ class LexpolActor(nn.Module):
         """The evaluation action ``tanh(mean)``."""
         return torch.tanh(self.distribution(obs, ctx)[0])
 
+    def normalize_context(self, ctx: torch.Tensor) -> torch.Tensor:
+        """The context as the critics see it: the gate's fixed standardisation."""
+        return (ctx.detach() - self.gate.ctx_mean) / self.gate.ctx_std
+
 
 class TwinCritic(nn.Module):
     """Two Q networks over (state, context embedding, action), stacked as one batched MLP.

@@ -37,6 +37,10 @@ class SACConfig:
 
     algorithm: str = "sac"
     """Which trainer reads this config: ``sac`` (this one) or ``gate``."""
+    method: str = "lexpol"
+    """Actor: ``lexpol`` (gated experts), ``mtsac`` (one-hot task id) or ``care``."""
+    num_encoders: int = 6
+    """CARE's number of state encoders (paper: 6 for MT10, 10 for MT50)."""
     benchmark: str = "MT10"
     """Tasks to train on: ``MT10``, ``MT50`` or one task name."""
     encoder: str = DEFAULT_ENCODER
@@ -157,6 +161,18 @@ class SAC:
             ("cuda" if torch.cuda.is_available() else "cpu") if cfg.device == "auto"
             else cfg.device)
         n_tasks, ctx_dim = contexts.shape
+        if actor is None and cfg.method == "mtsac":
+            from lexpol.baselines import MTSACActor
+
+            actor = MTSACActor(obs_dim, ctx_dim, act_dim, cfg.expert_hidden)
+        elif actor is None and cfg.method == "care":
+            from lexpol.baselines import CAREActor
+
+            actor = CAREActor(obs_dim, ctx_dim, act_dim, cfg.num_encoders,
+                              hidden=cfg.expert_hidden)
+            actor.fit_normalizer(contexts)
+        elif actor is None and cfg.method != "lexpol":
+            raise ValueError(f"unknown method {cfg.method!r}; use lexpol, mtsac or care")
         if actor is None:
             gate = GatingNetwork(ctx_dim, cfg.num_experts, cfg.gate_hidden,
                                  obs_dim if cfg.gate_uses_state else 0, cfg.head)
@@ -188,8 +204,7 @@ class SAC:
         return torch.autocast(self.device.type, dtype=torch.bfloat16)
 
     def _critic_ctx(self, task: torch.Tensor) -> torch.Tensor:
-        gate = self.actor.gate
-        return (self.contexts[task] - gate.ctx_mean) / gate.ctx_std
+        return self.actor.normalize_context(self.contexts[task])
 
     def alpha(self, task: torch.Tensor) -> torch.Tensor:
         idx = task if self.cfg.per_task_alpha else torch.zeros_like(task)
@@ -290,6 +305,8 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     tasks = catalogue.benchmark(cfg.benchmark)
     encoder = TextEncoder(cfg.encoder)
     contexts = torch.as_tensor(encoder.encode([catalogue.task(t).description for t in tasks]))
+    if cfg.method == "mtsac":  # multi-task SAC conditions on a one-hot task id, not language
+        contexts = torch.eye(len(tasks))
 
     actor = None
     if cfg.experts_from:
@@ -341,7 +358,8 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         plot_curves({"LEXPOL (SAC)": [curve]}, out / "curve.png", xlabel="steps per task")
         if result.mean > best:
             best = result.mean
-        save_bundle(served(), out / "bundle")
+        if cfg.method == "lexpol":  # the bundle format holds gated policies
+            save_bundle(served(), out / "bundle")
 
     obs, _ = envs.reset()
     logs: dict[str, float] = {}
