@@ -23,14 +23,15 @@ def test_care_attention_is_a_distribution_and_mtsac_sees_the_task():
     assert not torch.allclose(out[0], out[1])  # same state, other task: another action
 
 
-@pytest.mark.parametrize("method", ["mtsac", "care", "lexpol"])
+@pytest.mark.parametrize("method", ["mtsac", "care", "lexpol", "lexpol_care"])
 def test_each_method_learns_the_easy_tmaze_task(method):
     """Smoke budget: 5k SAC steps on "go to the red goal" (the T-maze experts need ~4k)."""
     cfg = TMazeConfig(eval_every=5000)
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
     ctx = torch.eye(1) if method == "mtsac" else torch.randn(1, 384)
-    kw = {"num_encoders": 2} if method == "care" else {"num_experts": 2}
+    kw = {"mtsac": {}, "care": {"num_encoders": 2}, "lexpol": {"num_experts": 2},
+          "lexpol_care": {"num_encoders": 2, "num_experts": 2}}[method]
     agent = SAC(_sac_config(cfg, method=method, **kw), ctx, obs_dim=3, act_dim=2)
     zero = np.zeros(1, dtype=int)
     before = evaluate_tmaze(lambda o: agent.act(o[None], zero, deterministic=True)[0], "red")

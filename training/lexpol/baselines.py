@@ -9,6 +9,8 @@ Every actor answers ``sample(obs, ctx) -> (action, log_prob, weights)``,
 * ``CAREActor`` (Sodhani et al. 2021): ``k`` state encoders mixed by attention weights computed
   from the context embedding; the mixed encoding, concatenated with the context encoding, feeds
   one policy.
+* ``LexpolCareActor`` (the paper's LEXPOL+CARE): CARE's mixture of state encoders, each mixture
+  with its own gate: the mixed state feeds LEXPOL's gated experts.
 """
 
 from __future__ import annotations
@@ -22,12 +24,15 @@ from lexpol.encoder import ContextHead
 from lexpol.models import (
     LOG_STD_MAX,
     LOG_STD_MIN,
+    GatingNetwork,
+    GaussianExperts,
+    LexpolActor,
     StackedMLP,
     blend,
     squashed_gaussian_log_prob,
 )
 
-__all__ = ["CAREActor", "MTSACActor"]
+__all__ = ["CAREActor", "LexpolCareActor", "MTSACActor"]
 
 
 def _mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
@@ -125,3 +130,42 @@ class CAREActor(_GaussianHead):
         state = blend(weights, self.encoders(obs))
         mean, raw = self.policy(torch.cat([state, z], -1)).chunk(2, -1)
         return mean, raw, weights
+
+
+class LexpolCareActor(nn.Module):
+    """LEXPOL + CARE: language-gated state encoders, then language-gated expert policies.
+
+    :param obs_dim: observation size.
+    :param ctx_dim: size of the frozen context embedding.
+    :param act_dim: action size.
+    :param num_encoders: number of state encoders.
+    :param num_experts: number of expert policies.
+    :param feature_dim: output size of each state encoder.
+    :param hidden: hidden sizes of each expert.
+    """
+
+    def __init__(self, obs_dim: int, ctx_dim: int, act_dim: int, num_encoders: int = 6,
+                 num_experts: int = 4, feature_dim: int = 50,
+                 hidden: Sequence[int] = (400, 400, 400)) -> None:
+        super().__init__()
+        self.encoders = StackedMLP(num_encoders, obs_dim, (50,), feature_dim)
+        self.encoder_gate = GatingNetwork(ctx_dim, num_encoders)
+        self.lexpol = LexpolActor(GaussianExperts(num_experts, feature_dim, act_dim, hidden),
+                                  GatingNetwork(ctx_dim, num_experts))
+        self.gate = self.lexpol.gate  # the experts' gate (its normaliser serves the critics)
+
+    def fit_normalizer(self, embeddings: torch.Tensor) -> None:
+        self.encoder_gate.fit_normalizer(embeddings)
+        self.gate.fit_normalizer(embeddings)
+
+    def normalize_context(self, ctx: torch.Tensor) -> torch.Tensor:
+        return self.lexpol.normalize_context(ctx)
+
+    def _state(self, obs: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
+        return blend(self.encoder_gate(ctx), self.encoders(obs))
+
+    def sample(self, obs: torch.Tensor, ctx: torch.Tensor):
+        return self.lexpol.sample(self._state(obs, ctx), ctx)
+
+    def deterministic(self, obs: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
+        return self.lexpol.deterministic(self._state(obs, ctx), ctx)

@@ -38,7 +38,8 @@ class SACConfig:
     algorithm: str = "sac"
     """Which trainer reads this config: ``sac`` (this one) or ``gate``."""
     method: str = "lexpol"
-    """Actor: ``lexpol`` (gated experts), ``mtsac`` (one-hot task id) or ``care``."""
+    """Actor: ``lexpol`` (gated experts), ``mtsac`` (one-hot task id), ``care`` or
+    ``lexpol_care`` (both mixtures, each with its own gate)."""
     num_encoders: int = 6
     """CARE's number of state encoders (paper: 6 for MT10, 10 for MT50)."""
     benchmark: str = "MT10"
@@ -171,8 +172,15 @@ class SAC:
             actor = CAREActor(obs_dim, ctx_dim, act_dim, cfg.num_encoders,
                               hidden=cfg.expert_hidden)
             actor.fit_normalizer(contexts)
+        elif actor is None and cfg.method == "lexpol_care":
+            from lexpol.baselines import LexpolCareActor
+
+            actor = LexpolCareActor(obs_dim, ctx_dim, act_dim, cfg.num_encoders,
+                                    cfg.num_experts, hidden=cfg.expert_hidden)
+            actor.fit_normalizer(contexts)
         elif actor is None and cfg.method != "lexpol":
-            raise ValueError(f"unknown method {cfg.method!r}; use lexpol, mtsac or care")
+            raise ValueError(f"unknown method {cfg.method!r}; use lexpol, mtsac, care or "
+                             "lexpol_care")
         if actor is None:
             gate = GatingNetwork(ctx_dim, cfg.num_experts, cfg.gate_hidden,
                                  obs_dim if cfg.gate_uses_state else 0, cfg.head)
