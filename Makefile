@@ -6,7 +6,7 @@ ROS := source scripts/ros_env.sh &&
 export MUJOCO_GL ?= egl
 export LEXPOL_CACHE ?= $(CURDIR)/.cache/lexpol
 
-.PHONY: setup demo test test-slow lint mt10-gate bench bench-graph bench-recorder clean
+.PHONY: setup demo test lint mt10-gate bench bench-graph bench-recorder clean
 
 setup:
 	bash scripts/setup.sh
@@ -19,10 +19,6 @@ demo: setup
 test: setup
 	.venv/bin/ruff check .
 	$(ROS) python -m pytest -q -m "not slow" tests
-
-## Opt-in long-budget tests.
-test-slow: setup
-	$(ROS) python -m pytest -q -m slow tests
 
 lint: setup
 	.venv/bin/ruff check .

@@ -1,0 +1,42 @@
+"""The library behind the nodes: task resolution and the episode runner (no ROS)."""
+
+import numpy as np
+import pytest
+
+from lexpol.catalogue import UnknownTaskError, load_heldout
+from lexpol.encoder import InvalidTaskTextError
+from lexpol.experts import ScriptedExperts
+from lexpol.serving import ContextResolver, EpisodeRunner
+
+
+def test_heldout_phrasings_resolve_to_their_own_task(encoder, capsys):
+    resolver = ContextResolver(encoder, "MT10")
+    heldout = load_heldout()
+    hits = [resolver.resolve(text).task == task for task, texts in heldout.items()
+            for text in texts]
+    with capsys.disabled():
+        print(f"\nheld-out phrasings resolved to their own task: {sum(hits)}/{len(hits)}")
+    assert sum(hits) >= 0.9 * len(hits)
+    with pytest.raises(InvalidTaskTextError, match="empty"):
+        resolver.resolve("  ")
+
+
+def test_episode_runner_counts_steps_and_success():
+    runner = EpisodeRunner("reach-v3", seed=3)
+    rec = runner.reset()
+    assert (rec.episode_id, rec.step, rec.done) == (1, 0, False)
+    expert = ScriptedExperts(["reach-v3"])
+    while not rec.done:
+        rec = runner.step(expert.actions(rec.state[None])[0, 0])
+    assert rec.episode_success and rec.step < 150
+    with pytest.raises(RuntimeError, match="reset first"):
+        runner.step(np.zeros(4))
+    with pytest.raises(ValueError, match="4 finite numbers"):
+        runner.reset()
+        runner.step(np.array([np.nan, 0, 0, 0]))
+    with pytest.raises(UnknownTaskError):
+        runner.reset("fly-v3")
+    assert runner.task == "reach-v3"  # the old scene stays after a refused switch
+    names, pos, _ = runner.joint_state()
+    assert names[0] == "right_j0" and len(pos) == len(names)
+    runner.close()
