@@ -122,15 +122,21 @@ def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
                   log_dir=tmp_path, record={"output_dir": str(tmp_path), "bag_name": "killed"})
     probe = Probe()
     try:
-        probe.spin_until(lambda: probe.node.count_subscribers("/task_description") >= 2, 90,
+        # ready: the recorder listens on /observation (besides the gate and this probe); what
+        # the simulator published before that, at its start-up, no recorder could have heard
+        probe.spin_until(lambda: probe.node.count_subscribers("/task_description") >= 2
+                         and probe.node.count_subscribers("/observation") >= 3, 90,
                          "the graph and the recorder")
+        time.sleep(1.0)  # this probe sees the recorder's reader before the simulator matches it
+        t_ready = time.monotonic()
         publish_from_another_process("Open a drawer.")
         probe.spin_until(lambda: len(probe.observations) > 300, 30, "observations")
         recorder = graph.procs[graph.names.index("recorder_node")]
         t_kill = time.monotonic()
         os.kill(recorder.pid, signal.SIGKILL)
         recorder.wait()
-        old = {(o.episode_id, o.step) for t, o in probe.observations if t < t_kill - 1.0}
+        old = {(o.episode_id, o.step) for t, o in probe.observations
+               if t_ready < t < t_kill - 1.0}
     finally:
         probe.close()
         graph.stop()
