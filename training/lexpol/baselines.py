@@ -22,14 +22,13 @@ from torch import nn
 
 from lexpol.encoder import ContextHead
 from lexpol.models import (
-    LOG_STD_MAX,
-    LOG_STD_MIN,
     GatingNetwork,
     GaussianExperts,
     LexpolActor,
     StackedMLP,
     blend,
-    squashed_gaussian_log_prob,
+    bounded_log_std,
+    sample_squashed,
 )
 
 __all__ = ["CAREActor", "LexpolCareActor", "MTSACActor"]
@@ -54,13 +53,11 @@ class _GaussianHead(nn.Module):
 
     def distribution(self, obs: torch.Tensor, ctx: torch.Tensor):
         mean, raw, weights = self._mean_log_std(obs, ctx)
-        log_std = LOG_STD_MIN + 0.5 * (LOG_STD_MAX - LOG_STD_MIN) * (torch.tanh(raw) + 1.0)
-        return mean, log_std, weights
+        return mean, bounded_log_std(raw), weights
 
     def sample(self, obs: torch.Tensor, ctx: torch.Tensor):
         mean, log_std, weights = self.distribution(obs, ctx)
-        u = mean + log_std.exp() * torch.randn_like(mean)
-        return torch.tanh(u), squashed_gaussian_log_prob(u, mean, log_std), weights
+        return (*sample_squashed(mean, log_std), weights)
 
     def deterministic(self, obs: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
         return torch.tanh(self.distribution(obs, ctx)[0])

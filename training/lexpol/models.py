@@ -29,6 +29,8 @@ __all__ = [
     "StackedMLP",
     "TwinCritic",
     "blend",
+    "bounded_log_std",
+    "sample_squashed",
     "squashed_gaussian_log_prob",
 ]
 
@@ -100,8 +102,19 @@ class GaussianExperts(nn.Module):
     def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Per-expert pre-squash means and log-stds, each ``(k, B, act_dim)``."""
         mean, raw = self.net(obs).chunk(2, dim=-1)
-        log_std = LOG_STD_MIN + 0.5 * (LOG_STD_MAX - LOG_STD_MIN) * (torch.tanh(raw) + 1.0)
-        return mean, log_std
+        return mean, bounded_log_std(raw)
+
+
+def bounded_log_std(raw: torch.Tensor) -> torch.Tensor:
+    """Map a network's raw output smoothly into [LOG_STD_MIN, LOG_STD_MAX]."""
+    return LOG_STD_MIN + 0.5 * (LOG_STD_MAX - LOG_STD_MIN) * (torch.tanh(raw) + 1.0)
+
+
+def sample_squashed(mean: torch.Tensor, log_std: torch.Tensor
+                    ) -> tuple[torch.Tensor, torch.Tensor]:
+    """Reparameterised ``tanh(mean + std * eps)`` and its exact log-probability."""
+    u = mean + log_std.exp() * torch.randn_like(mean)
+    return torch.tanh(u), squashed_gaussian_log_prob(u, mean, log_std)
 
 
 def blend(weights: torch.Tensor, per_expert: torch.Tensor) -> torch.Tensor:
@@ -206,8 +219,7 @@ class LexpolActor(nn.Module):
     ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """Reparameterised action in (-1, 1), its exact log-probability, and gate weights."""
         mean, log_std, weights = self.distribution(obs, ctx)
-        u = mean + log_std.exp() * torch.randn_like(mean)
-        return torch.tanh(u), squashed_gaussian_log_prob(u, mean, log_std), weights
+        return (*sample_squashed(mean, log_std), weights)
 
     def deterministic(self, obs: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
         """The evaluation action ``tanh(mean)``."""
