@@ -6,14 +6,14 @@ ROS := source scripts/ros_env.sh &&
 export MUJOCO_GL ?= egl
 export LEXPOL_CACHE ?= $(CURDIR)/.cache/lexpol
 
-.PHONY: setup demo test lint mt10-gate bench bench-graph bench-recorder clean
+.PHONY: setup demo test lint mt10-gate mt10-100k bench bench-graph bench-recorder clean
 
 setup:
 	bash scripts/setup.sh
 
 ## Main job: the ROS 2 graph with the committed MT10 bundle, ten instructions, one episode each.
 demo: setup
-	$(ROS) lexpol demo
+	$(ROS) lexpol demo $(if $(BUNDLE),--bundle $(BUNDLE))
 
 ## Default test suite (CI): lint plus every test not marked slow.
 test: setup
@@ -27,6 +27,11 @@ lint: setup
 mt10-gate: setup
 	.venv/bin/lexpol train training/lexpol/configs/mt10-scripted-gate.yaml --bundle training/bundles/mt10-scripted-gate
 	.venv/bin/lexpol eval training/bundles/mt10-scripted-gate --seeds 100 101 102 --heldout --routing --report training/bundles/mt10-scripted-gate/report.json
+
+## The paper's MT10 100k comparison: every method and seed, resumable (days of CPU; see README).
+mt10-100k: setup
+	.venv/bin/lexpol experiment training/lexpol/configs/mt10-100k.yaml
+	.venv/bin/lexpol results runs/mt10-100k --out training/results/mt10-100k
 
 bench: setup
 	$(PY) scripts/bench_core.py

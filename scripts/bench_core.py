@@ -2,7 +2,10 @@
 1. batch-1 gated-action latency for k=4 and k=10, stacked experts vs. a Python loop over
    per-expert modules (ratio), and
 2. SAC update time at batch 1280 (128 x 10 MT10 tasks, LEXPOL k=4, 3x400), fp32 vs. bf16
-   autocast (ratio).
+   autocast (ratio),
+3. the SAC update of every method (bf16) against LEXPOL's (ratio), what an MT10 run costs, and
+4. where CUDA is present, the LEXPOL k=4 update on the GPU against this CPU (ratio; fp32 and
+   bf16 each).
 Timings are medians over repeats; the two sides of each ratio run interleaved in the same
 process, so machine noise hits both. The load average is printed: other work on this 2-core
 machine halves absolute numbers, ratios less so.
@@ -19,7 +22,7 @@ import numpy as np
 import torch
 
 from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor
-from lexpol.sac import SAC, MultiTaskReplay, SACConfig
+from lexpol.sac import METHODS, ONE_HOT_METHODS, SAC, MultiTaskReplay, SACConfig
 
 
 def median_time(fn, repeats: int, inner: int) -> float:
@@ -60,18 +63,35 @@ def latency(k: int, repeats: int) -> tuple[float, float]:
     return statistics.median(ts), statistics.median(tl)
 
 
+def update_time(agents: dict, batch: dict, updates: int) -> dict:
+    """Median seconds per update of each agent, timed interleaved after 3 warm-up updates."""
+    for agent in agents.values():
+        for _ in range(3):
+            agent.update(batch)
+    times: dict = {k: [] for k in agents}
+    for _ in range(updates):
+        for k, agent in agents.items():
+            if agent.device.type == "cuda":
+                torch.cuda.synchronize()
+            t = time.perf_counter()
+            agent.update(batch)
+            if agent.device.type == "cuda":
+                torch.cuda.synchronize()
+            times[k].append(time.perf_counter() - t)
+    return {k: statistics.median(v) for k, v in times.items()}
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--repeats", type=int, default=15, help="latency repeats (x200 calls)")
     p.add_argument("--updates", type=int, default=20, help="SAC updates timed per precision")
+    p.add_argument("--skip", type=int, nargs="*", default=[], help="sections not to run")
     args = p.parse_args()
     print(f"torch {torch.__version__}, threads {torch.get_num_threads()}, "
           f"load average {os.getloadavg()[0]:.2f} (other work lowers absolute numbers)")
 
     print("\n1. batch-1 gated action (3x400 experts, gate 2x50), median per action")
-    for k in (4, 10):
+    for k in () if 1 in args.skip else (4, 10):
         s, l_ = latency(k, args.repeats)
         print(f"   k={k:2d}: stacked {s * 1e6:7.1f} us   loop over modules {l_ * 1e6:7.1f} us   "
               f"loop/stacked = {l_ / s:.2f}x")
@@ -83,19 +103,36 @@ def main() -> None:
         rb.add(rng.normal(size=(10, 39)), rng.uniform(-1, 1, (10, 4)), rng.normal(size=10),
                rng.normal(size=(10, 39)), np.zeros(10))
     batch = rb.sample(128, rng)
-    agents = {}
-    for bf16 in (False, True):
+    language = torch.randn(10, 384)
+
+    def agent(method: str = "lexpol", bf16: bool = False, device: str = "cpu") -> SAC:
         torch.manual_seed(0)
-        agents[bf16] = SAC(SACConfig(num_experts=4, bf16=bf16, device="cpu"), torch.randn(10, 384))
-        for _ in range(3):  # warm-up
-            agents[bf16].update(batch)
-    t32, t16 = [], []
-    for _ in range(args.updates):  # interleaved
-        t32.append(median_time(lambda: agents[False].update(batch), 1, 1))
-        t16.append(median_time(lambda: agents[True].update(batch), 1, 1))
-    m32, m16 = statistics.median(t32), statistics.median(t16)
-    print(f"   fp32 {m32 * 1e3:7.1f} ms   bf16 autocast {m16 * 1e3:7.1f} ms   "
-          f"fp32/bf16 = {m32 / m16:.2f}x")
+        ctx = torch.eye(10) if method in ONE_HOT_METHODS else language
+        return SAC(SACConfig(method=method, num_experts=4, bf16=bf16, device=device), ctx)
+
+    if 2 not in args.skip:
+        t = update_time({"fp32": agent(), "bf16": agent(bf16=True)}, batch, args.updates)
+        print(f"   fp32 {t['fp32'] * 1e3:7.1f} ms   bf16 autocast {t['bf16'] * 1e3:7.1f} ms   "
+              f"fp32/bf16 = {t['fp32'] / t['bf16']:.2f}x")
+
+    if 3 not in args.skip:
+        print("\n3. SAC update of each method, bf16, batch 1280, median per update")
+        t = update_time({m: agent(m, bf16=True) for m in METHODS}, batch, args.updates)
+        for m in METHODS:
+            hours = (t[m] + 0.004) * 100_000 / 3600  # + ~4 ms of MT10 env step and action
+            print(f"   {m:20s} {t[m] * 1e3:7.1f} ms   method/LEXPOL = {t[m] / t['lexpol']:.2f}x"
+                  f"   MT10 100k steps per task: ~{hours:.1f} h")
+
+    print("\n4. LEXPOL k=4 update, CUDA vs this CPU")
+    if 4 in args.skip or not torch.cuda.is_available():
+        print("   no CUDA device here: skipped")
+        return
+    print(f"   GPU: {torch.cuda.get_device_name()}")
+    for bf16 in (False, True):
+        t = update_time({"cpu": agent(bf16=bf16), "cuda": agent(bf16=bf16, device="cuda")},
+                        batch, args.updates)
+        print(f"   {'bf16' if bf16 else 'fp32'}: CPU {t['cpu'] * 1e3:7.1f} ms   CUDA "
+              f"{t['cuda'] * 1e3:7.1f} ms   CPU/CUDA = {t['cpu'] / t['cuda']:.1f}x")
 
 
 if __name__ == "__main__":

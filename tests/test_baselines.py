@@ -1,11 +1,17 @@
-"""Baseline actors (multi-task SAC, CARE) on the shared SAC: real updates and a real smoke run."""
+"""The paper's comparison methods on the shared SAC: their mechanics and a real smoke run each."""
 
 import numpy as np
 import pytest
 import torch
 
-from lexpol.baselines import CAREActor, MTSACActor
-from lexpol.sac import SAC
+from lexpol.baselines import (
+    AMESACActor,
+    CAREActor,
+    FiLMActor,
+    MTSACActor,
+    SoftModularizationActor,
+)
+from lexpol.sac import METHODS, ONE_HOT_METHODS, SAC, SACConfig, build_actor
 from lexpol.tmaze import TMazeConfig, _sac_config, _train, evaluate_tmaze
 
 
@@ -23,15 +29,52 @@ def test_care_attention_is_a_distribution_and_mtsac_sees_the_task():
     assert not torch.allclose(out[0], out[1])  # same state, other task: another action
 
 
-@pytest.mark.parametrize("method", ["mtsac", "care", "lexpol", "lexpol_care"])
+def test_film_routing_and_attention_condition_on_the_task():
+    torch.manual_seed(0)
+    obs = torch.randn(1, 39).expand(3, -1)
+    film = FiLMActor(39, 384, 4, hidden=(64, 64))
+    film.fit_normalizer(torch.randn(10, 384))
+    ctx = torch.randn(3, 384)
+    with torch.no_grad():  # starts near the unconditioned policy, then the context matters
+        film.film.weight.normal_()
+    out = film.deterministic(obs, ctx)
+    assert not torch.allclose(out[0], out[1])
+
+    soft = SoftModularizationActor(39, 10, 4, num_layers=3, num_modules=4, module_dim=32,
+                                   embed_dim=32)
+    probs = soft.routing(obs, torch.eye(10)[:3])
+    assert [p.shape for p in probs] == [(3, 4, 4), (3, 4, 4), (3, 4)]
+    for p in probs:
+        torch.testing.assert_close(p.sum(-1), torch.ones(p.shape[:-1]))
+    assert not torch.allclose(probs[0][0], probs[0][1])  # same state, other task: other wiring
+
+    ame = AMESACActor(39, 10, 4, num_experts=3, backbone_dim=32, value_dim=32, hidden=(32,))
+    _, logp, w = ame.sample(obs, torch.eye(10)[:3])
+    assert w.shape == (3, 3) and logp.shape == (3,)
+    torch.testing.assert_close(w.sum(-1), torch.ones(3))
+    assert not torch.allclose(w[0], w[1])
+
+
+def test_every_method_builds_and_one_hot_methods_see_no_language():
+    for method in METHODS:
+        cfg = SACConfig(method=method, expert_hidden=(32, 32), num_experts=2, num_encoders=2)
+        ctx = torch.eye(3) if method in ONE_HOT_METHODS else torch.randn(3, 384)
+        actor = build_actor(cfg, ctx)
+        a, logp, _ = actor.sample(torch.randn(3, 39), ctx)
+        assert a.shape == (3, 4) and torch.isfinite(logp).all() and a.abs().max() < 1
+    with pytest.raises(ValueError, match="unknown method 'dqn'"):
+        build_actor(SACConfig(method="dqn"), torch.eye(3))
+
+
+@pytest.mark.parametrize("method", METHODS)
 def test_each_method_learns_the_easy_tmaze_task(method):
     """Smoke budget: 5k SAC steps on "go to the red goal" (the T-maze experts need ~4k)."""
     cfg = TMazeConfig(eval_every=5000)
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
-    ctx = torch.eye(1) if method == "mtsac" else torch.randn(1, 384)
-    kw = {"mtsac": {}, "care": {"num_encoders": 2}, "lexpol": {"num_experts": 2},
-          "lexpol_care": {"num_encoders": 2, "num_experts": 2}}[method]
+    ctx = torch.eye(1) if method in ONE_HOT_METHODS else torch.randn(1, 384)
+    kw = {"care": {"num_encoders": 2}, "lexpol": {"num_experts": 2}, "amesac": {"num_experts": 2},
+          "lexpol_care": {"num_encoders": 2, "num_experts": 2}}.get(method, {})
     agent = SAC(_sac_config(cfg, method=method, **kw), ctx, obs_dim=3, act_dim=2)
     zero = np.zeros(1, dtype=int)
     before = evaluate_tmaze(lambda o: agent.act(o[None], zero, deterministic=True)[0], "red")

@@ -157,3 +157,34 @@ def test_gating_node_refuses_a_bundle_that_does_not_fit(tmp_path):
                           "-p", f"bundle:={bad}"], capture_output=True, text=True, timeout=60)
     assert out.returncode != 0
     assert "missing weights.safetensors" in out.stdout + out.stderr
+
+
+def test_the_end_to_end_sac_bundle_serves_by_name(tmp_path):
+    """The committed end-to-end LEXPOL bundle (SAC experts and gate), named, drives the arm: every
+    served action is the bundle's own action for that observation and context."""
+    from lexpol.bundle import load_bundle
+
+    graph = Graph("mt10-lexpol-sac", "reach-v3", log_dir=tmp_path)
+    probe = Probe()
+    try:
+        probe.spin_until(lambda: probe.node.count_publishers(TOPIC_ACTION) > 0
+                         and probe.node.count_subscribers("/task_description") > 0, 90,
+                         "the graph")
+        publish_from_another_process("Reach the goal position.")
+        probe.spin_until(lambda: probe.contexts, 30, "the task context")
+        ctx = probe.contexts[-1][1]
+        probe.spin_until(lambda: sum(a.context_revision == ctx.revision and not a.hold
+                                     for a in probe.actions) >= 20, 60, "20 served actions")
+        policy = load_bundle("mt10-lexpol-sac")
+        states = {(o.episode_id, o.step): np.array(o.state) for _, o in probe.observations}
+        served = [a for a in probe.actions if a.context_revision == ctx.revision and not a.hold
+                  and (a.episode_id, a.step) in states]
+        assert len(served) >= 20
+        assert len(served[0].gate_weights) == policy.experts.k
+        for a in served:
+            expected = policy.act(states[(a.episode_id, a.step)], np.array(ctx.embedding))
+            np.testing.assert_allclose(a.action, expected.action[0], atol=1e-4)
+        assert graph.alive()
+    finally:
+        probe.close()
+        graph.stop()

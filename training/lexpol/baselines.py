@@ -1,4 +1,4 @@
-"""Baseline actors for :class:`lexpol.sac.SAC`: multi-task SAC and CARE.
+"""Baseline actors for :class:`lexpol.sac.SAC`: the paper's comparison methods.
 
 Every actor answers ``sample(obs, ctx) -> (action, log_prob, weights)``,
 ``deterministic(obs, ctx)`` and ``normalize_context(ctx)`` (what the critics see), like
@@ -11,6 +11,15 @@ Every actor answers ``sample(obs, ctx) -> (action, log_prob, weights)``,
   one policy.
 * ``LexpolCareActor`` (the paper's LEXPOL+CARE): CARE's mixture of state encoders, each mixture
   with its own gate: the mixed state feeds LEXPOL's gated experts.
+* ``FiLMActor`` (SAC + FiLM, Perez et al. 2018): the language context scales and shifts every
+  hidden layer of one policy.
+* ``SoftModularizationActor`` (Yang et al. 2020): a routing network fed by the state and task
+  embeddings softly wires layers of shared modules, per sample.
+* ``AMESACActor`` (AMESAC-style, Cheng et al. 2023): experts on a shared state backbone emit keys
+  and values; a query from a task embedding learned from the one-hot id attends over them.
+
+The one-hot methods (multi-task SAC, Soft Modularization, AMESAC) see no language; the others see
+the frozen sentence embedding of the task description.
 """
 
 from __future__ import annotations
@@ -31,7 +40,14 @@ from lexpol.models import (
     sample_squashed,
 )
 
-__all__ = ["CAREActor", "LexpolCareActor", "MTSACActor"]
+__all__ = [
+    "AMESACActor",
+    "CAREActor",
+    "FiLMActor",
+    "LexpolCareActor",
+    "MTSACActor",
+    "SoftModularizationActor",
+]
 
 
 def _mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
@@ -63,6 +79,22 @@ class _GaussianHead(nn.Module):
         return torch.tanh(self.distribution(obs, ctx)[0])
 
 
+class _NormalizedContext(nn.Module):
+    """Fixed standardisation of the frozen embeddings, as the LEXPOL gate does (critics see it)."""
+
+    def _init_normalizer(self, ctx_dim: int) -> None:
+        self.register_buffer("ctx_mean", torch.zeros(ctx_dim))
+        self.register_buffer("ctx_std", torch.ones(ctx_dim))
+
+    @torch.no_grad()
+    def fit_normalizer(self, embeddings: torch.Tensor) -> None:
+        self.ctx_mean.copy_(embeddings.mean(0))
+        self.ctx_std.copy_(embeddings.std(0).clamp(min=1e-3) if len(embeddings) > 1 else 1.0)
+
+    def normalize_context(self, ctx: torch.Tensor) -> torch.Tensor:
+        return (ctx.detach() - self.ctx_mean) / self.ctx_std
+
+
 class MTSACActor(_GaussianHead):
     """Multi-task SAC: a 3x400 policy over ``[state, context]``.
 
@@ -86,7 +118,7 @@ class MTSACActor(_GaussianHead):
         return mean, raw, None
 
 
-class CAREActor(_GaussianHead):
+class CAREActor(_GaussianHead, _NormalizedContext):
     """CARE: a language-gated mixture of state encoders feeding one policy.
 
     :param obs_dim: observation size.
@@ -105,21 +137,11 @@ class CAREActor(_GaussianHead):
                  hidden: Sequence[int] = (400, 400, 400)) -> None:
         super().__init__()
         self.act_dim = act_dim
-        self.register_buffer("ctx_mean", torch.zeros(ctx_dim))
-        self.register_buffer("ctx_std", torch.ones(ctx_dim))
+        self._init_normalizer(ctx_dim)
         self.encoders = StackedMLP(num_encoders, obs_dim, encoder_hidden, feature_dim)
         self.context = ContextHead(ctx_dim, context_hidden)
         self.attention = nn.Linear(self.context.out_dim, num_encoders)
         self.policy = _mlp(feature_dim + self.context.out_dim, hidden, 2 * act_dim)
-
-    @torch.no_grad()
-    def fit_normalizer(self, embeddings: torch.Tensor) -> None:
-        """Fixed standardisation of the frozen embeddings, as the LEXPOL gate does."""
-        self.ctx_mean.copy_(embeddings.mean(0))
-        self.ctx_std.copy_(embeddings.std(0).clamp(min=1e-3) if len(embeddings) > 1 else 1.0)
-
-    def normalize_context(self, ctx: torch.Tensor) -> torch.Tensor:
-        return (ctx.detach() - self.ctx_mean) / self.ctx_std
 
     def _mean_log_std(self, obs, ctx):
         z = self.context(self.normalize_context(ctx))
@@ -166,3 +188,139 @@ class LexpolCareActor(nn.Module):
 
     def deterministic(self, obs: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
         return self.lexpol.deterministic(self._state(obs, ctx), ctx)
+
+
+class FiLMActor(_GaussianHead, _NormalizedContext):
+    """SAC + FiLM: ``h <- relu((1 + gamma(c)) * W h + beta(c))`` at every hidden layer.
+
+    :param obs_dim: observation size.
+    :param ctx_dim: size of the frozen context embedding.
+    :param act_dim: action size.
+    :param hidden: hidden sizes of the policy.
+    :param context_hidden: the context encoder producing ``c`` (two layers of 50, as CARE's).
+    """
+
+    def __init__(self, obs_dim: int, ctx_dim: int, act_dim: int,
+                 hidden: Sequence[int] = (400, 400, 400),
+                 context_hidden: Sequence[int] = (50, 50)) -> None:
+        super().__init__()
+        self.act_dim = act_dim
+        self._init_normalizer(ctx_dim)
+        self.context = ContextHead(ctx_dim, context_hidden)
+        dims = [obs_dim, *hidden]
+        self.layers = nn.ModuleList(nn.Linear(a, b) for a, b in zip(dims[:-1], dims[1:],
+                                                                   strict=True))
+        self.film = nn.Linear(self.context.out_dim, 2 * sum(hidden))
+        with torch.no_grad():  # start as the unconditioned policy: gamma = beta = 0
+            self.film.weight.mul_(0.01)
+            self.film.bias.zero_()
+        self.out = nn.Linear(dims[-1], 2 * act_dim)
+        self._splits = [w for width in hidden for w in (width, width)]
+
+    def _mean_log_std(self, obs, ctx):
+        film = self.film(self.context(self.normalize_context(ctx))).split(self._splits, -1)
+        h = obs
+        for i, layer in enumerate(self.layers):
+            gamma, beta = film[2 * i], film[2 * i + 1]
+            h = torch.relu((1.0 + gamma) * layer(h) + beta)
+        mean, raw = self.out(h).chunk(2, -1)
+        return mean, raw, None
+
+
+class SoftModularizationActor(_GaussianHead):
+    """Soft Modularization: ``num_layers`` layers of ``num_modules`` shared modules, wired per
+    sample by routing probabilities computed from ``f(state) * g(task)``.
+
+    Routing as in Yang et al. (2020): ``p^1 = W_d^1 relu(f*g)``,
+    ``p^{l+1} = W_d^{l+1} (relu(W_u^l p^l) * f*g)``, each a softmax over the source modules; the
+    last routing mixes the last layer's modules into the output head.
+
+    :param obs_dim: observation size.
+    :param ctx_dim: task context size (a one-hot id in the paper's comparison).
+    :param act_dim: action size.
+    :param num_layers: layers of modules.
+    :param num_modules: modules per layer.
+    :param module_dim: width of each module.
+    :param embed_dim: width of the state and task embeddings.
+    """
+
+    def __init__(self, obs_dim: int, ctx_dim: int, act_dim: int, num_layers: int = 2,
+                 num_modules: int = 2, module_dim: int = 400, embed_dim: int = 400) -> None:
+        super().__init__()
+        self.act_dim, self.n = act_dim, num_modules
+        self.state_embed = _mlp(obs_dim, (embed_dim,), embed_dim)
+        self.task_embed = nn.Linear(ctx_dim, embed_dim, bias=False)
+        dims = [embed_dim] + [module_dim] * num_layers
+        self.modules_per_layer = nn.ModuleList(
+            StackedMLP(num_modules, a, (), b) for a, b in zip(dims[:-1], dims[1:], strict=True))
+        # num_layers - 1 routings between layers (n x n each) and one into the output (n)
+        outs = [num_modules * num_modules] * (num_layers - 1) + [num_modules]
+        self.route_down = nn.ModuleList(nn.Linear(embed_dim, o) for o in outs)
+        self.route_up = nn.ModuleList(nn.Linear(o, embed_dim) for o in outs[:-1])
+        self.head = nn.Linear(module_dim, 2 * act_dim)
+
+    def normalize_context(self, ctx: torch.Tensor) -> torch.Tensor:
+        return ctx
+
+    def routing(self, obs: torch.Tensor, ctx: torch.Tensor) -> list[torch.Tensor]:
+        """Routing probabilities: ``(B, n, n)`` between layers, then ``(B, n)`` into the head."""
+        h = torch.relu(self.state_embed(obs)) * self.task_embed(ctx.detach())
+        probs, logits = [], self.route_down[0](torch.relu(h))
+        for i in range(len(self.route_down)):
+            if i > 0:
+                logits = self.route_down[i](torch.relu(self.route_up[i - 1](
+                    probs[-1].flatten(1))) * h)
+            shape = (-1, self.n, self.n) if i < len(self.route_down) - 1 else (-1, self.n)
+            probs.append(torch.softmax(logits.view(shape), -1))
+        return probs
+
+    def _mean_log_std(self, obs, ctx):
+        probs = self.routing(obs, ctx)
+        x = torch.relu(self.modules_per_layer[0](torch.relu(self.state_embed(obs))))  # (n, B, d)
+        for layer, p in zip(self.modules_per_layer[1:], probs[:-1], strict=True):
+            mixed = torch.einsum("bji,ibd->jbd", p, x)  # module j's input: its routed mixture
+            x = torch.relu(layer(mixed))
+        mean, raw = self.head(blend(probs[-1], x)).chunk(2, -1)
+        return mean, raw, probs[-1]
+
+
+class AMESACActor(_GaussianHead):
+    """AMESAC-style attention over experts, without language.
+
+    A shared backbone encodes the state; each of ``num_experts`` experts maps the backbone
+    features to a key and a value; a query from a task embedding (learned from the one-hot id)
+    attends over the keys; the attended value, with the task embedding, feeds the policy head.
+
+    :param obs_dim: observation size.
+    :param ctx_dim: task context size (one-hot id).
+    :param act_dim: action size.
+    :param num_experts: number of experts.
+    :param backbone_dim: width of the shared backbone.
+    :param key_dim: size of keys and queries.
+    :param value_dim: size of each expert's value.
+    :param task_dim: size of the learned task embedding.
+    :param hidden: hidden sizes of the policy head.
+    """
+
+    def __init__(self, obs_dim: int, ctx_dim: int, act_dim: int, num_experts: int = 4,
+                 backbone_dim: int = 400, key_dim: int = 64, value_dim: int = 400,
+                 task_dim: int = 50, hidden: Sequence[int] = (400, 400)) -> None:
+        super().__init__()
+        self.act_dim, self.key_dim = act_dim, key_dim
+        self.backbone = _mlp(obs_dim, (backbone_dim,), backbone_dim)
+        self.experts = StackedMLP(num_experts, backbone_dim, (backbone_dim,), key_dim + value_dim)
+        self.task = nn.Linear(ctx_dim, task_dim, bias=False)
+        self.query = nn.Linear(task_dim, key_dim)
+        self.policy = _mlp(value_dim + task_dim, hidden, 2 * act_dim)
+
+    def normalize_context(self, ctx: torch.Tensor) -> torch.Tensor:
+        return ctx
+
+    def _mean_log_std(self, obs, ctx):
+        e = self.task(ctx.detach())
+        kv = self.experts(torch.relu(self.backbone(obs)))  # (k, B, key + value)
+        keys, values = kv[..., :self.key_dim], kv[..., self.key_dim:]
+        scores = torch.einsum("bd,kbd->bk", self.query(e), keys) / self.key_dim ** 0.5
+        weights = torch.softmax(scores, -1)
+        mean, raw = self.policy(torch.cat([blend(weights, values), e], -1)).chunk(2, -1)
+        return mean, raw, weights

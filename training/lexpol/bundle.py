@@ -6,7 +6,8 @@ Layout::
       manifest.json         # format, sizes, encoder, expert specs, gate spec, catalogue version
       weights.safetensors   # gate.* (and experts.* for network experts)
 
-``save_bundle`` writes it, ``load_bundle`` validates it and returns a :class:`GatedPolicy`,
+``save_bundle`` writes it, ``load_bundle`` validates it (a path, or the name of a bundle committed
+under ``training/bundles/``, see :data:`COMMITTED_BUNDLES`) and returns a :class:`GatedPolicy`,
 refusing a bundle whose files, sizes, encoder or catalogue version do not fit, with a
 :class:`BundleError` that names the mismatch.
 """
@@ -28,12 +29,15 @@ from lexpol.experts import FrozenExperts, NetworkExperts, ScriptedExperts
 from lexpol.models import GatingNetwork, GaussianExperts
 
 __all__ = [
-    "BUNDLE_FORMAT", "BundleError", "GatedAction", "GatedPolicy", "load_bundle", "save_bundle",
+    "BUNDLE_FORMAT", "COMMITTED_BUNDLES", "BundleError", "GatedAction", "GatedPolicy",
+    "committed_bundles", "load_bundle", "resolve_bundle", "save_bundle",
 ]
 
 BUNDLE_FORMAT = "lexpol-bundle/1"
 MANIFEST = "manifest.json"
 WEIGHTS = "weights.safetensors"
+COMMITTED_BUNDLES = Path(__file__).resolve().parent.parent / "bundles"
+"""The bundles that ship with lexpol (``training/bundles``), loadable by name."""
 
 
 class BundleError(ValueError):
@@ -147,6 +151,25 @@ def _require(cond: bool, msg: str) -> None:
         raise BundleError(msg)
 
 
+def committed_bundles() -> list[str]:
+    """Names of the bundles under :data:`COMMITTED_BUNDLES`."""
+    if not COMMITTED_BUNDLES.is_dir():
+        return []
+    return sorted(p.name for p in COMMITTED_BUNDLES.iterdir() if (p / MANIFEST).is_file())
+
+
+def resolve_bundle(path_or_name: str | Path) -> Path:
+    """A bundle directory: ``path_or_name`` itself, or the committed bundle of that name."""
+    path = Path(path_or_name)
+    if path.exists() or len(path.parts) != 1:
+        return path
+    committed = COMMITTED_BUNDLES / path
+    if (committed / MANIFEST).is_file():
+        return committed
+    raise BundleError(f"no bundle {str(path_or_name)!r}: not a directory, nor a committed bundle "
+                      f"({', '.join(committed_bundles()) or 'none'})")
+
+
 def load_bundle(
     path: str | Path,
     *,
@@ -157,13 +180,13 @@ def load_bundle(
 ) -> GatedPolicy:
     """Load and validate a bundle.
 
-    :param path: the bundle directory.
+    :param path: the bundle directory, or the name of a committed bundle.
     :param encoder_id: refuse a bundle trained on another encoder (``None``: accept any).
     :param embedding_dim: refuse a bundle whose embedding size differs (``None``: accept any).
     :param obs_dim: observation size of the scene it will drive (MetaWorld's by default).
     :param act_dim: action size of the scene it will drive.
     """
-    path = Path(path)
+    path = resolve_bundle(path)
     _require(path.is_dir(), f"bundle {path} is not a directory")
     for name in (MANIFEST, WEIGHTS):
         _require((path / name).is_file(), f"bundle {path} is missing {name}")

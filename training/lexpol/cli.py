@@ -64,6 +64,42 @@ def cmd_train(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_experiment(args: argparse.Namespace) -> int:
+    from lexpol.config import config_to_yaml, load_config
+    from lexpol.experiment import ExperimentConfig, plan_runs, run_experiment
+
+    if args.defaults:
+        print(config_to_yaml(ExperimentConfig()), end="")
+        return 0
+    if not args.config:
+        raise SystemExit("lexpol experiment: give a config file (or --defaults)")
+    exp = load_config(ExperimentConfig, args.config)
+    if args.parallel:
+        exp.parallel = args.parallel
+    if args.ray or args.ray_address:
+        exp.ray, exp.ray_address = True, args.ray_address or exp.ray_address
+    if args.plan:
+        for run in plan_runs(exp):
+            state = "complete" if run.done() else (
+                "resumable" if (run.folder / "checkpoint.pt").is_file() else "not started")
+            print(f"{run.label:40s} {state:12s} {run.folder}")
+        return 0
+    run_experiment(exp)
+    from lexpol.results import write_results
+
+    print(write_results(Path(exp.out_dir) / exp.name))
+    return 0
+
+
+def cmd_results(args: argparse.Namespace) -> int:
+    from lexpol.results import write_results
+
+    table = write_results(args.experiment, args.out)
+    print(table)
+    print(f"written: {Path(args.out or args.experiment) / 'table.md'}, results.json, curves.png")
+    return 0
+
+
 def cmd_eval(args: argparse.Namespace) -> int:
     from lexpol.bundle import load_bundle
     from lexpol.catalogue import load_catalogue, load_heldout
@@ -239,6 +275,21 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--out", help="override out_dir")
     t.add_argument("--bundle", help="also copy the resulting bundle to this directory")
     t.set_defaults(func=cmd_train)
+
+    x = sub.add_parser("experiment", help="methods x seeds from one config: resumable runs")
+    x.add_argument("config", nargs="?", help="YAML experiment config (see --defaults)")
+    x.add_argument("--defaults", action="store_true", help="print every option with its doc")
+    x.add_argument("--plan", action="store_true", help="list the runs and their state, run none")
+    x.add_argument("--parallel", type=int, help="override parallel (runs at once here)")
+    x.add_argument("--ray", action="store_true", help="run on a local Ray")
+    x.add_argument("--ray-address", help="run on the Ray cluster at this address")
+    x.set_defaults(func=cmd_experiment)
+
+    rs = sub.add_parser("results", help="the paper's table and curves from an experiment folder")
+    rs.add_argument("experiment", help="experiment folder (OUT_DIR/NAME of lexpol experiment)")
+    rs.add_argument("--out", help="write table.md, results.json, curves.png and the run files "
+                                  "here (default: the experiment folder)")
+    rs.set_defaults(func=cmd_results)
 
     e = sub.add_parser("eval", help="evaluate a bundle by the paper's protocol")
     e.add_argument("bundle")

@@ -35,6 +35,7 @@ from lexpol.envs import EPISODE_STEPS, make_vector_env, step_success
 from lexpol.evaluation import LearningCurve, evaluate, plot_curves
 from lexpol.experts import FrozenExperts, ScriptedExperts
 from lexpol.models import GatingNetwork
+from lexpol.sac import save_checkpoint
 
 __all__ = ["GateTrainConfig", "train_gate"]
 
@@ -144,9 +145,9 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
             save_bundle(served, out / "bundle")
         curve.write_csv(out / "curve.csv")
         plot_curves({"gate": [curve]}, out / "curve.png", xlabel="episodes per task")
-        torch.save({"gate": gate.state_dict(), "opt": opt.state_dict(), "baseline": baseline,
-                    "episodes_done": episodes_done, "curve": curve, "best": best, "rng": rng},
-                   ckpt)
+        save_checkpoint({"gate": gate.state_dict(), "opt": opt.state_dict(),
+                             "baseline": baseline, "episodes_done": episodes_done,
+                             "curve": curve, "best": best, "rng": rng}, ckpt)
 
     envs = make_vector_env(cfg.benchmark, seed=cfg.seed + int(episodes_done.sum()),
                            episode_steps=cfg.episode_steps, terminate_on_success=True)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import contextlib
 import copy
 import json
+import os
+import sys
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -28,7 +30,13 @@ from lexpol.evaluation import LearningCurve, evaluate, plot_curves
 from lexpol.experts import NetworkExperts
 from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor, TwinCritic
 
-__all__ = ["SAC", "MultiTaskReplay", "SACConfig", "train_sac"]
+__all__ = ["METHODS", "ONE_HOT_METHODS", "SAC", "MultiTaskReplay", "SACConfig", "build_actor",
+           "save_checkpoint", "train_sac"]
+
+METHODS = ("lexpol", "care", "lexpol_care", "film", "mtsac", "soft_modularization", "amesac")
+"""Actors SAC trains (``method:``); the paper's one SAC per task is ``mtsac`` on one task."""
+ONE_HOT_METHODS = ("mtsac", "soft_modularization", "amesac")
+"""Methods conditioned on a one-hot task id instead of the language embedding."""
 
 
 @dataclass
@@ -38,8 +46,8 @@ class SACConfig:
     algorithm: str = "sac"
     """Which trainer reads this config: ``sac`` (this one) or ``gate``."""
     method: str = "lexpol"
-    """Actor: ``lexpol`` (gated experts), ``mtsac`` (one-hot task id), ``care`` or
-    ``lexpol_care`` (both mixtures, each with its own gate)."""
+    """Actor: ``lexpol`` (gated experts), ``care``, ``lexpol_care`` (both mixtures, each with
+    its own gate), ``film``, or the one-hot ``mtsac``, ``soft_modularization``, ``amesac``."""
     num_encoders: int = 6
     """CARE's number of state encoders (paper: 6 for MT10, 10 for MT50)."""
     benchmark: str = "MT10"
@@ -47,7 +55,7 @@ class SACConfig:
     encoder: str = DEFAULT_ENCODER
     """Text encoder id or local Hugging Face model folder."""
     num_experts: int = 4
-    """k, the number of sub-policies."""
+    """k, the number of sub-policies (LEXPOL) or of attended experts (AMESAC)."""
     expert_hidden: tuple[int, ...] = (400, 400, 400)
     """Hidden sizes of each expert (paper: three layers of 400)."""
     critic_hidden: tuple[int, ...] = (400, 400, 400)
@@ -102,6 +110,45 @@ class SACConfig:
     """Seed of torch, numpy and the envs."""
     out_dir: str = "runs/sac"
     """Where curve, checkpoint and bundle are written."""
+
+
+def build_actor(cfg: SACConfig, contexts: torch.Tensor, obs_dim: int = OBS_DIM,
+                act_dim: int = ACT_DIM) -> torch.nn.Module:
+    """The actor ``cfg.method`` names, sized by ``cfg``; context normalisers fitted to ``contexts``.
+    """
+    from lexpol import baselines
+
+    ctx_dim = contexts.shape[1]
+    hidden = cfg.expert_hidden
+    builders = {
+        "lexpol": lambda: _lexpol_actor(cfg, ctx_dim, obs_dim, act_dim),
+        "care": lambda: baselines.CAREActor(obs_dim, ctx_dim, act_dim, cfg.num_encoders,
+                                            hidden=hidden),
+        "lexpol_care": lambda: baselines.LexpolCareActor(obs_dim, ctx_dim, act_dim,
+                                                         cfg.num_encoders, cfg.num_experts,
+                                                         hidden=hidden),
+        "film": lambda: baselines.FiLMActor(obs_dim, ctx_dim, act_dim, hidden),
+        "mtsac": lambda: baselines.MTSACActor(obs_dim, ctx_dim, act_dim, hidden),
+        "soft_modularization": lambda: baselines.SoftModularizationActor(
+            obs_dim, ctx_dim, act_dim, module_dim=hidden[0], embed_dim=hidden[0]),
+        "amesac": lambda: baselines.AMESACActor(obs_dim, ctx_dim, act_dim, cfg.num_experts,
+                                                backbone_dim=hidden[0], value_dim=hidden[0],
+                                                hidden=hidden[1:] or hidden),
+    }
+    if cfg.method not in builders:
+        raise ValueError(f"unknown method {cfg.method!r}; use one of {', '.join(METHODS)}")
+    actor = builders[cfg.method]()
+    if cfg.method == "lexpol":
+        actor.gate.fit_normalizer(contexts)
+    elif hasattr(actor, "fit_normalizer"):
+        actor.fit_normalizer(contexts)
+    return actor
+
+
+def _lexpol_actor(cfg: SACConfig, ctx_dim: int, obs_dim: int, act_dim: int) -> LexpolActor:
+    gate = GatingNetwork(ctx_dim, cfg.num_experts, cfg.gate_hidden,
+                         obs_dim if cfg.gate_uses_state else 0, cfg.head)
+    return LexpolActor(GaussianExperts(cfg.num_experts, obs_dim, act_dim, cfg.expert_hidden), gate)
 
 
 class MultiTaskReplay:
@@ -162,31 +209,8 @@ class SAC:
             ("cuda" if torch.cuda.is_available() else "cpu") if cfg.device == "auto"
             else cfg.device)
         n_tasks, ctx_dim = contexts.shape
-        if actor is None and cfg.method == "mtsac":
-            from lexpol.baselines import MTSACActor
-
-            actor = MTSACActor(obs_dim, ctx_dim, act_dim, cfg.expert_hidden)
-        elif actor is None and cfg.method == "care":
-            from lexpol.baselines import CAREActor
-
-            actor = CAREActor(obs_dim, ctx_dim, act_dim, cfg.num_encoders,
-                              hidden=cfg.expert_hidden)
-            actor.fit_normalizer(contexts)
-        elif actor is None and cfg.method == "lexpol_care":
-            from lexpol.baselines import LexpolCareActor
-
-            actor = LexpolCareActor(obs_dim, ctx_dim, act_dim, cfg.num_encoders,
-                                    cfg.num_experts, hidden=cfg.expert_hidden)
-            actor.fit_normalizer(contexts)
-        elif actor is None and cfg.method != "lexpol":
-            raise ValueError(f"unknown method {cfg.method!r}; use lexpol, mtsac, care or "
-                             "lexpol_care")
         if actor is None:
-            gate = GatingNetwork(ctx_dim, cfg.num_experts, cfg.gate_hidden,
-                                 obs_dim if cfg.gate_uses_state else 0, cfg.head)
-            gate.fit_normalizer(contexts)
-            actor = LexpolActor(GaussianExperts(cfg.num_experts, obs_dim, act_dim,
-                                                cfg.expert_hidden), gate)
+            actor = build_actor(cfg, contexts, obs_dim, act_dim)
         self.actor = actor.to(self.device)
         self.contexts = contexts.to(self.device)
         self.critic = TwinCritic(obs_dim, ctx_dim, act_dim, cfg.critic_hidden).to(self.device)
@@ -313,7 +337,7 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     tasks = catalogue.benchmark(cfg.benchmark)
     encoder = TextEncoder(cfg.encoder)
     contexts = torch.as_tensor(encoder.encode([catalogue.task(t).description for t in tasks]))
-    if cfg.method == "mtsac":  # multi-task SAC conditions on a one-hot task id, not language
+    if cfg.method in ONE_HOT_METHODS:  # these condition on a one-hot task id, not language
         contexts = torch.eye(len(tasks))
 
     actor = None
@@ -334,10 +358,15 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     curve, step, best = LearningCurve(), 0, -1.0
     ckpt = out / "checkpoint.pt"
     if ckpt.is_file():
-        state = torch.load(ckpt, weights_only=False)
+        try:
+            state = torch.load(ckpt, weights_only=False)
+        except Exception as e:  # noqa: BLE001 - any unreadable checkpoint gets the same advice
+            raise ValueError(f"checkpoint {ckpt} cannot be read ({e}); delete it to start the "
+                             "run over") from e
         agent.load_state_dict(state["agent"])
         replay, curve, step, best, rng = (state["replay"], state["curve"], state["step"],
                                           state["best"], state["rng"])
+        print(f"resuming {out} from step {step} per task", flush=True)
 
     envs = make_vector_env(cfg.benchmark, seed=cfg.seed + step, episode_steps=cfg.episode_steps)
     eval_envs = make_vector_env(cfg.benchmark, seed=cfg.seed + 1000,
@@ -363,7 +392,7 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
             f.write(f"{step},{mean_return:.3f}\n")
         finished_returns.clear()
         curve.write_csv(out / "curve.csv")
-        plot_curves({"LEXPOL (SAC)": [curve]}, out / "curve.png", xlabel="steps per task")
+        plot_curves({cfg.method: [curve]}, out / "curve.png", xlabel="steps per task")
         if result.mean > best:
             best = result.mean
         if cfg.method == "lexpol":  # the bundle format holds gated policies
@@ -372,8 +401,8 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     obs, _ = envs.reset()
     logs: dict[str, float] = {}
     t0 = time.monotonic()
-    bar = tqdm(total=cfg.total_steps, initial=step, desc="sac", unit="step/task",
-               disable=not progress)
+    bar = tqdm(total=cfg.total_steps, initial=step, desc=cfg.method, unit="step/task",
+               disable=not progress, mininterval=0.1 if sys.stderr.isatty() else 30.0)
     while step < cfg.total_steps:
         if step < cfg.init_steps:
             action = rng.uniform(-1, 1, size=(n, ACT_DIM)).astype(np.float32)
@@ -399,14 +428,21 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         if step % cfg.eval_every == 0 or step == cfg.total_steps:
             run_eval()
         if step % cfg.checkpoint_every == 0 or step == cfg.total_steps:
-            torch.save({"agent": agent.state_dict(), "replay": replay, "curve": curve,
-                        "step": step, "best": best, "rng": rng}, ckpt)
+            save_checkpoint({"agent": agent.state_dict(), "replay": replay, "curve": curve,
+                             "step": step, "best": best, "rng": rng}, ckpt)
     bar.close()
     summary = {"best_mean_success": best, "steps_per_task": step,
                "minutes": round((time.monotonic() - t0) / 60, 2),
                "final": curve.results[-1].per_task if curve.results else {}}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
+
+
+def save_checkpoint(state: dict, path: Path) -> None:
+    """``torch.save`` through a temporary file, so a kill mid-write leaves the last checkpoint."""
+    tmp = path.with_suffix(".tmp")
+    torch.save(state, tmp)
+    os.replace(tmp, path)
 
 
 def _cpu_copy(module: torch.nn.Module) -> torch.nn.Module:

@@ -22,9 +22,13 @@ ROOT = Path(__file__).resolve()
 
 
 def _default_bundle() -> str:
-    import lexpol
+    from lexpol.bundle import COMMITTED_BUNDLES
 
-    return str(Path(lexpol.__file__).resolve().parent.parent / "bundles" / "mt10-scripted-gate")
+    return str(COMMITTED_BUNDLES / "mt10-scripted-gate")
+
+
+BUNDLE_HELP = ("policy bundle: a directory, or a committed bundle's name (mt10-scripted-gate, "
+               "the default; mt10-lexpol-sac: end-to-end LEXPOL trained by SAC)")
 
 
 # --- lexpol up --------------------------------------------------------------------------------
@@ -362,7 +366,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
 def add_subcommands(sub) -> None:
     """Register up/task/topic/demo on the ``lexpol`` argument parser."""
     u = sub.add_parser("up", help="start the ROS 2 graph (one process per node)")
-    u.add_argument("--bundle", default=_default_bundle(), help="policy bundle for the gate")
+    u.add_argument("--bundle", default=_default_bundle(), help=BUNDLE_HELP)
     u.add_argument("--task", default="reach-v3", help="initial scene")
     u.add_argument("--record", metavar="DIR", help="also run the recorder, writing bags to DIR")
     u.add_argument("--split", choices=["session", "episode"], default="session",
@@ -391,7 +395,7 @@ def add_subcommands(sub) -> None:
                    "and report how far its actions are from the recorded ones")
     r.set_defaults(func=cmd_replay)
     d = sub.add_parser("demo", help="bring the graph up and run the demo instructions")
-    d.add_argument("--bundle", default=_default_bundle())
+    d.add_argument("--bundle", default=_default_bundle(), help=BUNDLE_HELP)
     d.add_argument("--require", type=int, default=9, help="successes needed for exit status 0")
     d.add_argument("--verbose", action="store_true", help="show the nodes' logs")
     d.add_argument("--record", metavar="DIR", help="record the demo into DIR/demo")

@@ -1,0 +1,17 @@
+# The paper's MT10 100k-steps-per-task comparison (Table "MT10, 100k timesteps"): every method with
+# the paper's appendix hyperparameters (SACConfig defaults), bf16 autocast on this CPU.
+# `lexpol experiment training/lexpol/configs/mt10-100k.yaml` runs (or resumes) every run;
+# `lexpol results runs/mt10-100k --out training/results/mt10-100k` writes the table.
+name: mt10-100k
+benchmark: MT10
+methods: [lexpol, care, mtsac, lexpol_care, film, soft_modularization, amesac, single_sac]
+seeds: [0, 1]
+seeds_per_method: {lexpol: [0, 1, 2]}
+total_steps: 100000
+sac:
+  eval_every: 10000
+  eval_episodes: 10
+  checkpoint_every: 5000
+  bf16: true
+parallel: 1
+out_dir: runs

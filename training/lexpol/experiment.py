@@ -1,0 +1,292 @@
+"""Experiments: methods x seeds on one benchmark at one budget, one resumable folder per run.
+
+``lexpol experiment CONFIG`` plans every run of an :class:`ExperimentConfig`, skips the finished
+ones, resumes the interrupted ones from their checkpoints, and runs the rest several at a time on
+this machine (a process each, the cores shared out as torch threads) or on Ray (a local Ray by
+default, or the cluster at ``ray_address``; the run folders must then be on storage every node
+sees). Folder layout::
+
+    {out_dir}/{name}/{method}/seed{seed}/          one run (single_sac: one sub-folder per task)
+        config.yaml    the run's complete SACConfig (a rerun with other options is refused)
+        train.log      progress lines; checkpoint.pt every checkpoint_every steps
+        curve.csv      periodic evaluations; returns.csv training-episode returns
+        summary.json   written when the run completes
+
+``lexpol results`` (:mod:`lexpol.results`) turns these folders into the paper's tables.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import json
+import os
+import re
+import sys
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from lexpol.catalogue import load_catalogue
+from lexpol.config import config_to_yaml, load_config
+from lexpol.sac import METHODS, SACConfig
+
+__all__ = ["SINGLE_TASK", "ExperimentConfig", "Run", "plan_runs", "run_experiment"]
+
+SINGLE_TASK = "single_sac"
+"""The paper's upper bound: one SAC (the ``mtsac`` actor) per task, trained separately."""
+
+
+@dataclass
+class ExperimentConfig:
+    """Options of ``lexpol experiment``: methods x seeds on one benchmark at one budget."""
+
+    name: str = "mt10-100k"
+    """Experiment name: its folder under ``out_dir``."""
+    benchmark: str = "MT10"
+    """``MT10``, ``MT50`` or one task name."""
+    methods: tuple[str, ...] = ("lexpol", "care", "mtsac")
+    """Methods to run: any of lexpol.sac.METHODS, or ``single_sac`` (one SAC per task)."""
+    seeds: tuple[int, ...] = (0, 1)
+    """Seeds of every method not listed in ``seeds_per_method``."""
+    seeds_per_method: dict[str, list[int]] = field(default_factory=dict)
+    """Seeds of particular methods, e.g. ``{lexpol: [0, 1, 2]}``."""
+    total_steps: int = 100_000
+    """Environment steps per task of every run."""
+    sac: dict[str, Any] = field(default_factory=dict)
+    """SACConfig options shared by every run (the paper: the same hyperparameters for all)."""
+    method_options: dict[str, dict[str, Any]] = field(default_factory=dict)
+    """SACConfig options of one method only, e.g. ``{care: {num_encoders: 6}}``."""
+    parallel: int = 1
+    """Runs at once on this machine; each gets ``cores // parallel`` torch threads."""
+    ray: bool = False
+    """Run through Ray instead: a local Ray, or the cluster at ``ray_address``."""
+    ray_address: str | None = None
+    """Address of an existing Ray cluster (``None``: start Ray on this machine)."""
+    ray_cpus_per_run: int = 2
+    """CPUs Ray reserves for each run (also its torch threads)."""
+    out_dir: str = "runs"
+    """Parent folder of the experiment's folder."""
+
+
+@dataclass(frozen=True)
+class Run:
+    """One training run of an experiment: a method, a seed and (single_sac) a task."""
+
+    method: str
+    seed: int
+    config: SACConfig
+    task: str | None = None
+
+    @property
+    def folder(self) -> Path:
+        return Path(self.config.out_dir)
+
+    @property
+    def label(self) -> str:
+        return f"{self.method} seed {self.seed}" + (f" {self.task}" if self.task else "")
+
+    def done(self) -> bool:
+        """Whether the run completed its budget (its summary says so)."""
+        summary = self.folder / "summary.json"
+        if not summary.is_file():
+            return False
+        return json.loads(summary.read_text())["steps_per_task"] >= self.config.total_steps
+
+
+def plan_runs(exp: ExperimentConfig) -> list[Run]:
+    """Every run of ``exp`` with its complete config, in a stable order."""
+    unknown = [m for m in exp.methods if m not in (*METHODS, SINGLE_TASK)]
+    if unknown:
+        raise ValueError(f"unknown method(s) {unknown}; use {', '.join((*METHODS, SINGLE_TASK))}")
+    stray = sorted((set(exp.seeds_per_method) | set(exp.method_options)) - set(exp.methods))
+    if stray:
+        raise ValueError(f"seeds_per_method/method_options name {stray}, not in methods")
+    root = Path(exp.out_dir) / exp.name
+    runs = []
+    for method in exp.methods:
+        options: dict[str, Any] = {"num_encoders": 10 if exp.benchmark == "MT50" else 6}
+        options.update(exp.sac)
+        options.update(exp.method_options.get(method, {}))
+        for seed in exp.seeds_per_method.get(method, exp.seeds):
+            folder = root / method / f"seed{seed}"
+            if method == SINGLE_TASK:
+                for task in load_catalogue().benchmark(exp.benchmark):
+                    cfg = load_config(SACConfig, None, **{
+                        **options, "method": "mtsac", "benchmark": task, "seed": seed,
+                        "total_steps": exp.total_steps, "out_dir": str(folder / task)})
+                    runs.append(Run(method, seed, cfg, task))
+            else:
+                cfg = load_config(SACConfig, None, **{
+                    **options, "method": method, "benchmark": exp.benchmark, "seed": seed,
+                    "total_steps": exp.total_steps, "out_dir": str(folder)})
+                runs.append(Run(method, seed, cfg))
+    return runs
+
+
+def prepare_folder(run: Run) -> None:
+    """Create the run folder with its config, or check that an existing one has the same config.
+    """
+    path = run.folder / "config.yaml"
+    if path.is_file():
+        old = dataclasses.asdict(load_config(SACConfig, path))
+        new = dataclasses.asdict(run.config)
+        diff = {k: (old[k], new[k]) for k in new if old[k] != new[k]}
+        if diff:
+            raise ValueError(f"{run.folder} was started with other options {diff} (was, now); "
+                             "give the experiment another name or remove the folder")
+    run.folder.mkdir(parents=True, exist_ok=True)
+    path.write_text(config_to_yaml(run.config))
+
+
+def train_run(config: dict[str, Any], threads: int) -> dict:
+    """Train (or resume) one run in this process, its output appended to its ``train.log``."""
+    import torch
+
+    from lexpol.sac import train_sac
+
+    cfg = SACConfig(**config)
+    torch.set_num_threads(max(1, threads))
+    folder = Path(cfg.out_dir)
+    with _exclusive(folder), _output_to(folder / "train.log"):
+        return train_sac(cfg, progress=True)
+
+
+@contextlib.contextmanager
+def _exclusive(folder: Path) -> Iterator[None]:
+    """Hold ``folder/.lock`` so that two processes never train the same run."""
+    import fcntl
+
+    folder.mkdir(parents=True, exist_ok=True)
+    with open(folder / ".lock", "w") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise RuntimeError(f"{folder} is being trained by another process") from None
+        yield
+
+
+@contextlib.contextmanager
+def _output_to(path: Path) -> Iterator[None]:
+    """Send this process's stdout and stderr (C level too) to ``path``, then restore them."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
+    with open(path, "a") as log:
+        os.dup2(log.fileno(), 1)
+        os.dup2(log.fileno(), 2)
+        try:
+            yield
+        finally:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os.dup2(saved[0], 1)
+            os.dup2(saved[1], 2)
+            for fd in saved:
+                os.close(fd)
+
+
+_PROGRESS = re.compile(rb"(\d+)/(\d+) \[")
+
+
+def progress_of(run: Run) -> str:
+    """The run's last progress figure from its log, e.g. ``41200/100000``."""
+    log = run.folder / "train.log"
+    if not log.is_file():
+        return "starting"
+    with open(log, "rb") as f:
+        f.seek(max(0, log.stat().st_size - 4096))
+        found = _PROGRESS.findall(f.read())
+    return f"{int(found[-1][0])}/{int(found[-1][1])}" if found else "starting"
+
+
+def run_experiment(exp: ExperimentConfig, poll_s: float = 60.0) -> list[dict]:
+    """Run every unfinished run of ``exp``; the summaries of all runs, in plan order.
+
+    Prints a line when a run starts or ends and, every ``poll_s`` seconds, each running run's
+    progress. A failed run is reported with its log's path and the others go on; the function
+    then raises once all have ended.
+    """
+    runs = plan_runs(exp)
+    todo = [r for r in runs if not r.done()]
+    print(f"experiment {exp.name}: {len(runs)} runs, {len(runs) - len(todo)} already complete; "
+          f"folders under {Path(exp.out_dir) / exp.name}", flush=True)
+    for run in todo:
+        prepare_folder(run)
+    failures = _run_on_ray(exp, todo, poll_s) if exp.ray else _run_in_pool(exp, todo, poll_s)
+    if failures:
+        raise RuntimeError("failed runs: " + "; ".join(failures))
+    return [json.loads((r.folder / "summary.json").read_text()) for r in runs]
+
+
+def _report(run: Run, summary: dict | None, error: BaseException | None, failures: list[str]):
+    if error is None and summary is not None:
+        print(f"done: {run.label}: best mean success {summary['best_mean_success']:.3f} "
+              f"({summary['minutes']} min)", flush=True)
+    else:
+        failures.append(f"{run.label}: {error!r} (log: {run.folder / 'train.log'})")
+        print(f"FAILED: {failures[-1]}", flush=True)
+
+
+def _run_in_pool(exp: ExperimentConfig, todo: list[Run], poll_s: float) -> list[str]:
+    import multiprocessing
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+    failures: list[str] = []
+    if not todo:
+        return failures
+    workers = max(1, min(exp.parallel, len(todo)))
+    threads = max(1, (os.cpu_count() or 1) // workers)
+    ctx = multiprocessing.get_context("spawn")  # torch and MuJoCo do not survive fork well
+    with ProcessPoolExecutor(workers, mp_context=ctx) as pool:
+        pending = {}
+        for run in todo:
+            pending[pool.submit(train_run, dataclasses.asdict(run.config), threads)] = run
+        print(f"running {len(todo)} runs, {workers} at a time, {threads} torch threads each",
+              flush=True)
+        while pending:
+            finished, _ = wait(pending, timeout=poll_s, return_when=FIRST_COMPLETED)
+            for fut in finished:
+                run = pending.pop(fut)
+                _report(run, None if fut.exception() else fut.result(), fut.exception(),
+                        failures)
+            if not finished:
+                _print_progress([pending[f] for f in pending if f.running()])
+    return failures
+
+
+def _run_on_ray(exp: ExperimentConfig, todo: list[Run], poll_s: float) -> list[str]:
+    import ray
+
+    failures: list[str] = []
+    if not todo:
+        return failures
+    ray.init(address=exp.ray_address, include_dashboard=False, log_to_driver=False,
+             ignore_reinit_error=True)
+    print(f"Ray: {ray.cluster_resources().get('CPU', 0):.0f} CPUs; {len(todo)} runs, "
+          f"{exp.ray_cpus_per_run} CPUs each", flush=True)
+    remote = ray.remote(num_cpus=exp.ray_cpus_per_run)(train_run)
+    pending = {remote.remote(dataclasses.asdict(r.config), exp.ray_cpus_per_run): r
+               for r in todo}
+    try:
+        while pending:
+            finished, _ = ray.wait(list(pending), num_returns=1, timeout=poll_s)
+            for ref in finished:
+                run = pending.pop(ref)
+                try:
+                    _report(run, ray.get(ref), None, failures)
+                except Exception as e:  # noqa: BLE001 - a failed run must not stop the others
+                    _report(run, None, e, failures)
+            if not finished:
+                _print_progress(list(pending.values()))
+    finally:
+        if exp.ray_address is None:
+            ray.shutdown()
+    return failures
+
+
+def _print_progress(running: list[Run]) -> None:
+    stamp = time.strftime("%H:%M:%S")
+    print(f"[{stamp}] " + "; ".join(f"{r.label}: {progress_of(r)}" for r in running), flush=True)
