@@ -50,6 +50,8 @@ class RunResult:
     total_steps: int
     benchmark: str
     folders: tuple[Path, ...]
+    returns: dict[int, float]
+    """Mean return of the training episodes that ended in each evaluation interval, by step."""
 
     @property
     def steps_done(self) -> int:
@@ -70,8 +72,13 @@ def _read_run(method: str, seed: int, folder: Path) -> RunResult | None:
     if not (folder / "curve.csv").is_file():
         return None
     cfg = load_config(SACConfig, folder / "config.yaml")
+    returns: dict[int, float] = {}
+    if (folder / "returns.csv").is_file():  # a resumed run may repeat a step: the last one counts
+        for line in (folder / "returns.csv").read_text().split():
+            step, value = line.split(",")
+            returns[int(step)] = float(value)
     return RunResult(method, seed, LearningCurve.read_csv(folder / "curve.csv"), cfg.total_steps,
-                     cfg.benchmark, (folder,))
+                     cfg.benchmark, (folder,), returns)
 
 
 def _merge_single_task(seed: int, parts: list[RunResult], benchmark: str) -> RunResult:
@@ -83,8 +90,9 @@ def _merge_single_task(seed: int, parts: list[RunResult], benchmark: str) -> Run
         for p in parts:
             per_task.update(p.curve.results[p.curve.steps.index(step)].per_task)
         curve.add(step, EvalResult(per_task))
+    returns = {s: float(np.mean([p.returns.get(s, np.nan) for p in parts])) for s in steps}
     return RunResult(SINGLE_TASK, seed, curve, parts[0].total_steps, benchmark,
-                     tuple(f for p in parts for f in p.folders))
+                     tuple(f for p in parts for f in p.folders), returns)
 
 
 def collect_runs(experiment: str | Path) -> dict[str, list[RunResult]]:
@@ -140,12 +148,14 @@ def write_results(experiment: str | Path, out: str | Path | None = None) -> str:
              "Score: best mean success over the periodic evaluations of a run (the protocol), "
              "mean +- stderr over seeds. p: two-sided Welch t-test against LEXPOL, "
              "Bonferroni-corrected (* below 0.05; n/a under 2 seeds in either).", "",
-             "| method | ours | seeds | steps reached | last evaluation | paper, same budget | "
-             "p vs LEXPOL |", "| --- | --- | --- | --- | --- | --- | --- |"]
+             "| method | ours | seeds | steps reached | last evaluation | training return, "
+             "last interval | paper, same budget | p vs LEXPOL |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     report: dict = {"benchmark": benchmark, "steps_per_task": budget, "methods": {}}
     for method, rs in runs.items():
         mean, se = mean_stderr(scores[method])
         last = [r.curve.results[-1].mean for r in rs]
+        ret = [r.returns.get(r.steps_done, np.nan) for r in rs]
         reached = sorted({r.steps_done for r in rs})
         reached_txt = "/".join(f"{s:,}" for s in reached) + ("" if all(r.complete for r in rs)
                                                              else " (in progress)")
@@ -153,11 +163,12 @@ def write_results(experiment: str | Path, out: str | Path | None = None) -> str:
         ref_txt = f"{ref[0]:.2f} +- {ref[1]:.3f}" if ref else "-"
         p_txt = "-" if method == "lexpol" else _fmt_p(tests.get(method))
         lines.append(f"| {LABELS[method]} | {mean:.3f} +- {se:.3f} | {len(rs)} | {reached_txt} | "
-                     f"{np.mean(last):.3f} | {ref_txt} | {p_txt} |")
+                     f"{np.mean(last):.3f} | {np.mean(ret):.0f} | {ref_txt} | {p_txt} |")
         report["methods"][method] = {
             "mean": mean, "stderr": se, "scores": scores[method], "seeds": [r.seed for r in rs],
             "steps_reached": [r.steps_done for r in rs], "complete": all(r.complete for r in rs),
-            "last_evaluation": last, "paper": ref, "welch": tests.get(method)}
+            "last_evaluation": last, "training_return": ret, "paper": ref,
+            "welch": tests.get(method)}
 
     tasks = list(first.curve.results[-1].per_task)
     lines += ["", "Success per task at each run's last evaluation (mean over seeds):", "",

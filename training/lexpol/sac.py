@@ -300,7 +300,7 @@ class SAC:
         b = {k: torch.as_tensor(v, device=self.device) for k, v in batch.items()}
         task = b["task"].long()
         ctx, cctx = self.contexts[task], self._critic_ctx(task)
-        with torch.no_grad():
+        with torch.no_grad(), torch.random.fork_rng(devices=[]):  # leave the caller's RNG be
             torch.manual_seed(0)
             next_a, next_logp, _ = self.actor.sample(b["next_obs"], ctx)
             tq = self.critic_target(b["next_obs"], cctx, next_a).min(0).values
