@@ -17,7 +17,8 @@ def test_console_script_lists_every_command():
     out = subprocess.run([str(ROOT / ".venv" / "bin" / "lexpol"), "--help"], capture_output=True,
                          text=True, timeout=120)
     assert out.returncode == 0, out.stderr
-    for command in ("train", "eval", "route", "up", "task", "topic", "demo"):
+    for command in ("train", "eval", "route", "up", "task", "topic", "demo", "experiment",
+                    "results"):
         assert command in out.stdout
 
 
@@ -60,3 +61,20 @@ def test_unknown_config_option_is_named(tmp_path):
     path.write_text("algorithm: gate\nlearning_rate: 0.1\n")
     out = run("train", str(path))
     assert out.returncode == 2 and "unknown option(s) ['learning_rate']" in out.stderr
+
+
+def test_eval_plots_the_gate_weights_of_a_named_bundle(tmp_path):
+    png, report = tmp_path / "gates.png", tmp_path / "report.json"
+    out = run("eval", "mt10-lexpol-sac", "--benchmark", "reach-v3", "--episodes", "1",
+              "--gate-plot", str(png), "--report", str(report))
+    assert out.returncode == 0, out.stderr
+    weights = json.loads(report.read_text())["gate_weights"]
+    assert weights["tasks"] == ["reach-v3"] and len(weights["weights"][0]) == 4
+    assert sum(weights["weights"][0]) == pytest.approx(1.0, abs=1e-4)
+    assert png.stat().st_size > 1000
+
+
+def test_an_unknown_bundle_name_lists_the_committed_ones():
+    out = run("route", "no-such-bundle", "open the drawer")
+    assert out.returncode == 2
+    assert "no bundle 'no-such-bundle'" in out.stderr and "mt10-scripted-gate" in out.stderr

@@ -134,6 +134,14 @@ def cmd_eval(args: argparse.Namespace) -> int:
         report[f"success_{label}"] = {"mean": m, "stderr": se, "runs": scores}
         print(f"[{label}] mean success {m:.3f} +- {se:.3f} over {len(scores)} evaluations "
               f"({args.episodes} episodes per task each)")
+    if args.gate_plot:
+        from lexpol.routing import plot_gate_weights, route_texts
+
+        weights = route_texts(policy, encoder, [catalogue.task(t).description for t in tasks])
+        plot_gate_weights(weights, tasks, policy.expert_names, args.gate_plot,
+                          f"gate weights, canonical texts ({Path(args.bundle).name})")
+        report["gate_weights"] = {"tasks": list(tasks), "weights": weights.tolist()}
+        print(f"gate weights per task written to {args.gate_plot}")
     if args.routing:
         names, matrix = expert_task_matrix(policy.experts, bench, episodes=args.episodes)
         report["matrix"] = {"tasks": list(names), "experts": list(policy.expert_names),
@@ -300,6 +308,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also drive each task with every held-out phrasing")
     e.add_argument("--routing", action="store_true",
                    help="expert-by-task success matrix and routing of all phrasings")
+    e.add_argument("--gate-plot", metavar="PNG", help="heatmap of the gate's weights per task")
     e.add_argument("--report", help="write everything measured as JSON here")
     e.set_defaults(func=cmd_eval)
 

@@ -18,7 +18,8 @@ from lexpol.envs import EPISODE_STEPS, make_vector_env
 from lexpol.evaluation import evaluate
 from lexpol.experts import FrozenExperts
 
-__all__ = ["RoutingReport", "expert_task_matrix", "route_texts", "routing_report", "solves"]
+__all__ = ["RoutingReport", "expert_task_matrix", "plot_gate_weights", "route_texts",
+           "routing_report", "solves"]
 
 SOLVE_THRESHOLD = 0.8
 
@@ -92,3 +93,26 @@ def routing_report(
             if not ok[t, e]:
                 bad.append((task, text, names[e]))
     return RoutingReport(rows, solver / rows, own / rows, succ / rows, tuple(bad))
+
+
+def plot_gate_weights(weights: np.ndarray, tasks: Sequence[str], experts: Sequence[str],
+                      path: str, title: str = "gate weights") -> None:
+    """Heatmap of gate weights ``[task, expert]`` (rows: the tasks' texts), values printed."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(1.2 + 0.9 * len(experts), 0.9 + 0.38 * len(tasks)))
+    im = ax.imshow(weights, cmap="viridis", vmin=0, vmax=1, aspect="auto")
+    ax.set_xticks(range(len(experts)), [e.removesuffix("-v3") for e in experts], rotation=45,
+                  ha="right")
+    ax.set_yticks(range(len(tasks)), [t.removesuffix("-v3") for t in tasks])
+    for (i, j), v in np.ndenumerate(weights):
+        ax.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=7,
+                color="black" if v > 0.5 else "white")
+    ax.set_title(title)
+    fig.colorbar(im, ax=ax, fraction=0.05)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
