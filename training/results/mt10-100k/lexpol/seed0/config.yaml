@@ -1,0 +1,11 @@
+algorithm: sac
+method: lexpol
+benchmark: MT10
+num_experts: 4
+total_steps: 100000
+eval_every: 10000
+eval_episodes: 10
+checkpoint_every: 5000
+bf16: true
+seed: 0
+out_dir: runs/mt10-100k/lexpol/seed0
