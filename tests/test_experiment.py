@@ -59,9 +59,9 @@ def test_a_run_folder_refuses_other_options(tmp_path):
 
 
 def test_parallel_runs_then_the_results_table(tmp_path):
-    exp = tiny(tmp_path, parallel=2)
+    exp = tiny(tmp_path, parallel=2, methods=("lexpol", "mtsac", "single_sac"))
     summaries = run_experiment(exp, poll_s=5)
-    assert len(summaries) == 4 and all(s["steps_per_task"] == 200 for s in summaries)
+    assert len(summaries) == 6 and all(s["steps_per_task"] == 200 for s in summaries)
     for run in plan_runs(exp):
         curve = LearningCurve.read_csv(run.folder / "curve.csv")
         assert curve.steps == [100, 200]
@@ -73,9 +73,10 @@ def test_parallel_runs_then_the_results_table(tmp_path):
     out = tmp_path / "committed"
     table = write_results(tmp_path / "tiny", out)
     runs = collect_runs(tmp_path / "tiny")
-    for method, label in (("lexpol", "LEXPOL"), ("mtsac", "Multi-task SAC")):
-        best = [LearningCurve.read_csv(tmp_path / "tiny" / method / f"seed{s}" / "curve.csv").best
-                for s in (0, 1)]
+    for method, label, sub in (("lexpol", "LEXPOL", ""), ("mtsac", "Multi-task SAC", ""),
+                               ("single_sac", "Single-task SAC (one per task)", "reach-v3")):
+        best = [LearningCurve.read_csv(
+            tmp_path / "tiny" / method / f"seed{s}" / sub / "curve.csv").best for s in (0, 1)]
         mean, se = mean_stderr(best)
         row = next(line for line in table.splitlines() if line.startswith(f"| {label} |"))
         assert f"{mean:.3f} +- {se:.3f} | 2 | 200 |" in row
@@ -86,6 +87,14 @@ def test_parallel_runs_then_the_results_table(tmp_path):
     assert (out / "curves.png").stat().st_size > 1000
     assert not list(out.rglob("checkpoint.pt"))  # the copy is small enough to commit
     assert collect_runs(out).keys() == runs.keys()  # and is itself a readable experiment
+
+    # a planned one-task run without an evaluation yet is named, not silently averaged away
+    push = plan_runs(tiny(tmp_path, benchmark="push-v3", methods=("single_sac",)))[0]
+    prepare_folder(push)
+    assert push.folder.parent == tmp_path / "tiny" / "single_sac" / "seed0"
+    row = next(line for line in write_results(tmp_path / "tiny").splitlines()
+               if line.startswith("| Single-task SAC"))
+    assert "(in progress), 1 one-task runs not evaluated yet" in row
 
 
 def test_a_killed_experiment_resumes_from_its_checkpoint(tmp_path):

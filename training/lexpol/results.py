@@ -52,6 +52,8 @@ class RunResult:
     folders: tuple[Path, ...]
     returns: dict[int, float]
     """Mean return of the training episodes that ended in each evaluation interval, by step."""
+    tasks_missing: int = 0
+    """single_sac: planned one-task runs without an evaluation yet (left out of the curve)."""
 
     @property
     def steps_done(self) -> int:
@@ -59,7 +61,7 @@ class RunResult:
 
     @property
     def complete(self) -> bool:
-        return self.steps_done >= self.total_steps
+        return self.steps_done >= self.total_steps and not self.tasks_missing
 
 
 def paper_results() -> dict:
@@ -81,7 +83,7 @@ def _read_run(method: str, seed: int, folder: Path) -> RunResult | None:
                      cfg.benchmark, (folder,), returns)
 
 
-def _merge_single_task(seed: int, parts: list[RunResult], benchmark: str) -> RunResult:
+def _merge_single_task(seed: int, parts: list[RunResult], planned: int) -> RunResult:
     """One curve from one-task runs: at each step all of them evaluated, their per-task results."""
     steps = sorted(set.intersection(*(set(p.curve.steps) for p in parts)))
     curve = LearningCurve()
@@ -91,8 +93,8 @@ def _merge_single_task(seed: int, parts: list[RunResult], benchmark: str) -> Run
             per_task.update(p.curve.results[p.curve.steps.index(step)].per_task)
         curve.add(step, EvalResult(per_task))
     returns = {s: float(np.mean([p.returns.get(s, np.nan) for p in parts])) for s in steps}
-    return RunResult(SINGLE_TASK, seed, curve, parts[0].total_steps, benchmark,
-                     tuple(f for p in parts for f in p.folders), returns)
+    return RunResult(SINGLE_TASK, seed, curve, parts[0].total_steps, f"{planned} tasks",
+                     tuple(f for p in parts for f in p.folders), returns, planned - len(parts))
 
 
 def collect_runs(experiment: str | Path) -> dict[str, list[RunResult]]:
@@ -105,11 +107,11 @@ def collect_runs(experiment: str | Path) -> dict[str, list[RunResult]]:
         for seed_dir in sorted(method_dir.glob("seed*"), key=lambda p: int(p.name[4:])):
             seed = int(seed_dir.name[4:])
             if method_dir.name == SINGLE_TASK:
-                parts = [r for d in sorted(seed_dir.iterdir()) if d.is_dir()
-                         if (r := _read_run(SINGLE_TASK, seed, d)) is not None]
+                planned = [d for d in sorted(seed_dir.iterdir()) if (d / "config.yaml").is_file()]
+                parts = [r for d in planned if (r := _read_run(SINGLE_TASK, seed, d)) is not None]
                 if parts:
                     found.setdefault(SINGLE_TASK, []).append(
-                        _merge_single_task(seed, parts, f"{len(parts)} tasks"))
+                        _merge_single_task(seed, parts, len(planned)))
             elif (run := _read_run(method_dir.name, seed, seed_dir)) is not None:
                 found.setdefault(method_dir.name, []).append(run)
     if not found:
@@ -159,6 +161,9 @@ def write_results(experiment: str | Path, out: str | Path | None = None) -> str:
         reached = sorted({r.steps_done for r in rs})
         reached_txt = "/".join(f"{s:,}" for s in reached) + ("" if all(r.complete for r in rs)
                                                              else " (in progress)")
+        missing = sum(r.tasks_missing for r in rs)
+        if missing:
+            reached_txt += f", {missing} one-task runs not evaluated yet"
         ref = paper.get(method)
         ref_txt = f"{ref[0]:.2f} +- {ref[1]:.3f}" if ref else "-"
         p_txt = "-" if method == "lexpol" else _fmt_p(tests.get(method))
