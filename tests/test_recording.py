@@ -119,7 +119,10 @@ def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
     graph = Graph(str(COMMITTED_BUNDLE), sim_params={"terminate_on_success": False,
                                                      "mode": "fixed_rate", "rate_hz": 100.0,
                                                      "camera_enabled": True},
-                  log_dir=tmp_path, record={"output_dir": str(tmp_path), "bag_name": "killed"})
+                  log_dir=tmp_path, record={"output_dir": str(tmp_path), "bag_name": "killed",
+                                            # unflushed data is at most one period old (plus a
+                                            # message interval): 0.5 s keeps "older than 1 s" safe
+                                            "flush_period_s": 0.5})
     probe = Probe()
     try:
         # ready: the recorder listens on /observation (besides the gate and this probe); what
