@@ -84,4 +84,9 @@ def test_train_sac_smoke_run_checkpoints_and_resumes(tmp_path):
     second = train_sac(cfg, progress=False)
     assert second["steps_per_task"] == 300
     policy = load_bundle(tmp_path / "run" / "bundle")
-    assert policy.metadata["steps_per_task"] == 300 and len(policy.expert_names) == 3
+    # the bundle is the best-evaluated policy, the latest of equals
+    curve = np.loadtxt(tmp_path / "run" / "curve.csv", delimiter=",", skiprows=1, ndmin=2)
+    assert curve[:, 0].tolist() == [200, 300]
+    best_step = curve[curve[:, 1] == curve[:, 1].max(), 0].max()
+    assert policy.metadata["steps_per_task"] == best_step and len(policy.expert_names) == 3
+    assert policy.metadata["eval_mean_success"] == pytest.approx(curve[:, 1].max(), abs=1e-4)

@@ -7,6 +7,7 @@ reaches ~0.6 in 150 steps, and no other expert solves it at all).
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -103,7 +104,8 @@ def plot_gate_weights(weights: np.ndarray, tasks: Sequence[str], experts: Sequen
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(1.2 + 0.9 * len(experts), 0.9 + 0.38 * len(tasks)))
+    width = 1.2 + 0.9 * len(experts)
+    fig, ax = plt.subplots(figsize=(width, 0.9 + 0.38 * len(tasks)))
     im = ax.imshow(weights, cmap="viridis", vmin=0, vmax=1, aspect="auto")
     ax.set_xticks(range(len(experts)), [e.removesuffix("-v3") for e in experts], rotation=45,
                   ha="right")
@@ -111,7 +113,8 @@ def plot_gate_weights(weights: np.ndarray, tasks: Sequence[str], experts: Sequen
     for (i, j), v in np.ndenumerate(weights):
         ax.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=7,
                 color="black" if v > 0.5 else "white")
-    ax.set_title(title)
+    # A narrow figure (few experts) would clip a long title: wrap it to the figure's width.
+    ax.set_title(textwrap.fill(title, width=max(20, int(width * 8))), fontsize=10)
     fig.colorbar(im, ax=ax, fraction=0.05)
     fig.tight_layout()
     fig.savefig(path, dpi=120)

@@ -373,11 +373,12 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
                                 episode_steps=cfg.episode_steps, terminate_on_success=True)
     task_ids = np.arange(n)
 
-    def served() -> GatedPolicy:
+    def served(mean_success: float) -> GatedPolicy:
         names = tuple(f"expert-{i}" for i in range(agent.actor.experts.k))
         return GatedPolicy(NetworkExperts(_cpu_copy(agent.actor.experts), names),
                            _cpu_copy(agent.actor.gate), encoder.encoder_id, tasks,
-                           {"config": asdict(cfg), "trainer": "sac", "steps_per_task": step})
+                           {"config": asdict(cfg), "trainer": "sac", "steps_per_task": step,
+                            "eval_mean_success": mean_success})
 
     ep_return = np.zeros(n)
     finished_returns: list[float] = []
@@ -393,10 +394,12 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         finished_returns.clear()
         curve.write_csv(out / "curve.csv")
         plot_curves({cfg.method: [curve]}, out / "curve.png", xlabel="steps per task")
-        if result.mean > best:
+        # The protocol reports the best evaluation, so the bundle is that policy (the latest of
+        # equals); the checkpoint holds the latest one.
+        if result.mean >= best:
             best = result.mean
-        if cfg.method == "lexpol":  # the bundle format holds gated policies
-            save_bundle(served(), out / "bundle")
+            if cfg.method == "lexpol":  # the bundle format holds gated policies
+                save_bundle(served(result.mean), out / "bundle")
 
     obs, _ = envs.reset()
     logs: dict[str, float] = {}
