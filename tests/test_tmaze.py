@@ -75,3 +75,29 @@ def test_the_graph_hosts_the_tmaze(tmp_path):
     finally:
         probe.close()
         graph.stop()
+
+
+def test_both_settings_run_on_a_tiny_budget(tmp_path):
+    """`lexpol tmaze` and `--end-to-end` with a tiny budget: every file written, bundle loadable."""
+    import json
+
+    from lexpol.bundle import load_bundle
+    from lexpol.tmaze import TMazeConfig, run_end_to_end, run_experiment
+
+    cfg = TMazeConfig(expert_steps=300, gate_steps=300, init_steps=100, batch=32,
+                      eval_every=300, hidden=(16, 16), out_dir=str(tmp_path))
+    summary = run_experiment(cfg)
+    for name in ("experts.pt", "gate.pt", "summary.json", "gate_map.png", "curves.png"):
+        assert (tmp_path / name).is_file(), name
+    assert set(summary["expert_success"]) == {"blue", "red"}
+    assert 0.0 <= summary["composite_success_100"] <= 1.0
+    policy = load_bundle(tmp_path / "bundle", obs_dim=3, act_dim=2)  # the T-maze scene
+    assert list(policy.expert_names) == ["go-blue", "go-red"]
+
+    e2e = run_end_to_end(cfg, separate_experts=tmp_path / "experts.pt")
+    for name in ("e2e_experts.pt", "e2e_gate.pt", "e2e_summary.json", "e2e_gate_map.png",
+                 "e2e_curves.png"):
+        assert (tmp_path / name).is_file(), name
+    cos = e2e["action_cosine_e2e_vs_separate"]
+    assert all(-1.0 <= v <= 1.0 for row in cos.values() for v in row.values())
+    assert json.loads((tmp_path / "e2e_summary.json").read_text())["gate_minutes"] >= 0

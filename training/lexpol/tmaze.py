@@ -205,6 +205,15 @@ def _sac_config(cfg: TMazeConfig, **kw) -> SACConfig:
                      device="cpu", per_task_alpha=False, **kw)
 
 
+def _composite_gate_agent(cfg: TMazeConfig, ctx: dict[str, torch.Tensor],
+                          experts: GaussianExperts) -> SAC:
+    """SAC that learns only a state-aware gate over the frozen ``experts`` on the composite task."""
+    gate = GatingNetwork(ctx["red-then-blue"].shape[1], 2, state_dim=3)
+    gate.fit_normalizer(torch.cat(list(ctx.values())))
+    return SAC(_sac_config(cfg, freeze_experts=True, gate_uses_state=True), ctx["red-then-blue"],
+               actor=LexpolActor(experts, gate), obs_dim=3, act_dim=2)
+
+
 def stack_experts(experts: list[GaussianExperts]) -> GaussianExperts:
     """One stacked module from several single-expert modules (weights copied)."""
     out = GaussianExperts(len(experts), experts[0].obs_dim, experts[0].act_dim, experts[0].hidden)
@@ -284,16 +293,12 @@ def run_experiment(cfg: TMazeConfig) -> dict:
     expert_minutes = (time.monotonic() - t0) / 60
     stacked = stack_experts(experts)
     torch.save(stacked.state_dict(), out / "experts.pt")
-    gate = GatingNetwork(ctx["red-then-blue"].shape[1], 2, state_dim=3)
-    gate.fit_normalizer(torch.cat(list(ctx.values())))
-    actor = LexpolActor(stacked, gate)
-    agent = SAC(_sac_config(cfg, freeze_experts=True, gate_uses_state=True),
-                ctx["red-then-blue"], actor=actor, obs_dim=3, act_dim=2)
+    agent = _composite_gate_agent(cfg, ctx, stacked)
     t1 = time.monotonic()
     curves["red-then-blue"] = _train(agent, "red-then-blue", cfg.gate_steps, cfg, "gate", rng)
     gate_minutes = (time.monotonic() - t1) / 60
-    torch.save(gate.state_dict(), out / "gate.pt")
-    plot_gate_maps(actor, ctx["red-then-blue"], ["blue", "red"], out / "gate_map.png",
+    torch.save(agent.actor.gate.state_dict(), out / "gate.pt")
+    plot_gate_maps(agent.actor, ctx["red-then-blue"], ["blue", "red"], out / "gate_map.png",
                    "LEXPOL gate over frozen SAC experts, task: " + TASK_TEXTS["red-then-blue"])
     _plot_success(curves, out / "curves.png")
     zero = np.zeros(1, dtype=int)
@@ -385,20 +390,16 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
     torch.save(experts.state_dict(), out / "e2e_experts.pt")
     with torch.no_grad():
         simple_weights = e2e.actor.gate(simple).numpy()
-    gate = GatingNetwork(ctx["red-then-blue"].shape[1], 2, state_dim=3)
-    gate.fit_normalizer(torch.cat(list(ctx.values())))
-    actor = LexpolActor(experts, gate)
-    agent = SAC(_sac_config(cfg, freeze_experts=True, gate_uses_state=True),
-                ctx["red-then-blue"], actor=actor, obs_dim=3, act_dim=2)
+    agent = _composite_gate_agent(cfg, ctx, experts)
     t1 = time.monotonic()
     gate_curve = _train(agent, "red-then-blue", cfg.gate_steps, cfg, "e2e gate", rng)
     gate_minutes = (time.monotonic() - t1) / 60
-    torch.save(gate.state_dict(), out / "e2e_gate.pt")
+    torch.save(agent.actor.gate.state_dict(), out / "e2e_gate.pt")
     separate = GaussianExperts(2, 3, 2, cfg.hidden)
     separate.load_state_dict(torch.load(Path(separate_experts or out / "experts.pt"),
                                         weights_only=True))
     sim = expert_similarity(experts, separate)
-    plot_gate_maps(actor, ctx["red-then-blue"], skill_names(sim), out / "e2e_gate_map.png",
+    plot_gate_maps(agent.actor, ctx["red-then-blue"], skill_names(sim), out / "e2e_gate_map.png",
                    "LEXPOL trained end to end, experts frozen, new gate: "
                    + TASK_TEXTS["red-then-blue"])
     zero = np.zeros(1, dtype=int)
