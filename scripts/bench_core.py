@@ -5,7 +5,9 @@
    autocast (ratio),
 3. the SAC update of every method (bf16) against LEXPOL's (ratio), what an MT10 run costs, and
 4. where CUDA is present, the LEXPOL k=4 update on the GPU against this CPU (ratio; fp32 and
-   bf16 each).
+   bf16 each), and
+5. the LEXPOL k=4 bf16 update with torch's default CPU Adam (a loop over tensors) against the
+   fused Adam that SACConfig uses (ratio).
 Timings are medians over repeats; the two sides of each ratio run interleaved in the same
 process, so machine noise hits both. The load average is printed: other work on this 2-core
 machine halves absolute numbers, ratios less so.
@@ -86,7 +88,10 @@ def main() -> None:
     p.add_argument("--repeats", type=int, default=15, help="latency repeats (x200 calls)")
     p.add_argument("--updates", type=int, default=20, help="SAC updates timed per precision")
     p.add_argument("--skip", type=int, nargs="*", default=[], help="sections not to run")
+    p.add_argument("--threads", type=int, help="torch threads (default: torch's, the cores)")
     args = p.parse_args()
+    if args.threads:
+        torch.set_num_threads(args.threads)
     print(f"torch {torch.__version__}, threads {torch.get_num_threads()}, "
           f"load average {os.getloadavg()[0]:.2f} (other work lowers absolute numbers)")
 
@@ -105,10 +110,12 @@ def main() -> None:
     batch = rb.sample(128, rng)
     language = torch.randn(10, 384)
 
-    def agent(method: str = "lexpol", bf16: bool = False, device: str = "cpu") -> SAC:
+    def agent(method: str = "lexpol", bf16: bool = False, device: str = "cpu",
+              fused_adam: bool = True) -> SAC:
         torch.manual_seed(0)
         ctx = torch.eye(10) if method in ONE_HOT_METHODS else language
-        return SAC(SACConfig(method=method, num_experts=4, bf16=bf16, device=device), ctx)
+        return SAC(SACConfig(method=method, num_experts=4, bf16=bf16, device=device,
+                             fused_adam=fused_adam), ctx)
 
     if 2 not in args.skip:
         t = update_time({"fp32": agent(), "bf16": agent(bf16=True)}, batch, args.updates)
@@ -126,13 +133,20 @@ def main() -> None:
     print("\n4. LEXPOL k=4 update, CUDA vs this CPU")
     if 4 in args.skip or not torch.cuda.is_available():
         print("   no CUDA device here: skipped")
-        return
-    print(f"   GPU: {torch.cuda.get_device_name()}")
-    for bf16 in (False, True):
-        t = update_time({"cpu": agent(bf16=bf16), "cuda": agent(bf16=bf16, device="cuda")},
-                        batch, args.updates)
-        print(f"   {'bf16' if bf16 else 'fp32'}: CPU {t['cpu'] * 1e3:7.1f} ms   CUDA "
-              f"{t['cuda'] * 1e3:7.1f} ms   CPU/CUDA = {t['cpu'] / t['cuda']:.1f}x")
+    else:
+        print(f"   GPU: {torch.cuda.get_device_name()}")
+        for bf16 in (False, True):
+            t = update_time({"cpu": agent(bf16=bf16), "cuda": agent(bf16=bf16, device="cuda")},
+                            batch, args.updates)
+            print(f"   {'bf16' if bf16 else 'fp32'}: CPU {t['cpu'] * 1e3:7.1f} ms   CUDA "
+                  f"{t['cuda'] * 1e3:7.1f} ms   CPU/CUDA = {t['cpu'] / t['cuda']:.1f}x")
+
+    if 5 not in args.skip:
+        print("\n5. LEXPOL k=4 update, bf16, batch 1280: torch's default CPU Adam vs fused Adam")
+        t = update_time({"loop": agent(bf16=True, fused_adam=False),
+                         "fused": agent(bf16=True)}, batch, args.updates)
+        print(f"   default (loop over tensors) {t['loop'] * 1e3:7.1f} ms   fused "
+              f"{t['fused'] * 1e3:7.1f} ms   loop/fused = {t['loop'] / t['fused']:.2f}x")
 
 
 if __name__ == "__main__":

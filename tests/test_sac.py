@@ -55,6 +55,24 @@ def test_per_task_temperatures_move_independently():
     assert la[0] != 0.0 and la[1] == 0.0
 
 
+def test_fused_adam_is_the_same_update_and_stays_fused_after_a_resume():
+    batch = filled_replay().sample(32, np.random.default_rng(0))
+    agents = {}
+    for fused in (False, True):
+        torch.manual_seed(0)
+        agents[fused] = SAC(tiny_config(fused_adam=fused), torch.randn(2, 384))
+        for _ in range(5):
+            agents[fused].update(batch)
+    for a, b in zip(agents[False].actor.parameters(), agents[True].actor.parameters(),
+                    strict=True):
+        torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-5)
+    assert all(g["fused"] for g in agents[True].critic_opt.param_groups)
+    agents[True].load_state_dict(agents[False].state_dict())  # a checkpoint of the loop kind
+    for opt in (agents[True].actor_opt, agents[True].critic_opt, agents[True].alpha_opt):
+        assert all(g["fused"] for g in opt.param_groups)
+    agents[True].update(batch)  # and the loaded moments work with the fused kernel
+
+
 def test_frozen_experts_only_the_gate_learns():
     torch.manual_seed(0)
     agent = SAC(tiny_config(freeze_experts=True), torch.randn(2, 384))

@@ -86,6 +86,8 @@ class SACConfig:
     """Adam learning rate of the temperature."""
     betas: tuple[float, float] = (0.9, 0.999)
     """Adam betas of all optimisers."""
+    fused_adam: bool = True
+    """Adam as one fused kernel (the same update; torch's CPU default loops over tensors)."""
     discount: float = 0.99
     """Discount factor."""
     tau: float = 0.005
@@ -221,14 +223,23 @@ class SAC:
         if cfg.freeze_experts:
             self.actor.experts.requires_grad_(False)
         actor_params = [p for p in self.actor.parameters() if p.requires_grad]
-        self.actor_opt = torch.optim.Adam(actor_params, lr=cfg.actor_lr, betas=cfg.betas)
-        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=cfg.critic_lr,
-                                           betas=cfg.betas)
+        self.actor_opt = self._adam(actor_params, cfg.actor_lr)
+        self.critic_opt = self._adam(self.critic.parameters(), cfg.critic_lr)
         n_alpha = n_tasks if cfg.per_task_alpha else 1
         self.log_alpha = torch.full((n_alpha,), float(np.log(cfg.init_temperature)),
                                     device=self.device, requires_grad=True)
-        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha_lr, betas=cfg.betas)
+        self.alpha_opt = self._adam([self.log_alpha], cfg.alpha_lr)
         self.target_entropy = -float(act_dim)
+
+    def _adam(self, params, lr: float) -> torch.optim.Adam:
+        # The per-tensor loop was a third of a CPU update at batch 1280 (bench_core section 5).
+        return torch.optim.Adam(params, lr=lr, betas=self.cfg.betas,
+                                fused=self.cfg.fused_adam or None)
+
+    def _load_optimizer(self, opt: torch.optim.Adam, state: dict) -> None:
+        opt.load_state_dict(state)
+        for group in opt.param_groups:  # a loaded state brings its own flag: keep this run's
+            group["fused"] = self.cfg.fused_adam or None
 
     def _autocast(self):
         if not self.cfg.bf16:
@@ -320,11 +331,11 @@ class SAC:
         self.actor.load_state_dict(state["actor"])
         self.critic.load_state_dict(state["critic"])
         self.critic_target.load_state_dict(state["critic_target"])
-        self.actor_opt.load_state_dict(state["actor_opt"])
-        self.critic_opt.load_state_dict(state["critic_opt"])
+        self._load_optimizer(self.actor_opt, state["actor_opt"])
+        self._load_optimizer(self.critic_opt, state["critic_opt"])
         with torch.no_grad():
             self.log_alpha.copy_(state["log_alpha"])
-        self.alpha_opt.load_state_dict(state["alpha_opt"])
+        self._load_optimizer(self.alpha_opt, state["alpha_opt"])
 
 
 def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
