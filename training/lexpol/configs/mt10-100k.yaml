@@ -13,5 +13,8 @@ sac:
   eval_episodes: 10
   checkpoint_every: 5000
   bf16: true
-parallel: 1
+# Two runs at once, one torch thread each: ~1.4x the steps per second of one run with both cores
+# (measured in place on this 2-core machine: ~6.5 + ~7.5 vs ~10 step/task/s of LEXPOL; the update
+# at batch 1280 does not use two threads well).
+parallel: 2
 out_dir: runs
