@@ -15,7 +15,13 @@ import yaml
 
 from lexpol.config import load_config
 from lexpol.evaluation import LearningCurve, mean_stderr
-from lexpol.experiment import ExperimentConfig, plan_runs, prepare_folder, run_experiment
+from lexpol.experiment import (
+    ExperimentConfig,
+    plan_runs,
+    prepare_folder,
+    progress_of,
+    run_experiment,
+)
 from lexpol.results import collect_runs, write_results
 
 TINY = {"init_steps": 50, "batch_per_task": 16, "expert_hidden": [32, 32],
@@ -138,3 +144,16 @@ def test_runs_on_a_local_ray(tmp_path):
     assert all(np.isfinite(s["best_mean_success"]) for s in summaries)
     for seed in (0, 1):
         assert "care" in (tmp_path / "ray" / "care" / f"seed{seed}" / "train.log").read_text()
+
+
+def test_progress_lines_read_each_runs_bar(tmp_path):
+    run = plan_runs(tiny(tmp_path))[0]
+    assert progress_of(run) == "starting"
+    prepare_folder(run)
+    log = run.folder / "train.log"
+    log.write_text("lexpol:   1%| | 100/200 [00:20<00:20,  5.00step/task/s]\r"
+                   "lexpol:  75%|#| 150/200 [00:30<00:06,  8.07step/task/s, best=0.10]")
+    assert progress_of(run) == "150/200, 8.1 step/s, 00:06 left"
+    with open(log, "a") as f:  # tqdm flips to seconds per step when slow
+        f.write("\rlexpol:  76%|#| 151/200 [00:34<01:40,  2.00s/step/task, best=0.10]")
+    assert progress_of(run) == "151/200, 0.5 step/s, 01:40 left"

@@ -188,18 +188,23 @@ def _output_to(path: Path) -> Iterator[None]:
                 os.close(fd)
 
 
-_PROGRESS = re.compile(rb"(\d+)/(\d+) \[")
+# tqdm's "41200/100000 [1:02:03<2:01:10,  8.07step/task/s": done, total, time left, rate
+_PROGRESS = re.compile(rb"(\d+)/(\d+) \[[\d:]+<([\d:?]+), +([\d.]+)(s/)?step")
 
 
 def progress_of(run: Run) -> str:
-    """The run's last progress figure from its log, e.g. ``41200/100000``."""
+    """The run's last progress from its log, e.g. ``41200/100000, 8.1 step/s, 2:01:10 left``."""
     log = run.folder / "train.log"
     if not log.is_file():
         return "starting"
     with open(log, "rb") as f:
         f.seek(max(0, log.stat().st_size - 4096))
         found = _PROGRESS.findall(f.read())
-    return f"{int(found[-1][0])}/{int(found[-1][1])}" if found else "starting"
+    if not found:
+        return "starting"
+    done, total, left, rate, inverse = found[-1]
+    steps_per_s = 1 / float(rate) if inverse else float(rate)
+    return f"{int(done)}/{int(total)}, {steps_per_s:.1f} step/s, {left.decode()} left"
 
 
 def run_experiment(exp: ExperimentConfig, poll_s: float = 60.0) -> list[dict]:
