@@ -6,8 +6,8 @@
 3. the SAC update of every method (bf16) against LEXPOL's (ratio), what an MT10 run costs, and
 4. where CUDA is present, the LEXPOL k=4 update on the GPU against this CPU (ratio; fp32 and
    bf16 each), and
-5. the LEXPOL k=4 bf16 update with torch's default CPU Adam (a loop over tensors) against the
-   fused Adam that SACConfig uses (ratio).
+5. the LEXPOL k=4 bf16 update with torch's default CPU Adam (a loop over tensors), with the
+   fused Adam that SACConfig uses, and with that plus ``compile: true`` (ratios).
 Timings are medians over repeats; the two sides of each ratio run interleaved in the same
 process, so machine noise hits both. The load average is printed: other work on this 2-core
 machine halves absolute numbers, ratios less so.
@@ -111,11 +111,11 @@ def main() -> None:
     language = torch.randn(10, 384)
 
     def agent(method: str = "lexpol", bf16: bool = False, device: str = "cpu",
-              fused_adam: bool = True) -> SAC:
+              **options) -> SAC:
         torch.manual_seed(0)
         ctx = torch.eye(10) if method in ONE_HOT_METHODS else language
-        return SAC(SACConfig(method=method, num_experts=4, bf16=bf16, device=device,
-                             fused_adam=fused_adam), ctx)
+        return SAC(SACConfig(method=method, num_experts=4, bf16=bf16, device=device, **options),
+                   ctx)
 
     if 2 not in args.skip:
         t = update_time({"fp32": agent(), "bf16": agent(bf16=True)}, batch, args.updates)
@@ -142,11 +142,15 @@ def main() -> None:
                   f"{t['cuda'] * 1e3:7.1f} ms   CPU/CUDA = {t['cpu'] / t['cuda']:.1f}x")
 
     if 5 not in args.skip:
-        print("\n5. LEXPOL k=4 update, bf16, batch 1280: torch's default CPU Adam vs fused Adam")
-        t = update_time({"loop": agent(bf16=True, fused_adam=False),
-                         "fused": agent(bf16=True)}, batch, args.updates)
-        print(f"   default (loop over tensors) {t['loop'] * 1e3:7.1f} ms   fused "
-              f"{t['fused'] * 1e3:7.1f} ms   loop/fused = {t['loop'] / t['fused']:.2f}x")
+        print("\n5. LEXPOL k=4 update, bf16, batch 1280: Adam kinds and torch.compile "
+              "(compiling takes a while)")
+        t = update_time({"loop": agent(bf16=True, fused_adam=False), "fused": agent(bf16=True),
+                         "compiled": agent(bf16=True, compile=True)}, batch, args.updates)
+        print(f"   torch's default Adam (loop over tensors) {t['loop'] * 1e3:7.1f} ms")
+        print(f"   fused Adam                               {t['fused'] * 1e3:7.1f} ms   "
+              f"loop/fused = {t['loop'] / t['fused']:.2f}x")
+        print(f"   fused Adam + compile: true               {t['compiled'] * 1e3:7.1f} ms   "
+              f"fused/compiled = {t['fused'] / t['compiled']:.2f}x")
 
 
 if __name__ == "__main__":

@@ -62,6 +62,9 @@ def test_a_run_folder_refuses_other_options(tmp_path):
     changed = plan_runs(tiny(tmp_path, sac={**TINY, "actor_lr": 1e-3}))[0]
     with pytest.raises(ValueError, match="actor_lr"):
         prepare_folder(changed)
+    faster = plan_runs(tiny(tmp_path, sac={**TINY, "compile": True, "fused_adam": False}))[0]
+    prepare_folder(faster)  # speed-only options may change on a resume
+    assert load_config(type(run.config), run.folder / "config.yaml").compile
 
 
 def test_parallel_runs_then_the_results_table(tmp_path):

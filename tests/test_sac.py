@@ -73,6 +73,25 @@ def test_fused_adam_is_the_same_update_and_stays_fused_after_a_resume():
     agents[True].update(batch)  # and the loaded moments work with the fused kernel
 
 
+def test_compiled_update_is_the_eager_update(monkeypatch):
+    import torch._inductor.config
+
+    # compiled code draws its own random numbers; eager ones make the two comparable
+    monkeypatch.setattr(torch._inductor.config, "fallback_random", True)
+    batch = filled_replay().sample(32, np.random.default_rng(0))
+    logs = {}
+    agents = {}
+    for compiled in (False, True):
+        torch.manual_seed(0)
+        agents[compiled] = SAC(tiny_config(compile=compiled), torch.randn(2, 384))
+        for _ in range(3):
+            logs[compiled] = agents[compiled].update(batch)
+    assert logs[True] == pytest.approx(logs[False], rel=1e-3, abs=1e-5)
+    for a, b in zip(agents[False].critic.parameters(), agents[True].critic.parameters(),
+                    strict=True):
+        torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-5)
+
+
 def test_frozen_experts_only_the_gate_learns():
     torch.manual_seed(0)
     agent = SAC(tiny_config(freeze_experts=True), torch.randn(2, 384))

@@ -31,7 +31,7 @@ from typing import Any
 
 from lexpol.catalogue import load_catalogue
 from lexpol.config import config_to_yaml, load_config
-from lexpol.sac import METHODS, SACConfig
+from lexpol.sac import METHODS, SPEED_ONLY_OPTIONS, SACConfig
 
 __all__ = ["SINGLE_TASK", "ExperimentConfig", "Run", "plan_runs", "run_experiment"]
 
@@ -133,7 +133,8 @@ def prepare_folder(run: Run) -> None:
     if path.is_file():
         old = dataclasses.asdict(load_config(SACConfig, path))
         new = dataclasses.asdict(run.config)
-        diff = {k: (old[k], new[k]) for k in new if old[k] != new[k]}
+        diff = {k: (old[k], new[k]) for k in new
+                if old[k] != new[k] and k not in SPEED_ONLY_OPTIONS}
         if diff:
             raise ValueError(f"{run.folder} was started with other options {diff} (was, now); "
                              "give the experiment another name or remove the folder")

@@ -30,8 +30,8 @@ from lexpol.evaluation import LearningCurve, evaluate, plot_curves
 from lexpol.experts import NetworkExperts
 from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor, TwinCritic
 
-__all__ = ["METHODS", "ONE_HOT_METHODS", "SAC", "MultiTaskReplay", "SACConfig", "build_actor",
-           "save_checkpoint", "train_sac"]
+__all__ = ["METHODS", "ONE_HOT_METHODS", "SAC", "SPEED_ONLY_OPTIONS", "MultiTaskReplay",
+           "SACConfig", "build_actor", "save_checkpoint", "train_sac"]
 
 METHODS = ("lexpol", "care", "lexpol_care", "film", "mtsac", "soft_modularization", "amesac")
 """Actors SAC trains (``method:``); the paper's one SAC per task is ``mtsac`` on one task."""
@@ -88,6 +88,8 @@ class SACConfig:
     """Adam betas of all optimisers."""
     fused_adam: bool = True
     """Adam as one fused kernel (the same update; torch's CPU default loops over tensors)."""
+    compile: bool = False
+    """``torch.compile`` the update: ~1.2x faster at batch 1280 on this CPU, ~30 s to compile."""
     discount: float = 0.99
     """Discount factor."""
     tau: float = 0.005
@@ -112,6 +114,11 @@ class SACConfig:
     """Seed of torch, numpy and the envs."""
     out_dir: str = "runs/sac"
     """Where curve, checkpoint and bundle are written."""
+
+
+SPEED_ONLY_OPTIONS = frozenset({"fused_adam", "compile"})
+"""SACConfig fields that change how fast a run goes, not what it learns: a run may resume with
+other values of these."""
 
 
 def build_actor(cfg: SACConfig, contexts: torch.Tensor, obs_dim: int = OBS_DIM,
@@ -230,6 +237,7 @@ class SAC:
                                     device=self.device, requires_grad=True)
         self.alpha_opt = self._adam([self.log_alpha], cfg.alpha_lr)
         self.target_entropy = -float(act_dim)
+        self._update_step = torch.compile(self._step) if cfg.compile else self._step
 
     def _adam(self, params, lr: float) -> torch.optim.Adam:
         # The per-tensor loop was a third of a CPU update at batch 1280 (bench_core section 5).
@@ -265,6 +273,9 @@ class SAC:
     def update(self, batch: dict[str, np.ndarray]) -> dict[str, float]:
         """One gradient step of critics, actor and temperature on ``batch``; the losses."""
         b = {k: torch.as_tensor(v, device=self.device) for k, v in batch.items()}
+        return {k: v.item() for k, v in self._update_step(b).items()}
+
+    def _step(self, b: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
         task, obs, act, nxt = b["task"].long(), b["obs"], b["act"], b["next_obs"]
         ctx, cctx = self.contexts[task], self._critic_ctx(task)
         alpha = self.alpha(task).detach()
@@ -302,9 +313,9 @@ class SAC:
             for p, tp in zip(self.critic.parameters(), self.critic_target.parameters(),
                              strict=True):
                 tp.lerp_(p, self.cfg.tau)
-        return {"critic_loss": critic_loss.item(), "actor_loss": actor_loss.item(),
-                "alpha_loss": alpha_loss.item(), "alpha": self.alpha(task).mean().item(),
-                "entropy": -logp.mean().item()}
+        return {"critic_loss": critic_loss.detach(), "actor_loss": actor_loss.detach(),
+                "alpha_loss": alpha_loss.detach(), "alpha": self.alpha(task).mean().detach(),
+                "entropy": -logp.mean().detach()}
 
     def critic_loss(self, batch: dict[str, np.ndarray]) -> float:
         """The critic's TD loss on ``batch`` without updating anything."""

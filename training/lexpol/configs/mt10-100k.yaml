@@ -13,6 +13,7 @@ sac:
   eval_episodes: 10
   checkpoint_every: 5000
   bf16: true
+  compile: true  # ~1.2x faster updates (bench_core section 5); speed only, a run resumes either way
 # Two runs at once, one torch thread each: ~1.4x the steps per second of one run with both cores
 # (measured in place on this 2-core machine: ~6.5 + ~7.5 vs ~10 step/task/s of LEXPOL; the update
 # at batch 1280 does not use two threads well).

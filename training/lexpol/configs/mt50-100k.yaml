@@ -12,5 +12,6 @@ sac:
   eval_episodes: 10
   checkpoint_every: 5000
   bf16: true
+  compile: true  # ~1.2x faster updates (bench_core section 5); speed only, a run resumes either way
 parallel: 1
 out_dir: runs
