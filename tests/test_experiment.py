@@ -151,7 +151,7 @@ def test_runs_on_a_local_ray(tmp_path):
 
 def test_progress_lines_read_each_runs_bar(tmp_path):
     run = plan_runs(tiny(tmp_path))[0]
-    assert progress_of(run) == "starting"
+    assert progress_of(run) == "waiting to start"
     prepare_folder(run)
     log = run.folder / "train.log"
     log.write_text("lexpol:   1%| | 100/200 [00:20<00:20,  5.00step/task/s]\r"

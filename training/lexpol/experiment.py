@@ -197,12 +197,12 @@ def progress_of(run: Run) -> str:
     """The run's last progress from its log, e.g. ``41200/100000, 8.1 step/s, 2:01:10 left``."""
     log = run.folder / "train.log"
     if not log.is_file():
-        return "starting"
+        return "waiting to start"
     with open(log, "rb") as f:
         f.seek(max(0, log.stat().st_size - 4096))
         found = _PROGRESS.findall(f.read())
     if not found:
-        return "starting"
+        return "waiting to start"
     done, total, left, rate, inverse = found[-1]
     steps_per_s = 1 / float(rate) if inverse else float(rate)
     return f"{int(done)}/{int(total)}, {steps_per_s:.1f} step/s, {left.decode()} left"
