@@ -103,7 +103,11 @@ def test_parallel_runs_then_the_results_table(tmp_path):
     assert push.folder.parent == tmp_path / "tiny" / "single_sac" / "seed0"
     row = next(line for line in write_results(tmp_path / "tiny").splitlines()
                if line.startswith("| Single-task SAC"))
-    assert "(in progress), 1 one-task runs not evaluated yet" in row
+    assert row.endswith("by 200, 1 one-task runs not evaluated yet |")
+    # ... and kept out of the score, which is now seed 1's alone
+    best1 = LearningCurve.read_csv(tmp_path / "tiny" / "single_sac" / "seed1" / "reach-v3"
+                                   / "curve.csv").best
+    assert f"| {best1:.3f} +- 0.000 | 1 | 200 |" in row
 
 
 def test_a_killed_experiment_resumes_from_its_checkpoint(tmp_path):

@@ -120,6 +120,7 @@ def test_train_sac_smoke_run_checkpoints_and_resumes(tmp_path):
     cfg.eval_every = 300
     second = train_sac(cfg, progress=False)
     assert second["steps_per_task"] == 300
+    assert second["minutes"] >= first["minutes"]  # training time adds up across a resume
     policy = load_bundle(tmp_path / "run" / "bundle")
     # the bundle is the best-evaluated policy, the latest of equals
     curve = np.loadtxt(tmp_path / "run" / "curve.csv", delimiter=",", skiprows=1, ndmin=2)

@@ -51,7 +51,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     out = Path(cfg.out_dir)
     print(f"best mean success {summary['best_mean_success']:.3f} "
           f"(protocol: best of periodic evaluations, {cfg.eval_episodes} episodes per task); "
-          f"{summary['minutes']} min")
+          f"{'unknown' if summary['minutes'] is None else summary['minutes']} min of training")
     per_task = summary.get("per_task_at_best") or summary.get("final") or {}
     for task, s in per_task.items():
         print(f"  {task:28s} {s:.2f}")

@@ -229,8 +229,9 @@ def run_experiment(exp: ExperimentConfig, poll_s: float = 60.0) -> list[dict]:
 
 def _report(run: Run, summary: dict | None, error: BaseException | None, failures: list[str]):
     if error is None and summary is not None:
+        minutes = "unknown" if summary["minutes"] is None else summary["minutes"]
         print(f"done: {run.label}: best mean success {summary['best_mean_success']:.3f} "
-              f"({summary['minutes']} min)", flush=True)
+              f"({minutes} min of training)", flush=True)
     else:
         failures.append(f"{run.label}: {error!r} (log: {run.folder / 'train.log'})")
         print(f"FAILED: {failures[-1]}", flush=True)

@@ -140,21 +140,27 @@ def write_results(experiment: str | Path, out: str | Path | None = None) -> str:
     first = next(iter(runs.values()))[0]
     benchmark, budget = first.benchmark, first.total_steps
     paper = paper_results().get(benchmark, {}).get(budget, {})
-    scores = {m: [r.curve.best for r in rs] for m, rs in runs.items()}
+    # A method's score is over its complete runs once it has any; unfinished runs are then listed
+    # apart, so runs at different budgets are never averaged together.
+    scored = {m: [r for r in rs if r.complete] or rs for m, rs in runs.items()}
+    scores = {m: [r.curve.best for r in rs] for m, rs in scored.items()}
     tests: dict[str, dict] = {}
-    if "lexpol" in scores and len(scores["lexpol"]) > 1:
-        comparable = {m: s for m, s in scores.items() if len(s) > 1}
-        tests = {row["method"]: row for row in compare_methods(comparable, "lexpol")}
+    finished = {m: s for m, s in scores.items()
+                if len(s) > 1 and all(r.complete for r in scored[m])}
+    if "lexpol" in finished:
+        tests = {row["method"]: row for row in compare_methods(finished, "lexpol")}
 
     lines = [f"# {root.name}: {benchmark}, {budget:,} steps per task", "",
              "Score: best mean success over the periodic evaluations of a run (the protocol), "
-             "mean +- stderr over seeds. p: two-sided Welch t-test against LEXPOL, "
-             "Bonferroni-corrected (* below 0.05; n/a under 2 seeds in either).", "",
+             "mean +- stderr over the method's complete runs (over its unfinished ones, marked, "
+             "until one is complete). p: two-sided Welch t-test against LEXPOL over complete "
+             "runs, Bonferroni-corrected (* below 0.05; n/a under 2 complete runs in either).", "",
              "| method | ours | seeds | steps reached | last evaluation | training return, "
-             "last interval | paper, same budget | p vs LEXPOL |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "last interval | paper, same budget | p vs LEXPOL | unfinished runs (not in the "
+             "score) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     report: dict = {"benchmark": benchmark, "steps_per_task": budget, "methods": {}}
-    for method, rs in runs.items():
+    for method, rs in scored.items():
         mean, se = mean_stderr(scores[method])
         last = [r.curve.results[-1].mean for r in rs]
         ret = [r.returns.get(r.steps_done, np.nan) for r in rs]
@@ -164,22 +170,30 @@ def write_results(experiment: str | Path, out: str | Path | None = None) -> str:
         missing = sum(r.tasks_missing for r in rs)
         if missing:
             reached_txt += f", {missing} one-task runs not evaluated yet"
+        apart = ([r for r in runs[method] if not r.complete] if rs[0].complete else [])
+        apart_txt = "; ".join(
+            f"seed {r.seed}: {r.curve.best:.2f} by {r.steps_done:,}"
+            + (f", {r.tasks_missing} one-task runs not evaluated yet" if r.tasks_missing else "")
+            for r in apart) or "-"
         ref = paper.get(method)
         ref_txt = f"{ref[0]:.2f} +- {ref[1]:.3f}" if ref else "-"
         p_txt = "-" if method == "lexpol" else _fmt_p(tests.get(method))
         lines.append(f"| {LABELS[method]} | {mean:.3f} +- {se:.3f} | {len(rs)} | {reached_txt} | "
-                     f"{np.mean(last):.3f} | {np.mean(ret):.0f} | {ref_txt} | {p_txt} |")
+                     f"{np.mean(last):.3f} | {np.mean(ret):.0f} | {ref_txt} | {p_txt} | "
+                     f"{apart_txt} |")
         report["methods"][method] = {
             "mean": mean, "stderr": se, "scores": scores[method], "seeds": [r.seed for r in rs],
             "steps_reached": [r.steps_done for r in rs], "complete": all(r.complete for r in rs),
             "last_evaluation": last, "training_return": ret, "paper": ref,
-            "welch": tests.get(method)}
+            "welch": tests.get(method),
+            "unfinished": [{"seed": r.seed, "best": r.curve.best, "steps_reached": r.steps_done}
+                           for r in apart]}
 
     tasks = list(first.curve.results[-1].per_task)
-    lines += ["", "Success per task at each run's last evaluation (mean over seeds):", "",
+    lines += ["", "Success per task at each scored run's last evaluation (mean over seeds):", "",
               "| method | " + " | ".join(t.removesuffix("-v3") for t in tasks) + " |",
               "| --- |" + " --- |" * len(tasks)]
-    for method, rs in runs.items():
+    for method, rs in scored.items():
         per_task = [np.mean([r.curve.results[-1].per_task.get(t, np.nan) for r in rs])
                     for t in tasks]
         lines.append(f"| {LABELS[method]} | " + " | ".join(f"{v:.2f}" for v in per_task) + " |")

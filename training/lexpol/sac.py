@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import copy
 import json
+import math
 import os
 import sys
 import time
@@ -377,7 +378,7 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     agent = SAC(cfg, contexts, actor)
     n = len(tasks)
     replay = MultiTaskReplay(n, min(cfg.buffer_per_task, cfg.total_steps), OBS_DIM, ACT_DIM)
-    curve, step, best = LearningCurve(), 0, -1.0
+    curve, step, best, minutes_before = LearningCurve(), 0, -1.0, 0.0
     ckpt = out / "checkpoint.pt"
     if ckpt.is_file():
         try:
@@ -388,6 +389,7 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         agent.load_state_dict(state["agent"])
         replay, curve, step, best, rng = (state["replay"], state["curve"], state["step"],
                                           state["best"], state["rng"])
+        minutes_before = state.get("minutes", float("nan"))  # older checkpoints lack it
         print(f"resuming {out} from step {step} per task", flush=True)
 
     envs = make_vector_env(cfg.benchmark, seed=cfg.seed + step, episode_steps=cfg.episode_steps)
@@ -454,10 +456,12 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
             run_eval()
         if step % cfg.checkpoint_every == 0 or step == cfg.total_steps:
             save_checkpoint({"agent": agent.state_dict(), "replay": replay, "curve": curve,
-                             "step": step, "best": best, "rng": rng}, ckpt)
+                             "step": step, "best": best, "rng": rng,
+                             "minutes": minutes_before + (time.monotonic() - t0) / 60}, ckpt)
     bar.close()
+    minutes = minutes_before + (time.monotonic() - t0) / 60
     summary = {"best_mean_success": best, "steps_per_task": step,
-               "minutes": round((time.monotonic() - t0) / 60, 2),
+               "minutes": None if math.isnan(minutes) else round(minutes, 2),  # None: unknown
                "final": curve.results[-1].per_task if curve.results else {}}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
