@@ -6,7 +6,7 @@ ROS := source scripts/ros_env.sh &&
 export MUJOCO_GL ?= egl
 export LEXPOL_CACHE ?= $(CURDIR)/.cache/lexpol
 
-.PHONY: setup demo test lint mt10-gate mt10-100k bench bench-graph bench-recorder clean
+.PHONY: setup demo test lint mt10-gate mt10-100k bf16-check bench bench-graph bench-recorder clean
 
 setup:
 	bash scripts/setup.sh
@@ -32,6 +32,9 @@ mt10-gate: setup
 mt10-100k: setup
 	.venv/bin/lexpol experiment training/lexpol/configs/mt10-100k.yaml
 	.venv/bin/lexpol results runs/mt10-100k --out training/results/mt10-100k
+
+bf16-check: setup
+	.venv/bin/python scripts/check_bf16.py training/lexpol/configs/mt10-100k.yaml --seeds 0 1 --steps 30000
 
 bench: setup
 	$(PY) scripts/bench_core.py

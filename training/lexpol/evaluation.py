@@ -82,6 +82,11 @@ class LearningCurve:
         """The protocol's score: the best mean success over evaluations."""
         return max((r.mean for r in self.results), default=float("nan"))
 
+    def up_to(self, step: int) -> LearningCurve:
+        """The evaluations at or before ``step`` (a run's curve at a smaller budget)."""
+        kept = [(s, r) for s, r in zip(self.steps, self.results, strict=True) if s <= step]
+        return LearningCurve([s for s, _ in kept], [r for _, r in kept])
+
     def write_csv(self, path: str | Path) -> None:
         tasks = list(self.results[0].per_task) if self.results else []
         with open(path, "w", newline="") as f:
