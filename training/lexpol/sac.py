@@ -90,7 +90,7 @@ class SACConfig:
     fused_adam: bool = True
     """Adam as one fused kernel (the same update; torch's CPU default loops over tensors)."""
     compile: bool = False
-    """``torch.compile`` the update: ~1.2x faster at batch 1280 on this CPU, ~30 s to compile."""
+    """``torch.compile`` the update: ~1.2x faster at batch 1280 on this CPU, ~10-20 s to compile."""
     discount: float = 0.99
     """Discount factor."""
     tau: float = 0.005
@@ -241,7 +241,7 @@ class SAC:
         self._update_step = torch.compile(self._step) if cfg.compile else self._step
 
     def _adam(self, params, lr: float) -> torch.optim.Adam:
-        # The per-tensor loop was a third of a CPU update at batch 1280 (bench_core section 5).
+        # torch's CPU default loops over tensors; fused: 1.14x on the update (bench_core section 5).
         return torch.optim.Adam(params, lr=lr, betas=self.cfg.betas,
                                 fused=self.cfg.fused_adam or None)
 
