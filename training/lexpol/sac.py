@@ -242,13 +242,16 @@ class SAC:
 
     def _adam(self, params, lr: float) -> torch.optim.Adam:
         # torch's CPU default loops over tensors; fused: 1.14x on the update (bench_core section 5).
-        return torch.optim.Adam(params, lr=lr, betas=self.cfg.betas,
-                                fused=self.cfg.fused_adam or None)
+        return torch.optim.Adam(params, lr=lr, betas=self.cfg.betas, fused=self._fused)
+
+    @property
+    def _fused(self) -> bool | None:
+        return self.cfg.fused_adam or None  # None, not False: torch's own choice of loop
 
     def _load_optimizer(self, opt: torch.optim.Adam, state: dict) -> None:
         opt.load_state_dict(state)
         for group in opt.param_groups:  # a loaded state brings its own flag: keep this run's
-            group["fused"] = self.cfg.fused_adam or None
+            group["fused"] = self._fused
 
     def _autocast(self):
         if not self.cfg.bf16:
@@ -428,6 +431,10 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     obs, _ = envs.reset()
     logs: dict[str, float] = {}
     t0 = time.monotonic()
+
+    def minutes() -> float:  # over every session of this run (NaN: an older checkpoint's unknown)
+        return minutes_before + (time.monotonic() - t0) / 60
+
     bar = tqdm(total=cfg.total_steps, initial=step, desc=cfg.method, unit="step/task",
                disable=not progress, mininterval=0.1 if sys.stderr.isatty() else 30.0)
     while step < cfg.total_steps:
@@ -457,11 +464,11 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         if step % cfg.checkpoint_every == 0 or step == cfg.total_steps:
             save_checkpoint({"agent": agent.state_dict(), "replay": replay, "curve": curve,
                              "step": step, "best": best, "rng": rng,
-                             "minutes": minutes_before + (time.monotonic() - t0) / 60}, ckpt)
+                             "minutes": minutes()}, ckpt)
     bar.close()
-    minutes = minutes_before + (time.monotonic() - t0) / 60
+    total = minutes()
     summary = {"best_mean_success": best, "steps_per_task": step,
-               "minutes": None if math.isnan(minutes) else round(minutes, 2),  # None: unknown
+               "minutes": None if math.isnan(total) else round(total, 2),  # None: unknown
                "final": curve.results[-1].per_task if curve.results else {}}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
