@@ -107,7 +107,7 @@ def test_parallel_runs_then_the_results_table(tmp_path):
     # ... and kept out of the score, which is now seed 1's alone
     best1 = LearningCurve.read_csv(tmp_path / "tiny" / "single_sac" / "seed1" / "reach-v3"
                                    / "curve.csv").best
-    assert f"| {best1:.3f} +- 0.000 | 1 | 200 |" in row
+    assert f"| {best1:.3f} (one run) | 1 | 200 |" in row  # no stderr from one run
 
 
 def test_a_killed_experiment_resumes_from_its_checkpoint(tmp_path):

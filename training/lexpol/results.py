@@ -162,6 +162,8 @@ def write_results(experiment: str | Path, out: str | Path | None = None) -> str:
     report: dict = {"benchmark": benchmark, "steps_per_task": budget, "methods": {}}
     for method, rs in scored.items():
         mean, se = mean_stderr(scores[method])
+        n_scored = len(scores[method])
+        score_txt = f"{mean:.3f} +- {se:.3f}" if n_scored > 1 else f"{mean:.3f} (one run)"
         last = [r.curve.results[-1].mean for r in rs]
         ret = [r.returns.get(r.steps_done, np.nan) for r in rs]
         reached = sorted({r.steps_done for r in rs})
@@ -178,11 +180,12 @@ def write_results(experiment: str | Path, out: str | Path | None = None) -> str:
         ref = paper.get(method)
         ref_txt = f"{ref[0]:.2f} +- {ref[1]:.3f}" if ref else "-"
         p_txt = "-" if method == "lexpol" else _fmt_p(tests.get(method))
-        lines.append(f"| {LABELS[method]} | {mean:.3f} +- {se:.3f} | {len(rs)} | {reached_txt} | "
+        lines.append(f"| {LABELS[method]} | {score_txt} | {len(rs)} | {reached_txt} | "
                      f"{np.mean(last):.3f} | {np.mean(ret):.0f} | {ref_txt} | {p_txt} | "
                      f"{apart_txt} |")
         report["methods"][method] = {
-            "mean": mean, "stderr": se, "scores": scores[method], "seeds": [r.seed for r in rs],
+            "mean": mean, "stderr": se if n_scored > 1 else None, "scores": scores[method],
+            "seeds": [r.seed for r in rs],
             "steps_reached": [r.steps_done for r in rs], "complete": all(r.complete for r in rs),
             "last_evaluation": last, "training_return": ret, "paper": ref,
             "welch": tests.get(method),

@@ -43,7 +43,7 @@ alpha_lr: 0.0003
 betas: [0.9, 0.999]
 # Adam as one fused kernel (the same update; torch's CPU default loops over tensors).
 fused_adam: true
-# ``torch.compile`` the update: ~1.2x faster at batch 1280 on this CPU, ~30 s to compile.
+# ``torch.compile`` the update: ~1.2x faster at batch 1280 on this CPU, ~10-20 s to compile.
 compile: true
 # Discount factor.
 discount: 0.99
