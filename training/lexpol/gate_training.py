@@ -22,20 +22,18 @@ from __future__ import annotations
 import json
 import time
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 import numpy as np
 import torch
 from tqdm import tqdm
 
 from lexpol.bundle import GatedPolicy, load_bundle, save_bundle
-from lexpol.catalogue import load_catalogue
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
 from lexpol.envs import EPISODE_STEPS, make_vector_env, step_success
 from lexpol.evaluation import LearningCurve, evaluate, plot_curves
 from lexpol.experts import FrozenExperts, ScriptedExperts
 from lexpol.models import GatingNetwork
-from lexpol.sac import save_checkpoint
+from lexpol.sac import save_checkpoint, start_run
 
 __all__ = ["GateTrainConfig", "train_gate"]
 
@@ -97,12 +95,7 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
 
     Resumes from ``out_dir/checkpoint.pt`` when one is there. Returns a summary dict.
     """
-    out = Path(cfg.out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    torch.manual_seed(cfg.seed)
-    rng = np.random.default_rng(cfg.seed)
-    catalogue = load_catalogue()
-    tasks = catalogue.benchmark(cfg.benchmark)
+    out, rng, catalogue, tasks = start_run(cfg.out_dir, cfg.seed, cfg.benchmark)
     experts = _frozen_experts(cfg, tasks)
 
     encoder = TextEncoder(cfg.encoder)

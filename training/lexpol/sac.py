@@ -24,7 +24,7 @@ from torch.nn import functional as F
 from tqdm import tqdm
 
 from lexpol.bundle import GatedPolicy, load_bundle, save_bundle
-from lexpol.catalogue import load_catalogue
+from lexpol.catalogue import TaskCatalogue, load_catalogue
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
 from lexpol.envs import ACT_DIM, EPISODE_STEPS, OBS_DIM, make_vector_env
 from lexpol.evaluation import LearningCurve, evaluate, plot_curves
@@ -355,12 +355,7 @@ class SAC:
 
 def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     """Train LEXPOL with SAC on ``cfg.benchmark``; resumable from ``out_dir/checkpoint.pt``."""
-    out = Path(cfg.out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    torch.manual_seed(cfg.seed)
-    rng = np.random.default_rng(cfg.seed)
-    catalogue = load_catalogue()
-    tasks = catalogue.benchmark(cfg.benchmark)
+    out, rng, catalogue, tasks = start_run(cfg.out_dir, cfg.seed, cfg.benchmark)
     encoder = TextEncoder(cfg.encoder)
     contexts = torch.as_tensor(encoder.encode([catalogue.task(t).description for t in tasks]))
     if cfg.method in ONE_HOT_METHODS:  # these condition on a one-hot task id, not language
@@ -472,6 +467,16 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
                "final": curve.results[-1].per_task if curve.results else {}}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
+
+
+def start_run(out_dir: str, seed: int, benchmark: str
+              ) -> tuple[Path, np.random.Generator, TaskCatalogue, tuple[str, ...]]:
+    """Make ``out_dir``, seed torch, and return it with the run's RNG, catalogue and task names."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    torch.manual_seed(seed)
+    catalogue = load_catalogue()
+    return out, np.random.default_rng(seed), catalogue, catalogue.benchmark(benchmark)
 
 
 def save_checkpoint(state: dict, path: Path) -> None:
