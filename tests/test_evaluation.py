@@ -7,6 +7,7 @@ from lexpol.evaluation import (
     LearningCurve,
     compare_methods,
     evaluate,
+    mean_curve,
     mean_stderr,
     plot_curves,
 )
@@ -34,6 +35,18 @@ def test_curve_protocol_score_csv_and_plot(tmp_path):
     back = LearningCurve.read_csv(tmp_path / "c.csv")
     assert back.steps == [0, 10, 20] and back.best == pytest.approx(0.525)
     plot_curves({"x": [curve, back]}, tmp_path / "c.png")
+    assert (tmp_path / "c.png").stat().st_size > 1000
+
+
+def test_mean_curve_goes_past_an_unfinished_seed(tmp_path):
+    done, running = LearningCurve(), LearningCurve()
+    for step, s in [(0, 0.0), (10, 0.4), (20, 0.8)]:
+        done.add(step, EvalResult({"a": s}))
+    running.add(0, EvalResult({"a": 0.2}))
+    steps, mu, n_all = mean_curve([done, running])
+    assert list(steps) == [0, 10, 20] and n_all == 1
+    assert mu == pytest.approx([0.1, 0.4, 0.8])  # later steps average only the seeds there
+    plot_curves({"x": [done, running]}, tmp_path / "c.png")
     assert (tmp_path / "c.png").stat().st_size > 1000
 
 

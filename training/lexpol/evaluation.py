@@ -106,10 +106,26 @@ class LearningCurve:
         return curve
 
 
+def mean_curve(runs: Sequence[LearningCurve]) -> tuple[np.ndarray, np.ndarray, int]:
+    """Mean success over seeds at each evaluation step any seed reached.
+
+    :returns: the steps, the mean over the seeds that reached each step, and how many leading
+        steps every seed reached.
+    """
+    steps = np.array(max(runs, key=lambda r: len(r.steps)).steps)
+    mu = np.array([np.mean([r.results[i].mean for r in runs if len(r.results) > i])
+                   for i in range(len(steps))])
+    return steps, mu, min(len(r.steps) for r in runs)
+
+
 def plot_curves(
     curves: dict[str, Sequence[LearningCurve]], path: str | Path, xlabel: str = "step"
 ) -> None:
-    """Mean success vs. training step, one line per method (mean over seeds, stderr band)."""
+    """Mean success vs. training step, one line per method (mean over seeds, stderr band).
+
+    The line is solid over the steps every seed reached. Where only some seeds went further
+    (a run still training), it goes on dashed as the mean of the seeds that reached each step.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -117,14 +133,15 @@ def plot_curves(
 
     fig, ax = plt.subplots(figsize=(6, 4))
     for label, runs in curves.items():
-        n = min(len(r.steps) for r in runs)
-        steps = np.array(runs[0].steps[:n])
-        means = np.array([[res.mean for res in r.results[:n]] for r in runs])
-        mu = means.mean(0)
-        ax.plot(steps, mu, label=f"{label} (n={len(runs)})")
-        if len(runs) > 1:
-            se = means.std(0, ddof=1) / math.sqrt(len(runs))
-            ax.fill_between(steps, mu - se, mu + se, alpha=0.25)
+        steps, mu, n = mean_curve(runs)
+        (line,) = ax.plot(steps[:n], mu[:n], label=f"{label} (n={len(runs)})")
+        if n < len(steps):
+            ax.plot(steps[n - 1 :] if n else steps, mu[n - 1 :] if n else mu, "--",
+                    color=line.get_color(), label=f"{label} (fewer seeds)")
+        if len(runs) > 1 and n > 0:
+            full = np.array([[res.mean for res in r.results[:n]] for r in runs])
+            se = full.std(0, ddof=1) / math.sqrt(len(runs))
+            ax.fill_between(steps[:n], mu[:n] - se, mu[:n] + se, alpha=0.25)
     ax.set(xlabel=xlabel, ylabel="mean success", ylim=(-0.02, 1.02))
     ax.grid(alpha=0.3)
     ax.legend()
