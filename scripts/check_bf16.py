@@ -29,6 +29,7 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--seeds", type=int, nargs="+", help="default: the config's for the method")
     p.add_argument("--steps", type=int, default=30_000, help="budget per task of the comparison")
     p.add_argument("--parallel", type=int, help="fp32 runs at once (default: the config's)")
+    p.add_argument("--threads", type=int, help="torch threads per fp32 run (default: the config's)")
     args = p.parse_args(argv)
 
     exp = load_config(ExperimentConfig, args.config)
@@ -40,7 +41,7 @@ def main(argv: list[str] | None = None) -> None:
     twin = dataclasses.replace(
         exp, name=f"{exp.name}-fp32-{args.steps}", methods=(args.method,), seeds=seeds,
         seeds_per_method={}, total_steps=args.steps, sac={**exp.sac, "bf16": False},
-        parallel=args.parallel or exp.parallel)
+        parallel=args.parallel or exp.parallel, threads=args.threads or exp.threads)
     run_experiment(twin)
 
     root = Path(exp.out_dir)

@@ -68,12 +68,13 @@ def test_a_run_folder_refuses_other_options(tmp_path):
 
 
 def test_parallel_runs_then_the_results_table(tmp_path):
-    exp = tiny(tmp_path, parallel=2, methods=("lexpol", "mtsac", "single_sac"))
+    exp = tiny(tmp_path, parallel=2, threads=1, methods=("lexpol", "mtsac", "single_sac"))
     summaries = run_experiment(exp, poll_s=5)
     assert len(summaries) == 6 and all(s["steps_per_task"] == 200 for s in summaries)
     for run in plan_runs(exp):
         curve = LearningCurve.read_csv(run.folder / "curve.csv")
         assert curve.steps == [100, 200]
+        assert ": 1 torch threads" in (run.folder / "train.log").read_text()
 
     logs = {r.folder: (r.folder / "train.log").stat().st_size for r in plan_runs(exp)}
     run_experiment(exp, poll_s=5)  # complete runs are skipped, not retrained

@@ -76,6 +76,8 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     exp = load_config(ExperimentConfig, args.config)
     if args.parallel:
         exp.parallel = args.parallel
+    if args.threads:
+        exp.threads = args.threads
     if args.ray or args.ray_address:
         exp.ray, exp.ray_address = True, args.ray_address or exp.ray_address
     if args.plan:
@@ -289,6 +291,7 @@ def build_parser() -> argparse.ArgumentParser:
     x.add_argument("--defaults", action="store_true", help="print every option with its doc")
     x.add_argument("--plan", action="store_true", help="list the runs and their state, run none")
     x.add_argument("--parallel", type=int, help="override parallel (runs at once here)")
+    x.add_argument("--threads", type=int, help="override threads (torch threads per run)")
     x.add_argument("--ray", action="store_true", help="run on a local Ray")
     x.add_argument("--ray-address", help="run on the Ray cluster at this address")
     x.set_defaults(func=cmd_experiment)

@@ -60,7 +60,10 @@ class ExperimentConfig:
     method_options: dict[str, dict[str, Any]] = field(default_factory=dict)
     """SACConfig options of one method only, e.g. ``{care: {num_encoders: 6}}``."""
     parallel: int = 1
-    """Runs at once on this machine; each gets ``cores // parallel`` torch threads."""
+    """Runs at once on this machine; each gets ``threads`` torch threads."""
+    threads: int | None = None
+    """Torch threads per run here (``None``: ``cores // parallel``; set it when other jobs share
+    the machine)."""
     ray: bool = False
     """Run through Ray instead: a local Ray, or the cluster at ``ray_address``."""
     ray_address: str | None = None
@@ -152,6 +155,7 @@ def train_run(config: dict[str, Any], threads: int) -> dict:
     torch.set_num_threads(max(1, threads))
     folder = Path(cfg.out_dir)
     with _exclusive(folder), _output_to(folder / "train.log"):
+        print(f"{cfg.method} seed {cfg.seed}: {torch.get_num_threads()} torch threads", flush=True)
         return train_sac(cfg, progress=True)
 
 
@@ -245,7 +249,7 @@ def _run_in_pool(exp: ExperimentConfig, todo: list[Run], poll_s: float) -> list[
     if not todo:
         return failures
     workers = max(1, min(exp.parallel, len(todo)))
-    threads = max(1, (os.cpu_count() or 1) // workers)
+    threads = exp.threads or max(1, (os.cpu_count() or 1) // workers)
     ctx = multiprocessing.get_context("spawn")  # torch and MuJoCo do not survive fork well
     with ProcessPoolExecutor(workers, mp_context=ctx) as pool:
         pending = {}
