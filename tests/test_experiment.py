@@ -17,6 +17,7 @@ from lexpol.config import load_config
 from lexpol.evaluation import LearningCurve, mean_stderr
 from lexpol.experiment import (
     ExperimentConfig,
+    _exclusive,
     plan_runs,
     prepare_folder,
     progress_of,
@@ -161,7 +162,9 @@ def test_progress_lines_read_each_runs_bar(tmp_path):
     log = run.folder / "train.log"
     log.write_text("lexpol:   1%| | 100/200 [00:20<00:20,  5.00step/task/s]\r"
                    "lexpol:  75%|#| 150/200 [00:30<00:06,  8.07step/task/s, best=0.10]")
-    assert progress_of(run) == "150/200, 8.1 step/s, 00:06 left"
-    with open(log, "a") as f:  # tqdm flips to seconds per step when slow
-        f.write("\rlexpol:  76%|#| 151/200 [00:34<01:40,  2.00s/step/task, best=0.10]")
-    assert progress_of(run) == "151/200, 0.5 step/s, 01:40 left"
+    assert progress_of(run) == "waiting to start (was at 150)"  # no process is training it
+    with _exclusive(run.folder):
+        assert progress_of(run) == "150/200, 8.1 step/s, 00:06 left"
+        with open(log, "a") as f:  # tqdm flips to seconds per step when slow
+            f.write("\rlexpol:  76%|#| 151/200 [00:34<01:40,  2.00s/step/task, best=0.10]")
+        assert progress_of(run) == "151/200, 0.5 step/s, 01:40 left"

@@ -197,16 +197,37 @@ def _output_to(path: Path) -> Iterator[None]:
 _PROGRESS = re.compile(rb"(\d+)/(\d+) \[[\d:]+<([\d:?]+), +([\d.]+)(s/)?step")
 
 
+def _is_training(folder: Path) -> bool:
+    """Whether a process holds ``folder/.lock`` (see :func:`_exclusive`)."""
+    import fcntl
+
+    if not (folder / ".lock").is_file():
+        return False
+    with open(folder / ".lock") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return True
+        fcntl.flock(lock, fcntl.LOCK_UN)
+        return False
+
+
 def progress_of(run: Run) -> str:
-    """The run's last progress from its log, e.g. ``41200/100000, 8.1 step/s, 2:01:10 left``."""
+    """The run's last progress from its log, e.g. ``41200/100000, 8.1 step/s, 2:01:10 left``.
+
+    A run no process is training (queued, or interrupted earlier) is ``waiting to start``, with
+    the steps its log reached before, if any.
+    """
     log = run.folder / "train.log"
-    if not log.is_file():
-        return "waiting to start"
-    with open(log, "rb") as f:
-        f.seek(max(0, log.stat().st_size - 4096))
-        found = _PROGRESS.findall(f.read())
+    found = []
+    if log.is_file():
+        with open(log, "rb") as f:
+            f.seek(max(0, log.stat().st_size - 4096))
+            found = _PROGRESS.findall(f.read())
+    if not _is_training(run.folder):
+        return f"waiting to start (was at {int(found[-1][0])})" if found else "waiting to start"
     if not found:
-        return "waiting to start"
+        return "starting"
     done, total, left, rate, inverse = found[-1]
     steps_per_s = 1 / float(rate) if inverse else float(rate)
     return f"{int(done)}/{int(total)}, {steps_per_s:.1f} step/s, {left.decode()} left"
