@@ -136,8 +136,9 @@ def plot_curves(
         steps, mu, n = mean_curve(runs)
         (line,) = ax.plot(steps[:n], mu[:n], label=f"{label} (n={len(runs)})")
         if n < len(steps):
-            ax.plot(steps[n - 1 :] if n else steps, mu[n - 1 :] if n else mu, "--",
-                    color=line.get_color(), label=f"{label} (fewer seeds)")
+            start = max(n - 1, 0)  # join the solid line at its last point
+            ax.plot(steps[start:], mu[start:], "--", color=line.get_color(),
+                    label=f"{label} (fewer seeds)")
         if len(runs) > 1 and n > 0:
             full = np.array([[res.mean for res in r.results[:n]] for r in runs])
             se = full.std(0, ddof=1) / math.sqrt(len(runs))
