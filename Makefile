@@ -34,7 +34,7 @@ mt10-100k: setup
 	.venv/bin/lexpol results runs/mt10-100k --out training/results/mt10-100k
 
 bf16-check: setup
-	.venv/bin/python scripts/check_bf16.py training/lexpol/configs/mt10-100k.yaml --seeds 0 1 --steps 30000
+	.venv/bin/python scripts/check_bf16.py training/lexpol/configs/mt10-100k.yaml --seeds 0 1 --steps 20000 --bf16-runs training/results/mt10-100k
 
 bench: setup
 	$(PY) scripts/bench_core.py

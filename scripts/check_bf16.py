@@ -30,6 +30,8 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--steps", type=int, default=30_000, help="budget per task of the comparison")
     p.add_argument("--parallel", type=int, help="fp32 runs at once (default: the config's)")
     p.add_argument("--threads", type=int, help="torch threads per fp32 run (default: the config's)")
+    p.add_argument("--bf16-runs", type=Path, help="experiment folder of the bf16 runs (default: "
+                   "the config's out_dir/name; e.g. a committed training/results folder)")
     args = p.parse_args(argv)
 
     exp = load_config(ExperimentConfig, args.config)
@@ -45,7 +47,7 @@ def main(argv: list[str] | None = None) -> None:
     run_experiment(twin)
 
     root = Path(exp.out_dir)
-    sides = {"bf16": root / exp.name, "fp32": root / twin.name}
+    sides = {"bf16": args.bf16_runs or root / exp.name, "fp32": root / twin.name}
     curves, scores, returns = {}, {}, {}
     for label, folder in sides.items():
         runs = [r for r in collect_runs(folder).get(args.method, []) if r.seed in seeds]

@@ -1,5 +1,6 @@
 """scripts/check_bf16.py: an fp32 twin of an experiment's bf16 runs, compared at one budget."""
 
+import shutil
 import subprocess
 import sys
 
@@ -10,6 +11,7 @@ from test_experiment import TINY
 from lexpol.config import load_config
 from lexpol.evaluation import LearningCurve
 from lexpol.experiment import ExperimentConfig, run_experiment
+from lexpol.results import write_results
 from lexpol.sac import SACConfig
 
 SCRIPT = str(ROOT / "scripts" / "check_bf16.py")
@@ -38,6 +40,14 @@ def test_fp32_twin_runs_and_both_sides_are_compared_at_the_budget(tmp_path):
         assert rows[label].endswith("per seed: " + ", ".join(f"{v:.2f}" for v in firsts))
     assert "Welch t-test bf16 vs fp32: t = " in out
     assert (tmp_path / "tiny-fp32-100" / "bf16_vs_fp32.png").is_file()
+
+    # the bf16 side can be a results folder elsewhere (what `lexpol results --out` commits)
+    write_results(tmp_path / "tiny", tmp_path / "committed")
+    shutil.rmtree(tmp_path / "tiny")
+    again = subprocess.run([sys.executable, SCRIPT, str(cfg), "--steps", "100", "--bf16-runs",
+                            str(tmp_path / "committed")], check=True, capture_output=True,
+                           text=True, timeout=600).stdout
+    assert [line for line in again.splitlines() if line.startswith("bf16")] == [rows["bf16"]]
 
 
 def test_refuses_an_experiment_that_is_not_bf16(tmp_path):
