@@ -3,11 +3,17 @@
    per-expert modules (ratio), and
 2. SAC update time at batch 1280 (128 x 10 MT10 tasks, LEXPOL k=4, 3x400), fp32 vs. bf16
    autocast (ratio),
-3. the SAC update of every method (bf16) against LEXPOL's (ratio), what an MT10 run costs, and
+3. the SAC update of every method (bf16): GFLOP per update (counted by torch's FLOP counter),
+   ms, achieved TFLOP/s and its ratio to a bf16 matmul of the update's hidden-layer shape
+   (1280x400 @ 400x400) timed interleaved in the same run, against LEXPOL's time (ratio), and
+   what an MT10 run costs,
 4. where CUDA is present, the LEXPOL k=4 update on the GPU against this CPU (ratio; fp32 and
    bf16 each), and
 5. the LEXPOL k=4 bf16 update with torch's default CPU Adam (a loop over tensors), with the
-   fused Adam that SACConfig uses, and with that plus ``compile: true`` (ratios).
+   fused Adam that SACConfig uses, and with that plus ``compile: true`` (ratios), and
+6. the LEXPOL k=4 bf16 update with glibc's default allocator (``LEXPOL_MALLOC=system``) against
+   the retained freed memory that SAC sets (:func:`lexpol.cpu.retain_freed_memory`), each in
+   its own child process, the two alternated.
 Timings are medians over repeats; the two sides of each ratio run interleaved in the same
 process, so machine noise hits both. The load average is printed: other work on this 2-core
 machine halves absolute numbers, ratios less so.
@@ -18,10 +24,13 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
+import subprocess
+import sys
 import time
 
 import numpy as np
 import torch
+from torch.utils.flop_counter import FlopCounterMode
 
 from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor
 from lexpol.sac import METHODS, ONE_HOT_METHODS, SAC, MultiTaskReplay, SACConfig
@@ -83,6 +92,16 @@ def update_time(agents: dict, batch: dict, updates: int) -> dict:
     return {k: statistics.median(v) for k, v in times.items()}
 
 
+def _bench_batch() -> dict:
+    """A batch of 128 x 10 tasks from a replay of random transitions."""
+    rng = np.random.default_rng(0)
+    rb = MultiTaskReplay(10, 2000, 39, 4)
+    for _ in range(2000):
+        rb.add(rng.normal(size=(10, 39)), rng.uniform(-1, 1, (10, 4)), rng.normal(size=10),
+               rng.normal(size=(10, 39)), np.zeros(10))
+    return rb.sample(128, rng)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--repeats", type=int, default=15, help="latency repeats (x200 calls)")
@@ -102,12 +121,7 @@ def main() -> None:
               f"loop/stacked = {l_ / s:.2f}x")
 
     print("\n2. SAC update, LEXPOL k=4, batch 1280 (128 x 10 tasks), median per update")
-    rng = np.random.default_rng(0)
-    rb = MultiTaskReplay(10, 2000, 39, 4)
-    for _ in range(2000):
-        rb.add(rng.normal(size=(10, 39)), rng.uniform(-1, 1, (10, 4)), rng.normal(size=10),
-               rng.normal(size=(10, 39)), np.zeros(10))
-    batch = rb.sample(128, rng)
+    batch = _bench_batch()
     language = torch.randn(10, 384)
 
     def agent(method: str = "lexpol", bf16: bool = False, device: str = "cpu",
@@ -123,12 +137,18 @@ def main() -> None:
               f"fp32/bf16 = {t['fp32'] / t['bf16']:.2f}x")
 
     if 3 not in args.skip:
-        print("\n3. SAC update of each method, bf16, batch 1280, median per update")
-        t = update_time({m: agent(m, bf16=True) for m in METHODS}, batch, args.updates)
+        print("\n3. SAC update of each method, bf16, batch 1280, median per update; the ceiling is "
+              "a bf16 matmul 1280x400 @ 400x400 timed between the updates")
+        agents = {m: agent(m, bf16=True) for m in METHODS}
+        gflop = {m: update_gflop(a, batch) for m, a in agents.items()}
+        t, matmul_tflops = update_time_against_matmul(agents, batch, args.updates)
+        print(f"   bf16 matmul ceiling: {matmul_tflops:.2f} TFLOP/s")
         for m in METHODS:
+            achieved = gflop[m] / t[m] / 1e3
             hours = (t[m] + 0.004) * 100_000 / 3600  # + ~4 ms of MT10 env step and action
-            print(f"   {m:20s} {t[m] * 1e3:7.1f} ms   method/LEXPOL = {t[m] / t['lexpol']:.2f}x"
-                  f"   MT10 100k steps per task: ~{hours:.1f} h")
+            print(f"   {m:20s} {gflop[m]:5.1f} GFLOP {t[m] * 1e3:7.1f} ms {achieved:5.2f} TFLOP/s"
+                  f"   /ceiling = {achieved / matmul_tflops:.2f}   method/LEXPOL = "
+                  f"{t[m] / t['lexpol']:.2f}x   MT10 100k steps per task: ~{hours:.1f} h")
 
     print("\n4. LEXPOL k=4 update, CUDA vs this CPU")
     if 4 in args.skip or not torch.cuda.is_available():
@@ -152,6 +172,75 @@ def main() -> None:
         print(f"   fused Adam + compile: true               {t['compiled'] * 1e3:7.1f} ms   "
               f"fused/compiled = {t['fused'] / t['compiled']:.2f}x")
 
+    if 6 not in args.skip:
+        print("\n6. LEXPOL k=4 update, bf16, batch 1280: glibc's default allocator vs retained "
+              "freed memory (a child process each, alternated)")
+        runs: dict[str, list[float]] = {"system": [], "retained": []}
+        for _ in range(3):
+            for kind in runs:
+                runs[kind].append(_child_update_ms(kind, args.updates))
+        system, retained = (statistics.median(v) for v in runs.values())
+        print(f"   default allocator {system:7.1f} ms   retained {retained:7.1f} ms   "
+              f"default/retained = {system / retained:.2f}x")
+
+
+def update_gflop(agent: SAC, batch: dict) -> float:
+    """GFLOP of one update, counted by torch (matmuls; elementwise work is not counted)."""
+    agent.update(batch)
+    with FlopCounterMode(display=False) as counter:
+        agent.update(batch)
+    return counter.get_total_flops() / 1e9
+
+
+def update_time_against_matmul(agents: dict, batch: dict, updates: int) -> tuple[dict, float]:
+    """Median seconds per update of each agent, and the TFLOP/s of a bf16 1280x400 @ 400x400
+    matmul timed between them (so load changes hit both)."""
+    x = torch.randn(1280, 400, dtype=torch.bfloat16)
+    w = torch.randn(400, 400, dtype=torch.bfloat16)
+
+    def matmuls():
+        for _ in range(20):
+            torch.mm(x, w)
+
+    matmul_times = []
+
+    def timed_matmul():
+        t = time.perf_counter()
+        matmuls()
+        matmul_times.append((time.perf_counter() - t) / 20)
+
+    matmuls()
+    times: dict = {k: [] for k in agents}
+    for agent in agents.values():
+        for _ in range(3):
+            agent.update(batch)
+    for _ in range(updates):
+        for k, agent in agents.items():
+            timed_matmul()
+            t = time.perf_counter()
+            agent.update(batch)
+            times[k].append(time.perf_counter() - t)
+    tflops = 2 * 1280 * 400 * 400 / statistics.median(matmul_times) / 1e12
+    return {k: statistics.median(v) for k, v in times.items()}, tflops
+
+
+def _child_update_ms(malloc: str, updates: int) -> float:
+    env = dict(os.environ, LEXPOL_MALLOC=malloc)
+    out = subprocess.run([sys.executable, __file__, "--child-update", str(updates)], env=env,
+                         check=True, capture_output=True, text=True).stdout
+    return float(out.split()[-1])
+
+
+def _child_update(updates: int) -> None:
+    """Print the median ms of a LEXPOL k=4 bf16 update at batch 1280 (section 6's child)."""
+    torch.manual_seed(0)
+    agent = SAC(SACConfig(method="lexpol", num_experts=4, bf16=True, device="cpu"),
+                torch.randn(10, 384))
+    print(update_time({"x": agent}, _bench_batch(), updates)["x"] * 1e3)
+
 
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) == 3 and sys.argv[1] == "--child-update":
+        _child_update(int(sys.argv[2]))
+    else:
+        main()

@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 import torch
+from torch.nn import functional as F
 
 from lexpol.sac import SAC, MultiTaskReplay, SACConfig
 
@@ -90,6 +91,71 @@ def test_compiled_update_is_the_eager_update(monkeypatch):
     for a, b in zip(agents[False].critic.parameters(), agents[True].critic.parameters(),
                     strict=True):
         torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-5)
+
+
+def reference_update(agent: SAC, batch: dict) -> dict[str, float]:
+    """SAC's update written plainly (critic, actor, temperature, Polyak), as before any speed-up:
+    the critics' weight gradients from the actor's loss are computed and thrown away, and the
+    target critics are averaged one tensor at a time."""
+    b = {k: torch.as_tensor(v) for k, v in batch.items()}
+    task, obs, act, nxt = b["task"].long(), b["obs"], b["act"], b["next_obs"]
+    ctx = agent.contexts[task]
+    cctx = agent.actor.normalize_context(ctx)
+    alpha = agent.alpha(task).detach()
+    with torch.no_grad(), agent._autocast():
+        next_a, next_logp, _ = agent.actor.sample(nxt, ctx)
+        target_q = agent.critic_target(nxt, cctx, next_a).float().min(0).values
+        target = b["rew"] + b["not_done"] * agent.cfg.discount * (
+            target_q - alpha * next_logp.float())
+    with agent._autocast():
+        q = agent.critic(obs, cctx, act).float()
+    critic_loss = F.mse_loss(q[0], target) + F.mse_loss(q[1], target)
+    agent.critic_opt.zero_grad(set_to_none=True)
+    critic_loss.backward()
+    agent.critic_opt.step()
+    with agent._autocast():
+        new_a, logp, _ = agent.actor.sample(obs, ctx)
+        q_pi = agent.critic(obs, cctx, new_a).float().min(0).values
+    logp = logp.float()
+    actor_loss = (alpha * logp - q_pi).mean()
+    agent.actor_opt.zero_grad(set_to_none=True)
+    actor_loss.backward()
+    agent.actor_opt.step()
+    alpha_loss = (agent.alpha(task) * (-logp.detach() - agent.target_entropy)).mean()
+    agent.alpha_opt.zero_grad(set_to_none=True)
+    alpha_loss.backward()
+    agent.alpha_opt.step()
+    with torch.no_grad():
+        for p, tp in zip(agent.critic.parameters(), agent.critic_target.parameters(), strict=True):
+            tp.lerp_(p, agent.cfg.tau)
+    return {"critic_loss": critic_loss.item(), "actor_loss": actor_loss.item(),
+            "alpha_loss": alpha_loss.item()}
+
+
+@pytest.mark.parametrize(("method", "bf16"), [("lexpol", False), ("lexpol", True),
+                                               ("care", True), ("mtsac", False)])
+def test_update_is_the_reference_update(method, bf16):
+    """The optimised update computes what the plain one does (bf16: within bf16 rounding)."""
+    batch = filled_replay().sample(32, np.random.default_rng(0))
+    agents, logs = {}, {}
+    for kind in ("reference", "optimised"):
+        torch.manual_seed(0)
+        agents[kind] = SAC(tiny_config(method=method, bf16=bf16), torch.randn(2, 384))
+        for _ in range(4):
+            logs[kind] = (reference_update(agents[kind], batch) if kind == "reference"
+                          else agents[kind].update(batch))
+    tol = dict(rtol=2e-2, atol=2e-3) if bf16 else dict(rtol=1e-4, atol=1e-5)
+    for key in ("critic_loss", "actor_loss", "alpha_loss"):
+        assert logs["optimised"][key] == pytest.approx(logs["reference"][key],
+                                                       rel=tol["rtol"], abs=tol["atol"]), key
+    ref, opt = agents["reference"], agents["optimised"]
+    for module in ("actor", "critic", "critic_target"):
+        for a, b in zip(getattr(ref, module).parameters(), getattr(opt, module).parameters(),
+                        strict=True):
+            torch.testing.assert_close(a, b, **tol)
+    assert any(not torch.equal(a, b) for a, b in  # the updates did move the critics
+               zip(opt.critic.parameters(), SAC(tiny_config(method=method), torch.randn(2, 384))
+                   .critic.parameters(), strict=True))
 
 
 def test_frozen_experts_only_the_gate_learns():

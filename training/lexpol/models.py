@@ -58,11 +58,17 @@ class StackedMLP(nn.Module):
             self.weights.append(nn.Parameter(torch.empty(k, d_in, d_out).uniform_(-bound, bound)))
             self.biases.append(nn.Parameter(torch.empty(k, 1, d_out).uniform_(-bound, bound)))
 
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        """``x`` of shape ``(B, in)`` (shared) or ``(k, B, in)``; returns ``(k, B, out)``."""
+    def forward(self, x: torch.Tensor, frozen: bool = False) -> torch.Tensor:
+        """``x`` of shape ``(B, in)`` (shared) or ``(k, B, in)``; returns ``(k, B, out)``.
+
+        With ``frozen`` the weights are constants of the graph: gradients reach ``x`` only, and
+        the backward pass skips the weight-gradient matmuls.
+        """
         h = x.unsqueeze(0).expand(self.k, *x.shape) if x.dim() == 2 else x
         last = len(self.weights) - 1
         for i, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
+            if frozen:
+                w, b = w.detach(), b.detach()
             h = torch.baddbmm(b, h, w)
             if i < last:
                 h = F.relu(h)
@@ -246,8 +252,10 @@ class TwinCritic(nn.Module):
         self.net = StackedMLP(2, obs_dim + ctx_dim + act_dim, hidden, 1)
 
     def forward(
-        self, obs: torch.Tensor, ctx: torch.Tensor | None, act: torch.Tensor
+        self, obs: torch.Tensor, ctx: torch.Tensor | None, act: torch.Tensor,
+        frozen: bool = False,
     ) -> torch.Tensor:
-        """Both Q values, ``(2, B)``."""
+        """Both Q values, ``(2, B)``; ``frozen``: gradients reach ``act`` only (the actor's loss).
+        """
         parts = [obs, act] if ctx is None else [obs, ctx.detach(), act]
-        return self.net(torch.cat(parts, dim=-1)).squeeze(-1)
+        return self.net(torch.cat(parts, dim=-1), frozen).squeeze(-1)

@@ -25,6 +25,7 @@ from tqdm import tqdm
 
 from lexpol.bundle import GatedPolicy, load_bundle, save_bundle
 from lexpol.catalogue import TaskCatalogue, load_catalogue
+from lexpol.cpu import retain_freed_memory
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
 from lexpol.envs import ACT_DIM, EPISODE_STEPS, OBS_DIM, make_vector_env
 from lexpol.evaluation import LearningCurve, evaluate, plot_curves
@@ -218,6 +219,8 @@ class SAC:
         self.device = torch.device(
             ("cuda" if torch.cuda.is_available() else "cpu") if cfg.device == "auto"
             else cfg.device)
+        if self.device.type == "cpu":
+            retain_freed_memory()
         n_tasks, ctx_dim = contexts.shape
         if actor is None:
             actor = build_actor(cfg, contexts, obs_dim, act_dim)
@@ -280,27 +283,20 @@ class SAC:
         return {k: v.item() for k, v in self._update_step(b).items()}
 
     def _step(self, b: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-        task, obs, act, nxt = b["task"].long(), b["obs"], b["act"], b["next_obs"]
+        task, obs = b["task"].long(), b["obs"]
         ctx, cctx = self.contexts[task], self._critic_ctx(task)
         alpha = self.alpha(task).detach()
 
-        # Critic: soft Bellman target from the target critics and the current actor.
-        with torch.no_grad(), self._autocast():
-            next_a, next_logp, _ = self.actor.sample(nxt, ctx)
-            target_q = self.critic_target(nxt, cctx, next_a).float().min(0).values
-            target = b["rew"] + b["not_done"] * self.cfg.discount * (
-                target_q - alpha * next_logp.float())
-        with self._autocast():
-            q = self.critic(obs, cctx, act).float()
-        critic_loss = F.mse_loss(q[0], target) + F.mse_loss(q[1], target)
+        critic_loss = self._critic_loss(b, ctx, cctx, alpha)
         self.critic_opt.zero_grad(set_to_none=True)
         critic_loss.backward()
         self.critic_opt.step()
 
-        # Actor: maximise min-Q minus alpha * log-prob (critic weights not updated here).
+        # Actor: maximise min-Q minus alpha * log-prob. The critics' weights are constants here,
+        # so the backward pass skips their weight gradients (the critic step above is done).
         with self._autocast():
             new_a, logp, weights = self.actor.sample(obs, ctx)
-            q_pi = self.critic(obs, cctx, new_a).float().min(0).values
+            q_pi = self.critic(obs, cctx, new_a, frozen=True).float().min(0).values
         logp = logp.float()
         actor_loss = (alpha * logp - q_pi).mean()
         self.actor_opt.zero_grad(set_to_none=True)
@@ -314,26 +310,32 @@ class SAC:
         self.alpha_opt.step()
 
         with torch.no_grad():
-            for p, tp in zip(self.critic.parameters(), self.critic_target.parameters(),
-                             strict=True):
-                tp.lerp_(p, self.cfg.tau)
+            torch._foreach_lerp_(list(self.critic_target.parameters()),
+                                 list(self.critic.parameters()), self.cfg.tau)
         return {"critic_loss": critic_loss.detach(), "actor_loss": actor_loss.detach(),
                 "alpha_loss": alpha_loss.detach(), "alpha": self.alpha(task).mean().detach(),
                 "entropy": -logp.mean().detach()}
+
+    def _critic_loss(self, b: dict[str, torch.Tensor], ctx: torch.Tensor, cctx: torch.Tensor,
+                     alpha: torch.Tensor) -> torch.Tensor:
+        """Both critics' TD loss against the soft Bellman target of the target critics."""
+        with torch.no_grad(), self._autocast():
+            next_a, next_logp, _ = self.actor.sample(b["next_obs"], ctx)
+            target_q = self.critic_target(b["next_obs"], cctx, next_a).float().min(0).values
+            target = b["rew"] + b["not_done"] * self.cfg.discount * (
+                target_q - alpha * next_logp.float())
+        with self._autocast():
+            q = self.critic(b["obs"], cctx, b["act"]).float()
+        return F.mse_loss(q[0], target) + F.mse_loss(q[1], target)
 
     def critic_loss(self, batch: dict[str, np.ndarray]) -> float:
         """The critic's TD loss on ``batch`` without updating anything."""
         b = {k: torch.as_tensor(v, device=self.device) for k, v in batch.items()}
         task = b["task"].long()
-        ctx, cctx = self.contexts[task], self._critic_ctx(task)
         with torch.no_grad(), torch.random.fork_rng(devices=[]):  # leave the caller's RNG be
             torch.manual_seed(0)
-            next_a, next_logp, _ = self.actor.sample(b["next_obs"], ctx)
-            tq = self.critic_target(b["next_obs"], cctx, next_a).min(0).values
-            target = b["rew"] + b["not_done"] * self.cfg.discount * (
-                tq - self.alpha(task) * next_logp)
-            q = self.critic(b["obs"], cctx, b["act"])
-            return float(F.mse_loss(q[0], target) + F.mse_loss(q[1], target))
+            return float(self._critic_loss(b, self.contexts[task], self._critic_ctx(task),
+                                           self.alpha(task)))
 
     def state_dict(self) -> dict:
         return {"actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
