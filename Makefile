@@ -28,10 +28,10 @@ mt10-gate: setup
 	.venv/bin/lexpol train training/lexpol/configs/mt10-scripted-gate.yaml --bundle training/bundles/mt10-scripted-gate
 	.venv/bin/lexpol eval training/bundles/mt10-scripted-gate --seeds 100 101 102 --heldout --routing --report training/bundles/mt10-scripted-gate/report.json
 
-## The paper's MT10 100k comparison: every method and seed, resumable (days of CPU; see README).
+## The paper's MT10 100k comparison: every method and seed, resumable (days of CPU). Runs live in
+## $$LEXPOL_RUNS (else runs/); each completed run's small files go to training/results/mt10-100k.
 mt10-100k: setup
 	.venv/bin/lexpol experiment training/lexpol/configs/mt10-100k.yaml
-	.venv/bin/lexpol results runs/mt10-100k --out training/results/mt10-100k
 
 bf16-check: setup
 	.venv/bin/python scripts/check_bf16.py training/lexpol/configs/mt10-100k.yaml --seeds 0 1 --steps 20000 --bf16-runs training/results/mt10-100k

@@ -43,11 +43,11 @@ def main(argv: list[str] | None = None) -> None:
     twin = dataclasses.replace(
         exp, name=f"{exp.name}-fp32-{args.steps}", methods=(args.method,), seeds=seeds,
         seeds_per_method={}, total_steps=args.steps, sac={**exp.sac, "bf16": False},
+        results_dir=None,
         parallel=args.parallel or exp.parallel, threads=args.threads or exp.threads)
     run_experiment(twin)
 
-    root = Path(exp.out_dir)
-    sides = {"bf16": args.bf16_runs or root / exp.name, "fp32": root / twin.name}
+    sides = {"bf16": args.bf16_runs or exp.folder, "fp32": twin.folder}
     curves, scores, returns = {}, {}, {}
     for label, folder in sides.items():
         runs = [r for r in collect_runs(folder).get(args.method, []) if r.seed in seeds]
@@ -71,7 +71,7 @@ def main(argv: list[str] | None = None) -> None:
         print(f"Welch t-test bf16 vs fp32: t = {row['t']:.2f}, p = {row['p']:.3f}")
     else:
         print("Welch t-test: n/a (fewer than 2 runs on a side)")
-    png = root / twin.name / "bf16_vs_fp32.png"
+    png = twin.folder / "bf16_vs_fp32.png"
     plot_curves({k: v for k, v in curves.items() if v}, png, xlabel="steps per task")
     print(f"curves: {png}")
 

@@ -3,6 +3,7 @@
 import csv
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -24,6 +25,7 @@ from lexpol.experiment import (
     run_experiment,
 )
 from lexpol.results import collect_runs, write_results
+from lexpol.run_folder import RUN_FILES, ProgressFile, read_progress
 
 TINY = {"init_steps": 50, "batch_per_task": 16, "expert_hidden": [32, 32],
         "critic_hidden": [32, 32], "eval_every": 100, "eval_episodes": 1,
@@ -155,16 +157,42 @@ def test_runs_on_a_local_ray(tmp_path):
         assert "care" in (tmp_path / "ray" / "care" / f"seed{seed}" / "train.log").read_text()
 
 
-def test_progress_lines_read_each_runs_bar(tmp_path):
+def test_progress_lines_read_each_runs_progress_file(tmp_path, monkeypatch):
     run = plan_runs(tiny(tmp_path))[0]
     assert progress_of(run) == "waiting to start"
     prepare_folder(run)
-    log = run.folder / "train.log"
-    log.write_text("lexpol:   1%| | 100/200 [00:20<00:20,  5.00step/task/s]\r"
-                   "lexpol:  75%|#| 150/200 [00:30<00:06,  8.07step/task/s, best=0.10]")
-    assert progress_of(run) == "waiting to start (was at 150)"  # no process is training it
+    clock = iter([0.0, 20.0, 30.0])
+    monkeypatch.setattr("lexpol.run_folder.time.monotonic", lambda: next(clock))
+    progress = ProgressFile(run.folder, total=200, every_s=5)
+    progress.update(0)  # the first call marks the start: no rate yet
+    assert progress_of(run) == "waiting to start (was at 0)"  # no process is training it
+    progress.update(100)
     with _exclusive(run.folder):
-        assert progress_of(run) == "150/200, 8.1 step/s, 00:06 left"
-        with open(log, "a") as f:  # tqdm flips to seconds per step when slow
-            f.write("\rlexpol:  76%|#| 151/200 [00:34<01:40,  2.00s/step/task, best=0.10]")
-        assert progress_of(run) == "151/200, 0.5 step/s, 01:40 left"
+        assert progress_of(run) == "100/200, 5.0 step/s, 00:00:20 left"
+        progress.update(180)  # the rate is the recent one: 80 steps in 10 s
+        assert progress_of(run) == "180/200, 8.0 step/s, 00:00:02 left"
+    assert read_progress(run.folder)["total"] == 200
+
+
+def test_runs_dir_from_the_environment_and_completed_runs_reach_results_dir(tmp_path,
+                                                                            monkeypatch):
+    """Runs go under $LEXPOL_RUNS; each completed run's small files are copied to results_dir
+    at once, and a second call (a new clone) finds the run complete there and trains nothing."""
+    monkeypatch.setenv("LEXPOL_RUNS", str(tmp_path / "outside"))
+    exp = tiny(tmp_path, out_dir=None, methods=("lexpol",), seeds=(0,), total_steps=100,
+               results_dir=str(tmp_path / "results"))
+    published = []
+    run_experiment(exp, poll_s=5, on_publish=lambda: published.append(1))
+    run = plan_runs(exp)[0]
+    assert run.folder == tmp_path / "outside" / "tiny" / "lexpol" / "seed0"
+    copied = tmp_path / "results" / "lexpol" / "seed0"
+    assert sorted(p.name for p in copied.iterdir()) == sorted(RUN_FILES)
+    assert (copied / "curve.csv").read_text() == (run.folder / "curve.csv").read_text()
+    assert published == [1]
+    mtime = (run.folder / "summary.json").stat().st_mtime
+    run_experiment(exp, poll_s=5)
+    assert (run.folder / "summary.json").stat().st_mtime == mtime  # not trained again
+    shutil.rmtree(tmp_path / "outside")  # the run folder is gone: its published copy counts
+    assert plan_runs(exp)[0].done()
+    assert run_experiment(exp, poll_s=5)[0]["steps_per_task"] == 100
+    assert not run.folder.exists()

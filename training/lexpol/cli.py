@@ -78,6 +78,10 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         exp.parallel = args.parallel
     if args.threads:
         exp.threads = args.threads
+    if args.runs_dir:
+        exp.out_dir = args.runs_dir
+    if args.results_dir:
+        exp.results_dir = args.results_dir
     if args.ray or args.ray_address:
         exp.ray, exp.ray_address = True, args.ray_address or exp.ray_address
     if args.plan:
@@ -86,10 +90,11 @@ def cmd_experiment(args: argparse.Namespace) -> int:
                 "resumable" if (run.folder / "checkpoint.pt").is_file() else "not started")
             print(f"{run.label:40s} {state:12s} {run.folder}")
         return 0
-    run_experiment(exp)
     from lexpol.results import write_results
 
-    print(write_results(Path(exp.out_dir) / exp.name))
+    results_dir = exp.results_dir
+    run_experiment(exp, on_publish=(lambda: write_results(results_dir)) if results_dir else None)
+    print(write_results(results_dir or exp.folder))
     return 0
 
 
@@ -294,6 +299,11 @@ def build_parser() -> argparse.ArgumentParser:
     x.add_argument("--threads", type=int, help="override threads (torch threads per run)")
     x.add_argument("--ray", action="store_true", help="run on a local Ray")
     x.add_argument("--ray-address", help="run on the Ray cluster at this address")
+    x.add_argument("--runs-dir", metavar="DIR",
+                   help="override out_dir, the parent of the run folders (default: the config's, "
+                        "else $LEXPOL_RUNS, else runs)")
+    x.add_argument("--results-dir", metavar="DIR",
+                   help="override results_dir (each completed run's small files go there)")
     x.set_defaults(func=cmd_experiment)
 
     rs = sub.add_parser("results", help="the paper's table and curves from an experiment folder")

@@ -8,9 +8,15 @@ sees). Folder layout::
 
     {out_dir}/{name}/{method}/seed{seed}/          one run (single_sac: one sub-folder per task)
         config.yaml    the run's complete SACConfig (a rerun with other options is refused)
-        train.log      progress lines; checkpoint.pt every checkpoint_every steps
+        train.log      the run's console output; checkpoint.pt every checkpoint_every steps
+        progress.json  steps done and the rate (what the progress lines show)
         curve.csv      periodic evaluations; returns.csv training-episode returns
         summary.json   written when the run completes
+
+``out_dir`` defaults to ``$LEXPOL_RUNS`` (else ``runs``): put it outside the checkout and a new
+clone resumes the runs where they stopped. With ``results_dir`` set, each run's small files
+(config, curve, returns, summary) are copied there as soon as it completes, and the table there
+is rewritten, so the committed results never wait for the whole experiment.
 
 ``lexpol results`` (:mod:`lexpol.results`) turns these folders into the paper's tables.
 """
@@ -19,18 +25,20 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import json
 import os
-import re
+import shutil
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from lexpol.catalogue import load_catalogue
 from lexpol.config import config_to_yaml, load_config
+from lexpol.run_folder import RUN_FILES, default_runs_dir, read_progress
 from lexpol.sac import METHODS, SPEED_ONLY_OPTIONS, SACConfig
 
 __all__ = ["SINGLE_TASK", "ExperimentConfig", "Run", "plan_runs", "run_experiment"]
@@ -70,8 +78,16 @@ class ExperimentConfig:
     """Address of an existing Ray cluster (``None``: start Ray on this machine)."""
     ray_cpus_per_run: int = 2
     """CPUs Ray reserves for each run (also its torch threads)."""
-    out_dir: str = "runs"
-    """Parent folder of the experiment's folder."""
+    out_dir: str | None = None
+    """Parent folder of the experiment's folder (``None``: ``$LEXPOL_RUNS``, else ``runs``)."""
+    results_dir: str | None = None
+    """Where each completed run's small files are copied, in the same layout (e.g. the
+    committed ``training/results/{name}``); ``None``: nowhere."""
+
+    @property
+    def folder(self) -> Path:
+        """The experiment's folder, ``{out_dir}/{name}``."""
+        return Path(self.out_dir or default_runs_dir()) / self.name
 
 
 @dataclass(frozen=True)
@@ -82,6 +98,8 @@ class Run:
     seed: int
     config: SACConfig
     task: str | None = None
+    published: Path | None = None
+    """Where the run's small files go once it completes (under ``results_dir``)."""
 
     @property
     def folder(self) -> Path:
@@ -92,11 +110,19 @@ class Run:
         return f"{self.method} seed {self.seed}" + (f" {self.task}" if self.task else "")
 
     def done(self) -> bool:
-        """Whether the run completed its budget (its summary says so)."""
-        summary = self.folder / "summary.json"
-        if not summary.is_file():
-            return False
-        return json.loads(summary.read_text())["steps_per_task"] >= self.config.total_steps
+        """Whether the run completed its budget: its summary says so, in its folder or in its
+        copy under the experiment's ``results_dir``."""
+        return self.summary() is not None
+
+    def summary(self) -> dict | None:
+        """The complete run's ``summary.json`` (``None`` while the run is unfinished)."""
+        for folder in (self.folder, self.published):
+            path = folder / "summary.json" if folder else None
+            if path and path.is_file():
+                summary = json.loads(path.read_text())
+                if summary["steps_per_task"] >= self.config.total_steps:
+                    return summary
+        return None
 
 
 def plan_runs(exp: ExperimentConfig) -> list[Run]:
@@ -107,7 +133,12 @@ def plan_runs(exp: ExperimentConfig) -> list[Run]:
     stray = sorted((set(exp.seeds_per_method) | set(exp.method_options)) - set(exp.methods))
     if stray:
         raise ValueError(f"seeds_per_method/method_options name {stray}, not in methods")
-    root = Path(exp.out_dir) / exp.name
+    root = exp.folder
+    results = Path(exp.results_dir) if exp.results_dir else None
+
+    def published(folder: Path) -> Path | None:
+        return results / folder.relative_to(root) if results else None
+
     runs = []
     for method in exp.methods:
         options: dict[str, Any] = {"num_encoders": 10 if exp.benchmark == "MT50" else 6}
@@ -120,12 +151,12 @@ def plan_runs(exp: ExperimentConfig) -> list[Run]:
                     cfg = load_config(SACConfig, None, **{
                         **options, "method": "mtsac", "benchmark": task, "seed": seed,
                         "total_steps": exp.total_steps, "out_dir": str(folder / task)})
-                    runs.append(Run(method, seed, cfg, task))
+                    runs.append(Run(method, seed, cfg, task, published(folder / task)))
             else:
                 cfg = load_config(SACConfig, None, **{
                     **options, "method": method, "benchmark": exp.benchmark, "seed": seed,
                     "total_steps": exp.total_steps, "out_dir": str(folder)})
-                runs.append(Run(method, seed, cfg))
+                runs.append(Run(method, seed, cfg, None, published(folder)))
     return runs
 
 
@@ -193,10 +224,6 @@ def _output_to(path: Path) -> Iterator[None]:
                 os.close(fd)
 
 
-# tqdm's "41200/100000 [1:02:03<2:01:10,  8.07step/task/s": done, total, time left, rate
-_PROGRESS = re.compile(rb"(\d+)/(\d+) \[[\d:]+<([\d:?]+), +([\d.]+)(s/)?step")
-
-
 def _is_training(folder: Path) -> bool:
     """Whether a process holds ``folder/.lock`` (see :func:`_exclusive`)."""
     import fcntl
@@ -213,28 +240,30 @@ def _is_training(folder: Path) -> bool:
 
 
 def progress_of(run: Run) -> str:
-    """The run's last progress from its log, e.g. ``41200/100000, 8.1 step/s, 2:01:10 left``.
+    """The run's progress from its ``progress.json``, e.g. ``41200/100000, 8.1 step/s, 2:01:10
+    left``.
 
     A run no process is training (queued, or interrupted earlier) is ``waiting to start``, with
-    the steps its log reached before, if any.
+    the steps it reached before, if any.
     """
-    log = run.folder / "train.log"
-    found = []
-    if log.is_file():
-        with open(log, "rb") as f:
-            f.seek(max(0, log.stat().st_size - 4096))
-            found = _PROGRESS.findall(f.read())
+    record = read_progress(run.folder)
     if not _is_training(run.folder):
-        return f"waiting to start (was at {int(found[-1][0])})" if found else "waiting to start"
-    if not found:
+        return f"waiting to start (was at {record['step']})" if record else "waiting to start"
+    if record is None:
         return "starting"
-    done, total, left, rate, inverse = found[-1]
-    steps_per_s = 1 / float(rate) if inverse else float(rate)
-    return f"{int(done)}/{int(total)}, {steps_per_s:.1f} step/s, {left.decode()} left"
+    done, total, rate = record["step"], record["total"], record["steps_per_s"]
+    if not rate:
+        return f"{done}/{total}"
+    left = time.strftime("%H:%M:%S", time.gmtime((total - done) / rate))
+    return f"{done}/{total}, {rate:.1f} step/s, {left} left"
 
 
-def run_experiment(exp: ExperimentConfig, poll_s: float = 60.0) -> list[dict]:
+def run_experiment(exp: ExperimentConfig, poll_s: float = 60.0,
+                   on_publish: Callable[[], object] | None = None) -> list[dict]:
     """Run every unfinished run of ``exp``; the summaries of all runs, in plan order.
+
+    ``on_publish`` is called after a completed run's files reach ``exp.results_dir`` (the CLI
+    rewrites the table there).
 
     Prints a line when a run starts or ends and, every ``poll_s`` seconds, each running run's
     progress. A failed run is reported with its log's path and the others go on; the function
@@ -243,26 +272,52 @@ def run_experiment(exp: ExperimentConfig, poll_s: float = 60.0) -> list[dict]:
     runs = plan_runs(exp)
     todo = [r for r in runs if not r.done()]
     print(f"experiment {exp.name}: {len(runs)} runs, {len(runs) - len(todo)} already complete; "
-          f"folders under {Path(exp.out_dir) / exp.name}", flush=True)
+          f"folders under {exp.folder}", flush=True)
     for run in todo:
         prepare_folder(run)
-    failures = _run_on_ray(exp, todo, poll_s) if exp.ray else _run_in_pool(exp, todo, poll_s)
+    published = [publish_run(r) for r in runs if r.done()]  # done in an earlier session
+    if on_publish and any(published):
+        on_publish()
+    report = functools.partial(_report, on_publish)
+    failures = (_run_on_ray(exp, todo, poll_s, report) if exp.ray
+                else _run_in_pool(exp, todo, poll_s, report))
     if failures:
         raise RuntimeError("failed runs: " + "; ".join(failures))
-    return [json.loads((r.folder / "summary.json").read_text()) for r in runs]
+    return [r.summary() for r in runs]
 
 
-def _report(run: Run, summary: dict | None, error: BaseException | None, failures: list[str]):
+def publish_run(run: Run) -> Path | None:
+    """Copy a completed ``run``'s small files to ``run.published``; that folder, or ``None``
+    when there is nothing to copy (no ``results_dir``, or no complete run in its folder)."""
+    summary = run.folder / "summary.json"
+    if run.published is None or not summary.is_file():
+        return None
+    if json.loads(summary.read_text())["steps_per_task"] < run.config.total_steps:
+        return None
+    target = run.published
+    target.mkdir(parents=True, exist_ok=True)
+    for name in RUN_FILES:
+        if (run.folder / name).is_file():
+            shutil.copy2(run.folder / name, target / name)
+    return target
+
+
+def _report(on_publish: Callable[[], object] | None, run: Run,
+            summary: dict | None, error: BaseException | None, failures: list[str]) -> None:
     if error is None and summary is not None:
         minutes = "unknown" if summary["minutes"] is None else summary["minutes"]
         print(f"done: {run.label}: best mean success {summary['best_mean_success']:.3f} "
               f"({minutes} min of training)", flush=True)
+        if (published := publish_run(run)) is not None:
+            print(f"       its files copied to {published}", flush=True)
+            if on_publish:
+                on_publish()
     else:
         failures.append(f"{run.label}: {error!r} (log: {run.folder / 'train.log'})")
         print(f"FAILED: {failures[-1]}", flush=True)
 
 
-def _run_in_pool(exp: ExperimentConfig, todo: list[Run], poll_s: float) -> list[str]:
+def _run_in_pool(exp: ExperimentConfig, todo: list[Run], poll_s: float, report) -> list[str]:
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
@@ -282,14 +337,14 @@ def _run_in_pool(exp: ExperimentConfig, todo: list[Run], poll_s: float) -> list[
             finished, _ = wait(pending, timeout=poll_s, return_when=FIRST_COMPLETED)
             for fut in finished:
                 run = pending.pop(fut)
-                _report(run, None if fut.exception() else fut.result(), fut.exception(),
+                report(run, None if fut.exception() else fut.result(), fut.exception(),
                         failures)
             if not finished:
                 _print_progress([pending[f] for f in pending if f.running()])
     return failures
 
 
-def _run_on_ray(exp: ExperimentConfig, todo: list[Run], poll_s: float) -> list[str]:
+def _run_on_ray(exp: ExperimentConfig, todo: list[Run], poll_s: float, report) -> list[str]:
     import ray
 
     failures: list[str] = []
@@ -308,9 +363,9 @@ def _run_on_ray(exp: ExperimentConfig, todo: list[Run], poll_s: float) -> list[s
             for ref in finished:
                 run = pending.pop(ref)
                 try:
-                    _report(run, ray.get(ref), None, failures)
+                    report(run, ray.get(ref), None, failures)
                 except Exception as e:  # noqa: BLE001 - a failed run must not stop the others
-                    _report(run, None, e, failures)
+                    report(run, None, e, failures)
             if not finished:
                 _print_progress(list(pending.values()))
     finally:
@@ -321,4 +376,5 @@ def _run_on_ray(exp: ExperimentConfig, todo: list[Run], poll_s: float) -> list[s
 
 def _print_progress(running: list[Run]) -> None:
     stamp = time.strftime("%H:%M:%S")
-    print(f"[{stamp}] " + "; ".join(f"{r.label}: {progress_of(r)}" for r in running), flush=True)
+    print(f"[{stamp}] " + "; ".join(f"{r.label} ({r.folder}): {progress_of(r)}" for r in running),
+          flush=True)

@@ -28,12 +28,13 @@ import torch
 from tqdm import tqdm
 
 from lexpol.bundle import GatedPolicy, load_bundle, save_bundle
+from lexpol.catalogue import load_catalogue
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
 from lexpol.envs import EPISODE_STEPS, make_vector_env, step_success
 from lexpol.evaluation import LearningCurve, evaluate, plot_curves
 from lexpol.experts import FrozenExperts, ScriptedExperts
 from lexpol.models import GatingNetwork
-from lexpol.sac import save_checkpoint, start_run
+from lexpol.run_folder import save_checkpoint, start_run
 
 __all__ = ["GateTrainConfig", "train_gate"]
 
@@ -95,7 +96,9 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
 
     Resumes from ``out_dir/checkpoint.pt`` when one is there. Returns a summary dict.
     """
-    out, rng, catalogue, tasks = start_run(cfg.out_dir, cfg.seed, cfg.benchmark)
+    out, rng = start_run(cfg.out_dir, cfg.seed)
+    catalogue = load_catalogue()
+    tasks = catalogue.benchmark(cfg.benchmark)
     experts = _frozen_experts(cfg, tasks)
 
     encoder = TextEncoder(cfg.encoder)

@@ -21,6 +21,7 @@ import yaml
 from lexpol.config import load_config
 from lexpol.evaluation import EvalResult, LearningCurve, compare_methods, mean_stderr, plot_curves
 from lexpol.experiment import SINGLE_TASK
+from lexpol.run_folder import RUN_FILES
 from lexpol.sac import SACConfig
 
 __all__ = ["LABELS", "RunResult", "collect_runs", "paper_results", "write_results"]
@@ -36,8 +37,6 @@ LABELS = {
     SINGLE_TASK: "Single-task SAC (one per task)",
 }
 """Table names of the methods, in the table's order."""
-
-_RUN_FILES = ("config.yaml", "curve.csv", "returns.csv", "summary.json")
 
 
 @dataclass
@@ -209,7 +208,7 @@ def write_results(experiment: str | Path, out: str | Path | None = None) -> str:
                 for folder in r.folders:
                     target = dest / folder.relative_to(root)
                     target.mkdir(parents=True, exist_ok=True)
-                    for name in _RUN_FILES:
+                    for name in RUN_FILES:
                         if (folder / name).is_file():
                             shutil.copy2(folder / name, target / name)
     plot_curves({f"{LABELS[m]}": [r.curve for r in rs] for m, rs in runs.items()},

@@ -12,11 +12,9 @@ import contextlib
 import copy
 import json
 import math
-import os
 import sys
 import time
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 import numpy as np
 import torch
@@ -24,16 +22,17 @@ from torch.nn import functional as F
 from tqdm import tqdm
 
 from lexpol.bundle import GatedPolicy, load_bundle, save_bundle
-from lexpol.catalogue import TaskCatalogue, load_catalogue
+from lexpol.catalogue import load_catalogue
 from lexpol.cpu import retain_freed_memory
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
 from lexpol.envs import ACT_DIM, EPISODE_STEPS, OBS_DIM, make_vector_env
 from lexpol.evaluation import LearningCurve, evaluate, plot_curves
 from lexpol.experts import NetworkExperts
 from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor, TwinCritic
+from lexpol.run_folder import ProgressFile, save_checkpoint, start_run
 
 __all__ = ["METHODS", "ONE_HOT_METHODS", "SAC", "SPEED_ONLY_OPTIONS", "MultiTaskReplay",
-           "SACConfig", "build_actor", "save_checkpoint", "train_sac"]
+           "SACConfig", "build_actor", "train_sac"]
 
 METHODS = ("lexpol", "care", "lexpol_care", "film", "mtsac", "soft_modularization", "amesac")
 """Actors SAC trains (``method:``); the paper's one SAC per task is ``mtsac`` on one task."""
@@ -357,7 +356,9 @@ class SAC:
 
 def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     """Train LEXPOL with SAC on ``cfg.benchmark``; resumable from ``out_dir/checkpoint.pt``."""
-    out, rng, catalogue, tasks = start_run(cfg.out_dir, cfg.seed, cfg.benchmark)
+    out, rng = start_run(cfg.out_dir, cfg.seed)
+    catalogue = load_catalogue()
+    tasks = catalogue.benchmark(cfg.benchmark)
     encoder = TextEncoder(cfg.encoder)
     contexts = torch.as_tensor(encoder.encode([catalogue.task(t).description for t in tasks]))
     if cfg.method in ONE_HOT_METHODS:  # these condition on a one-hot task id, not language
@@ -432,8 +433,9 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     def minutes() -> float:  # over every session of this run (NaN: an older checkpoint's unknown)
         return minutes_before + (time.monotonic() - t0) / 60
 
-    bar = tqdm(total=cfg.total_steps, initial=step, desc=cfg.method, unit="step/task",
+    bar = tqdm(total=cfg.total_steps, initial=step, desc=f"{cfg.method} {out}", unit="step/task",
                disable=not progress, mininterval=0.1 if sys.stderr.isatty() else 30.0)
+    progress_file = ProgressFile(out, cfg.total_steps)
     while step < cfg.total_steps:
         if step < cfg.init_steps:
             action = rng.uniform(-1, 1, size=(n, ACT_DIM)).astype(np.float32)
@@ -453,6 +455,7 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         if step >= cfg.init_steps:
             logs = agent.update(replay.sample(cfg.batch_per_task, rng))
         bar.update(1)
+        progress_file.update(step, best=best)
         if step % 100 == 0 and logs:
             bar.set_postfix(critic=f"{logs['critic_loss']:.3g}", alpha=f"{logs['alpha']:.3g}",
                             best=f"{best:.2f}")
@@ -463,29 +466,13 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
                              "step": step, "best": best, "rng": rng,
                              "minutes": minutes()}, ckpt)
     bar.close()
+    progress_file.update(step, force=True, best=best)
     total = minutes()
     summary = {"best_mean_success": best, "steps_per_task": step,
                "minutes": None if math.isnan(total) else round(total, 2),  # None: unknown
                "final": curve.results[-1].per_task if curve.results else {}}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
-
-
-def start_run(out_dir: str, seed: int, benchmark: str
-              ) -> tuple[Path, np.random.Generator, TaskCatalogue, tuple[str, ...]]:
-    """Make ``out_dir``, seed torch, and return it with the run's RNG, catalogue and task names."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    torch.manual_seed(seed)
-    catalogue = load_catalogue()
-    return out, np.random.default_rng(seed), catalogue, catalogue.benchmark(benchmark)
-
-
-def save_checkpoint(state: dict, path: Path) -> None:
-    """``torch.save`` through a temporary file, so a kill mid-write leaves the last checkpoint."""
-    tmp = path.with_suffix(".tmp")
-    torch.save(state, tmp)
-    os.replace(tmp, path)
 
 
 def _cpu_copy(module: torch.nn.Module) -> torch.nn.Module:

@@ -1,7 +1,8 @@
 # The paper's MT10 100k-steps-per-task comparison (Table "MT10, 100k timesteps"): every method with
 # the paper's appendix hyperparameters (SACConfig defaults), bf16 autocast on this CPU.
-# `lexpol experiment training/lexpol/configs/mt10-100k.yaml` runs (or resumes) every run;
-# `lexpol results runs/mt10-100k --out training/results/mt10-100k` writes the table.
+# `lexpol experiment training/lexpol/configs/mt10-100k.yaml` runs (or resumes) every run, in
+# $LEXPOL_RUNS/mt10-100k (else runs/mt10-100k), and copies each completed run's small files into
+# training/results/mt10-100k, whose table it rewrites.
 name: mt10-100k
 benchmark: MT10
 methods: [lexpol, care, mtsac, lexpol_care, film, soft_modularization, amesac, single_sac]
@@ -18,4 +19,4 @@ sac:
 # (measured in place on this 2-core machine: ~6.5 + ~7.5 vs ~10 step/task/s of LEXPOL; the update
 # at batch 1280 does not use two threads well).
 parallel: 2
-out_dir: runs
+results_dir: training/results/mt10-100k
