@@ -48,8 +48,9 @@ def in_process(bundle: str, seconds: float) -> float:
 def through_ros(bundle: str, seconds: float) -> tuple[float, np.ndarray, int]:
     import rclpy
     from lexpol_msgs.msg import GatedAction
+    from lexpol_nodes.graph import Graph
     from lexpol_nodes.qos import TOPIC_ACTION
-    from lexpol_nodes.tools import Graph, publish_task
+    from lexpol_nodes.topic_tools import publish_task
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
@@ -97,11 +98,11 @@ def through_ros(bundle: str, seconds: float) -> tuple[float, np.ndarray, int]:
 
 
 def main() -> None:
-    from lexpol_nodes.tools import _default_bundle
+    from lexpol_nodes.graph import default_bundle
 
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--seconds", type=float, default=20.0, help="measuring window of each side")
-    p.add_argument("--bundle", default=_default_bundle())
+    p.add_argument("--bundle", default=default_bundle())
     args = p.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f}; scene from {TEXT!r}; window {args.seconds} s")
     local = in_process(args.bundle, args.seconds)

@@ -21,7 +21,8 @@ os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 def main() -> None:
     import rclpy
-    from lexpol_nodes.tools import Graph, _default_bundle, publish_task
+    from lexpol_nodes.graph import Graph, default_bundle
+    from lexpol_nodes.topic_tools import publish_task
 
     from lexpol.bags import bag_info
     from lexpol.review import decode_bag
@@ -31,7 +32,7 @@ def main() -> None:
     args = p.parse_args()
     out = Path(tempfile.mkdtemp(prefix="lexpol-bench-rec-"))
     print(f"load average {os.getloadavg()[0]:.2f}; recording to {out} for {args.seconds} s")
-    graph = Graph(_default_bundle(), quiet=True, record={"output_dir": str(out),
+    graph = Graph(default_bundle(), quiet=True, record={"output_dir": str(out),
                                                         "bag_name": "bench"})
     try:
         ctx = rclpy.Context()

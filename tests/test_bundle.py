@@ -6,9 +6,9 @@ import pytest
 import torch
 
 from lexpol.bundle import BundleError, GatedPolicy, load_bundle, save_bundle
-from lexpol.envs import InvalidObservationError
 from lexpol.experts import NetworkExperts, ScriptedExperts
 from lexpol.models import GatingNetwork, GaussianExperts
+from lexpol.spaces import InvalidObservationError
 
 
 @pytest.fixture()

@@ -3,12 +3,12 @@ import pytest
 import torch
 
 from lexpol.encoder import (
-    ContextHead,
     EmbeddingCache,
     InvalidTaskTextError,
     TextEncoder,
     check_task_text,
 )
+from lexpol.models import ContextHead
 
 
 def test_encoder_is_deterministic_and_normalised(tmp_path):

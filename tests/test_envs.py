@@ -2,14 +2,9 @@ import numpy as np
 import pytest
 
 from lexpol.catalogue import UnknownTaskError
-from lexpol.envs import (
-    InvalidObservationError,
-    check_observation,
-    make_single_env,
-    make_vector_env,
-    step_success,
-)
+from lexpol.envs import make_single_env, make_vector_env, step_success
 from lexpol.experts import ScriptedExperts
+from lexpol.spaces import InvalidObservationError, check_observation
 
 
 def test_success_is_read_on_the_autoreset_step():

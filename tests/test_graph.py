@@ -21,10 +21,10 @@ from lexpol_msgs.msg import (  # noqa: E402
     Observation,
 )
 from lexpol_msgs.srv import LoadBundle  # noqa: E402
+from lexpol_nodes.graph import Graph  # noqa: E402
 from lexpol_nodes.qos import (  # noqa: E402
     TOPIC_ACTION,
 )
-from lexpol_nodes.tools import Graph  # noqa: E402
 
 REPORT = json.loads((COMMITTED_BUNDLE / "report.json").read_text())
 TASKS = REPORT["matrix"]["tasks"]
@@ -116,7 +116,7 @@ def test_bad_inputs_are_logged_and_the_graph_keeps_running(graph_factory, tmp_pa
     graph, probe = graph_factory()
     publish_from_another_process("Reach a goal position.")
     probe.spin_until(lambda: probe.contexts, 30, "the first context")
-    from lexpol_nodes.tools import publish_task
+    from lexpol_nodes.topic_tools import publish_task
 
     for bad in ["", "   \t ", "x" * 100_000]:
         assert publish_task(bad)

@@ -114,7 +114,7 @@ def test_unknown_message_type_is_refused_by_name(tmp_path):
 
 def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
     from graph_helpers import Probe, publish_from_another_process
-    from lexpol_nodes.tools import Graph
+    from lexpol_nodes.graph import Graph
 
     graph = Graph(str(COMMITTED_BUNDLE), sim_params={"terminate_on_success": False,
                                                      "mode": "fixed_rate", "rate_hz": 100.0,

@@ -5,7 +5,8 @@ import pytest
 import torch
 from conftest import ROOT
 
-from lexpol.tmaze import BLUE, RED, TASK_TEXTS, TMazeEnv, inside, load_actor
+from lexpol.tmaze import load_actor
+from lexpol.tmaze_env import BLUE, RED, TASK_TEXTS, TMazeEnv, inside
 
 TMAZE = ROOT / "training" / "bundles" / "tmaze"
 
@@ -54,7 +55,7 @@ def test_dominant_expert_differs_before_red_and_on_the_way_back(encoder):
 def test_the_graph_hosts_the_tmaze(tmp_path):
     """Simulator, context and gating-policy nodes run the T-maze with the committed bundle."""
     from graph_helpers import Probe, publish_from_another_process
-    from lexpol_nodes.tools import Graph
+    from lexpol_nodes.graph import Graph
 
     graph = Graph(str(TMAZE / "bundle"), "tmaze-red-then-blue", log_dir=tmp_path)
     probe = Probe()

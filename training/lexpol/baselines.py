@@ -29,14 +29,16 @@ from collections.abc import Sequence
 import torch
 from torch import nn
 
-from lexpol.encoder import ContextHead
 from lexpol.models import (
+    ContextHead,
+    ContextNormalizer,
     GatingNetwork,
     GaussianExperts,
     LexpolActor,
     StackedMLP,
     blend,
     bounded_log_std,
+    mlp,
     sample_squashed,
 )
 
@@ -48,15 +50,6 @@ __all__ = [
     "MTSACActor",
     "SoftModularizationActor",
 ]
-
-
-def _mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
-    layers: list[nn.Module] = []
-    for width in hidden:
-        layers += [nn.Linear(in_dim, width), nn.ReLU()]
-        in_dim = width
-    layers.append(nn.Linear(in_dim, out_dim))
-    return nn.Sequential(*layers)
 
 
 class _GaussianHead(nn.Module):
@@ -79,22 +72,6 @@ class _GaussianHead(nn.Module):
         return torch.tanh(self.distribution(obs, ctx)[0])
 
 
-class _NormalizedContext(nn.Module):
-    """Fixed standardisation of the frozen embeddings, as the LEXPOL gate does (critics see it)."""
-
-    def _init_normalizer(self, ctx_dim: int) -> None:
-        self.register_buffer("ctx_mean", torch.zeros(ctx_dim))
-        self.register_buffer("ctx_std", torch.ones(ctx_dim))
-
-    @torch.no_grad()
-    def fit_normalizer(self, embeddings: torch.Tensor) -> None:
-        self.ctx_mean.copy_(embeddings.mean(0))
-        self.ctx_std.copy_(embeddings.std(0).clamp(min=1e-3) if len(embeddings) > 1 else 1.0)
-
-    def normalize_context(self, ctx: torch.Tensor) -> torch.Tensor:
-        return (ctx.detach() - self.ctx_mean) / self.ctx_std
-
-
 class MTSACActor(_GaussianHead):
     """Multi-task SAC: a 3x400 policy over ``[state, context]``.
 
@@ -108,7 +85,7 @@ class MTSACActor(_GaussianHead):
                  hidden: Sequence[int] = (400, 400, 400)) -> None:
         super().__init__()
         self.act_dim = act_dim
-        self.policy = _mlp(obs_dim + ctx_dim, hidden, 2 * act_dim)
+        self.policy = mlp(obs_dim + ctx_dim, hidden, 2 * act_dim)
 
     def normalize_context(self, ctx: torch.Tensor) -> torch.Tensor:
         return ctx
@@ -118,7 +95,7 @@ class MTSACActor(_GaussianHead):
         return mean, raw, None
 
 
-class CAREActor(_GaussianHead, _NormalizedContext):
+class CAREActor(_GaussianHead, ContextNormalizer):
     """CARE: a language-gated mixture of state encoders feeding one policy.
 
     :param obs_dim: observation size.
@@ -141,7 +118,7 @@ class CAREActor(_GaussianHead, _NormalizedContext):
         self.encoders = StackedMLP(num_encoders, obs_dim, encoder_hidden, feature_dim)
         self.context = ContextHead(ctx_dim, context_hidden)
         self.attention = nn.Linear(self.context.out_dim, num_encoders)
-        self.policy = _mlp(feature_dim + self.context.out_dim, hidden, 2 * act_dim)
+        self.policy = mlp(feature_dim + self.context.out_dim, hidden, 2 * act_dim)
 
     def _mean_log_std(self, obs, ctx):
         z = self.context(self.normalize_context(ctx))
@@ -190,7 +167,7 @@ class LexpolCareActor(nn.Module):
         return self.lexpol.deterministic(self._state(obs, ctx), ctx)
 
 
-class FiLMActor(_GaussianHead, _NormalizedContext):
+class FiLMActor(_GaussianHead, ContextNormalizer):
     """SAC + FiLM: ``h <- relu((1 + gamma(c)) * W h + beta(c))`` at every hidden layer.
 
     :param obs_dim: observation size.
@@ -248,7 +225,7 @@ class SoftModularizationActor(_GaussianHead):
                  num_modules: int = 2, module_dim: int = 400, embed_dim: int = 400) -> None:
         super().__init__()
         self.act_dim, self.n = act_dim, num_modules
-        self.state_embed = _mlp(obs_dim, (embed_dim,), embed_dim)
+        self.state_embed = mlp(obs_dim, (embed_dim,), embed_dim)
         self.task_embed = nn.Linear(ctx_dim, embed_dim, bias=False)
         dims = [embed_dim] + [module_dim] * num_layers
         self.modules_per_layer = nn.ModuleList(
@@ -307,11 +284,11 @@ class AMESACActor(_GaussianHead):
                  task_dim: int = 50, hidden: Sequence[int] = (400, 400)) -> None:
         super().__init__()
         self.act_dim, self.key_dim = act_dim, key_dim
-        self.backbone = _mlp(obs_dim, (backbone_dim,), backbone_dim)
+        self.backbone = mlp(obs_dim, (backbone_dim,), backbone_dim)
         self.experts = StackedMLP(num_experts, backbone_dim, (backbone_dim,), key_dim + value_dim)
         self.task = nn.Linear(ctx_dim, task_dim, bias=False)
         self.query = nn.Linear(task_dim, key_dim)
-        self.policy = _mlp(value_dim + task_dim, hidden, 2 * act_dim)
+        self.policy = mlp(value_dim + task_dim, hidden, 2 * act_dim)
 
     def normalize_context(self, ctx: torch.Tensor) -> torch.Tensor:
         return ctx

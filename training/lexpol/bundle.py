@@ -24,9 +24,9 @@ import torch
 from safetensors.torch import load_file, save_file
 
 from lexpol.catalogue import load_catalogue
-from lexpol.envs import ACT_DIM, OBS_DIM, check_observation
 from lexpol.experts import FrozenExperts, NetworkExperts, ScriptedExperts
 from lexpol.models import GatingNetwork, GaussianExperts
+from lexpol.spaces import ACT_DIM, OBS_DIM, check_observation
 
 __all__ = [
     "BUNDLE_FORMAT", "COMMITTED_BUNDLES", "BundleError", "GatedAction", "GatedPolicy",
@@ -102,7 +102,7 @@ class GatedPolicy:
 
         :param weights: gate weights ``(k,)`` or ``(B, k)`` computed earlier for ``ctx`` (a
             context-only gate gives the same weights at every step; servers cache them).
-        Raises :class:`~lexpol.envs.InvalidObservationError` on NaN/inf or a wrong shape.
+        Raises :class:`~lexpol.spaces.InvalidObservationError` on NaN/inf or a wrong shape.
         """
         obs = np.atleast_2d(check_observation(obs, self.obs_dim))
         if weights is None or self.gate.state_dim:

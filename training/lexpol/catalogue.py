@@ -35,6 +35,8 @@ class Task:
     """Training paraphrases of the description."""
     scripted_policy: str | None
     """Class name of the task's scripted controller in ``metaworld.policies`` (None: none)."""
+    demo_text: str = ""
+    """The instruction ``lexpol demo`` types for this task (the description unless set)."""
 
     @property
     def training_texts(self) -> tuple[str, ...]:
@@ -83,6 +85,7 @@ def load_catalogue() -> TaskCatalogue:
             description=entry["description"].strip(),
             paraphrases=tuple(p.strip() for p in entry.get("paraphrases", [])),
             scripted_policy=entry.get("scripted_policy"),
+            demo_text=entry.get("demo", entry["description"]).strip(),
         )
         for name, entry in raw["tasks"].items()
     }

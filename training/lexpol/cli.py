@@ -1,4 +1,5 @@
-"""The ``lexpol`` command: train, eval and route; up, task, topic and demo drive the ROS graph."""
+"""The ``lexpol`` command: train, evaluate, route and review; with the ROS 2 workspace sourced,
+up, task, topic, replay and demo drive the graph (added by lexpol_nodes)."""
 
 from __future__ import annotations
 
@@ -203,31 +204,6 @@ def cmd_route(args: argparse.Namespace) -> int:
     return 0
 
 
-ROS_COMMANDS = {
-    "up": "start the ROS 2 graph: context, gating-policy and simulator nodes",
-    "task": 'publish one task description, e.g. lexpol task "open the drawer"',
-    "topic": "list or echo the graph's topics (lexpol topic list|echo TOPIC)",
-    "demo": "bring the graph up, run the demo instructions, print success per instruction",
-    "replay": "republish a bag with its timing, or re-run a policy on it (--policy BUNDLE)",
-}
-
-
-def run_ros_command(argv: list[str]) -> int:
-    """Run a ROS subcommand from lexpol_nodes, first putting the built workspace on the path."""
-    try:
-        import lexpol_msgs  # noqa: F401
-        from lexpol_nodes.tools import main as ros_main
-    except ImportError:
-        root = Path(__file__).resolve().parents[2]
-        built = (root / "ros_ws/install/local_setup.bash").exists()
-        if os.environ.get("LEXPOL_ROS_ENV") or not built:
-            raise SystemExit("lexpol: the ROS 2 workspace is not built: run `make setup`") from None
-        # The generated message libraries must be on LD_LIBRARY_PATH when the process starts.
-        script = f'source "{root}/scripts/ros_env.sh" && LEXPOL_ROS_ENV=1 exec "$0" "$@"'
-        os.execvp("bash", ["bash", "-c", script, sys.executable, "-m", "lexpol.cli", *argv])
-    return ros_main(argv)
-
-
 def cmd_bag(args: argparse.Namespace) -> int:
     from lexpol.bags import bag_info, repair
 
@@ -278,11 +254,28 @@ def cmd_tmaze(args: argparse.Namespace) -> int:
     return 0
 
 
+PLUGIN_GROUP = "lexpol.commands"
+"""Entry-point group of packages that add subcommands: each entry is ``add(subparsers)``.
+lexpol_nodes adds the ROS commands this way, so this library never imports ROS."""
+ROS_COMMANDS = ("up", "task", "topic", "replay", "demo")
+"""The subcommands lexpol_nodes adds (named here only to point at the workspace when absent)."""
+NO_ROS_HINT = (f"the ROS 2 commands ({', '.join(ROS_COMMANDS)}) come with the built workspace: "
+               "run them after `source scripts/ros_env.sh` (`make setup` builds it)")
+
+
+def _plugins() -> list:
+    from importlib.metadata import entry_points
+
+    return sorted(entry_points(group=PLUGIN_GROUP), key=lambda e: e.name)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="lexpol", description=__doc__)
+    plugins = _plugins()
+    epilog = None if plugins else NO_ROS_HINT[0].upper() + NO_ROS_HINT[1:] + "."
+    p = argparse.ArgumentParser(prog="lexpol", description=__doc__, epilog=epilog)
     sub = p.add_subparsers(dest="command", required=True)
-    for name, text in ROS_COMMANDS.items():
-        sub.add_parser(name, help=text, add_help=False)
+    for plugin in plugins:
+        plugin.load()(sub)
 
     t = sub.add_parser("train", help="train a policy from a config file")
     t.add_argument("config", nargs="?", help="YAML config (see --defaults for every option)")
@@ -359,8 +352,9 @@ def main(argv: list[str] | None = None) -> int:
     from lexpol.encoder import InvalidTaskTextError
 
     argv = sys.argv[1:] if argv is None else argv
-    if argv and argv[0] in ROS_COMMANDS:
-        return run_ros_command(argv)
+    if argv and argv[0] in ROS_COMMANDS and not _plugins():
+        print(f"lexpol {argv[0]}: {NO_ROS_HINT}", file=sys.stderr)
+        return 2
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

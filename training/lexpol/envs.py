@@ -18,8 +18,6 @@ from lexpol.catalogue import load_catalogue
 
 __all__ = [
     "EPISODE_STEPS",
-    "InvalidObservationError",
-    "check_observation",
     "make_single_env",
     "make_vector_env",
     "step_success",
@@ -29,29 +27,10 @@ __all__ = [
 EPISODE_STEPS = 150
 """Default episode length (the CARE protocol's horizon)."""
 
-OBS_DIM = 39
-ACT_DIM = 4
-
 # MetaWorld's declared goal bounds are low == high == 0, which gymnasium's checker warns about on
 # every step; the observations are fine, the declared space is not (don't normalise with it).
 warnings.filterwarnings("ignore", message=".*Box observation space maximum and minimum.*")
 warnings.filterwarnings("ignore", message=".*is not within the observation space.*")
-
-
-class InvalidObservationError(ValueError):
-    """An observation with the wrong shape or non-finite values."""
-
-
-def check_observation(obs: np.ndarray, dim: int = OBS_DIM) -> np.ndarray:
-    """Return ``obs`` as float32, or raise :class:`InvalidObservationError` naming the problem."""
-    arr = np.asarray(obs)
-    if arr.shape[-1:] != (dim,):
-        raise InvalidObservationError(f"observation has shape {arr.shape}, expected (..., {dim})")
-    bad = ~np.isfinite(arr)
-    if bad.any():
-        idx = np.argwhere(bad)[:5].tolist()
-        raise InvalidObservationError(f"observation contains NaN or inf at index {idx}")
-    return arr.astype(np.float32, copy=False)
 
 
 def _register() -> None:
@@ -123,10 +102,10 @@ def make_single_env(
     height: int = 128,
 ) -> gym.Env:
     """A single task (for serving and tests): a MetaWorld task, same conventions as the vector
-    env, or a T-maze task (``tmaze-red-then-blue``, ...; see :mod:`lexpol.tmaze`)."""
+    env, or a T-maze task (``tmaze-red-then-blue``, ...; see :mod:`lexpol.tmaze_env`)."""
     load_catalogue().task(task)  # raises UnknownTaskError with the known names
     if task.startswith("tmaze-"):
-        from lexpol.tmaze import TMazeEnv
+        from lexpol.tmaze_env import TMazeEnv
 
         env = TMazeEnv(task.removeprefix("tmaze-"))
         env.reset(seed=seed)

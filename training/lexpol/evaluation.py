@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from lexpol.envs import step_success, vector_task_names
+from lexpol.plotting import grid_and_legend, saved_figure
 
 __all__ = [
     "EvalResult",
@@ -126,29 +127,19 @@ def plot_curves(
     The line is solid over the steps every seed reached. Where only some seeds went further
     (a run still training), it goes on dashed as the mean of the seeds that reached each step.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for label, runs in curves.items():
-        steps, mu, n = mean_curve(runs)
-        (line,) = ax.plot(steps[:n], mu[:n], label=f"{label} (n={len(runs)})")
-        if n < len(steps):
-            start = max(n - 1, 0)  # join the solid line at its last point
-            ax.plot(steps[start:], mu[start:], "--", color=line.get_color(),
-                    label=f"{label} (fewer seeds)")
-        if len(runs) > 1 and n > 0:
-            full = np.array([[res.mean for res in r.results[:n]] for r in runs])
-            se = full.std(0, ddof=1) / math.sqrt(len(runs))
-            ax.fill_between(steps[:n], mu[:n] - se, mu[:n] + se, alpha=0.25)
-    ax.set(xlabel=xlabel, ylabel="mean success", ylim=(-0.02, 1.02))
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    with saved_figure(path) as (_, ax):
+        for label, runs in curves.items():
+            steps, mu, n = mean_curve(runs)
+            (line,) = ax.plot(steps[:n], mu[:n], label=f"{label} (n={len(runs)})")
+            if n < len(steps):
+                start = max(n - 1, 0)  # join the solid line at its last point
+                ax.plot(steps[start:], mu[start:], "--", color=line.get_color(),
+                        label=f"{label} (fewer seeds)")
+            if len(runs) > 1 and n > 0:
+                full = np.array([[res.mean for res in r.results[:n]] for r in runs])
+                se = full.std(0, ddof=1) / math.sqrt(len(runs))
+                ax.fill_between(steps[:n], mu[:n] - se, mu[:n] + se, alpha=0.25)
+        grid_and_legend(ax, xlabel=xlabel, ylabel="mean success", ylim=(-0.02, 1.02))
 
 
 def mean_stderr(values: Sequence[float]) -> tuple[float, float]:

@@ -18,11 +18,11 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from lexpol.encoder import ContextHead
-
 __all__ = [
     "LOG_STD_MAX",
     "LOG_STD_MIN",
+    "ContextHead",
+    "ContextNormalizer",
     "GatingNetwork",
     "GaussianExperts",
     "LexpolActor",
@@ -30,12 +30,62 @@ __all__ = [
     "TwinCritic",
     "blend",
     "bounded_log_std",
+    "mlp",
     "sample_squashed",
     "squashed_gaussian_log_prob",
 ]
 
 LOG_STD_MIN = -20.0
 LOG_STD_MAX = 2.0
+
+
+def mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
+    """``Linear`` layers with ReLU between them (none after the last): the one MLP builder."""
+    layers: list[nn.Module] = []
+    for width in hidden:
+        layers += [nn.Linear(in_dim, width), nn.ReLU()]
+        in_dim = width
+    layers.append(nn.Linear(in_dim, out_dim))
+    return nn.Sequential(*layers)
+
+
+class ContextNormalizer:
+    """Mixin: a fixed standardisation of the frozen context embeddings (buffers ``ctx_mean`` and
+    ``ctx_std``), set from the training texts' embeddings. The encoder's outputs share a large
+    common component, so opposite instructions differ only in a few directions."""
+
+    ctx_mean: torch.Tensor
+    ctx_std: torch.Tensor
+
+    def _init_normalizer(self, ctx_dim: int) -> None:
+        self.register_buffer("ctx_mean", torch.zeros(ctx_dim))  # type: ignore[attr-defined]
+        self.register_buffer("ctx_std", torch.ones(ctx_dim))  # type: ignore[attr-defined]
+
+    @torch.no_grad()
+    def fit_normalizer(self, embeddings: torch.Tensor) -> None:
+        """Set the standardisation from training embeddings ``(n, ctx_dim)``."""
+        self.ctx_mean.copy_(embeddings.mean(0))
+        self.ctx_std.copy_(embeddings.std(0).clamp(min=1e-3) if len(embeddings) > 1 else 1.0)
+
+    def normalize_context(self, ctx: torch.Tensor) -> torch.Tensor:
+        """The standardised context (no gradient into the encoder); what the critics see."""
+        return (ctx.detach() - self.ctx_mean) / self.ctx_std
+
+
+class ContextHead(nn.Module):
+    """The paper's optional trainable task-encoder head: a ReLU MLP on the frozen embedding.
+
+    :param in_dim: size of the frozen embedding.
+    :param hidden: sizes of the layers (the paper: two layers of 50; the last is the output).
+    """
+
+    def __init__(self, in_dim: int, hidden: Sequence[int] = (50, 50)) -> None:
+        super().__init__()
+        self.net = mlp(in_dim, hidden[:-1], hidden[-1])
+        self.out_dim = hidden[-1]
+
+    def forward(self, embedding: torch.Tensor) -> torch.Tensor:
+        return self.net(embedding.detach())  # stopgrad: nothing flows back into the encoder
 
 
 class StackedMLP(nn.Module):
@@ -139,7 +189,7 @@ def squashed_gaussian_log_prob(
     return (normal - log_det).sum(-1)
 
 
-class GatingNetwork(nn.Module):
+class GatingNetwork(ContextNormalizer, nn.Module):
     """The language gate: context (optionally plus state) -> softmax weights over ``k`` experts.
 
     The frozen embedding is first standardised with a fixed mean/std (set from the training
@@ -166,26 +216,14 @@ class GatingNetwork(nn.Module):
         self.ctx_dim, self.k, self.state_dim = ctx_dim, k, state_dim
         self.hidden = tuple(hidden)
         self.head_sizes = tuple(head) if head else None
-        self.register_buffer("ctx_mean", torch.zeros(ctx_dim))
-        self.register_buffer("ctx_std", torch.ones(ctx_dim))
+        self._init_normalizer(ctx_dim)
         self.head = ContextHead(ctx_dim, head) if head else None
         feat = (self.head.out_dim if self.head else ctx_dim) + state_dim
-        layers: list[nn.Module] = []
-        for width in hidden:
-            layers += [nn.Linear(feat, width), nn.ReLU()]
-            feat = width
-        layers.append(nn.Linear(feat, k))
-        self.mlp = nn.Sequential(*layers)
-
-    @torch.no_grad()
-    def fit_normalizer(self, embeddings: torch.Tensor) -> None:
-        """Set the fixed standardisation from a set of training embeddings ``(n, ctx_dim)``."""
-        self.ctx_mean.copy_(embeddings.mean(0))
-        self.ctx_std.copy_(embeddings.std(0).clamp(min=1e-3) if len(embeddings) > 1 else 1.0)
+        self.mlp = mlp(feat, hidden, k)
 
     def logits(self, ctx: torch.Tensor, obs: torch.Tensor | None = None) -> torch.Tensor:
         """Unnormalised gate scores ``(B, k)``; ``ctx`` is ``(B, ctx_dim)``."""
-        z = (ctx.detach() - self.ctx_mean) / self.ctx_std  # stopgrad into the encoder
+        z = self.normalize_context(ctx)
         if self.head is not None:
             z = self.head(z)
         if self.state_dim:
@@ -233,7 +271,7 @@ class LexpolActor(nn.Module):
 
     def normalize_context(self, ctx: torch.Tensor) -> torch.Tensor:
         """The context as the critics see it: the gate's fixed standardisation."""
-        return (ctx.detach() - self.gate.ctx_mean) / self.gate.ctx_std
+        return self.gate.normalize_context(ctx)
 
 
 class TwinCritic(nn.Module):

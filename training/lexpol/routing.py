@@ -18,6 +18,7 @@ from lexpol.encoder import TextEncoder
 from lexpol.envs import EPISODE_STEPS, make_vector_env
 from lexpol.evaluation import evaluate
 from lexpol.experts import FrozenExperts
+from lexpol.plotting import saved_figure
 
 __all__ = ["RoutingReport", "expert_task_matrix", "plot_gate_weights", "route_texts",
            "routing_report", "solves"]
@@ -99,23 +100,15 @@ def routing_report(
 def plot_gate_weights(weights: np.ndarray, tasks: Sequence[str], experts: Sequence[str],
                       path: str, title: str = "gate weights") -> None:
     """Heatmap of gate weights ``[task, expert]`` (rows: the tasks' texts), values printed."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     width = 1.2 + 0.9 * len(experts)
-    fig, ax = plt.subplots(figsize=(width, 0.9 + 0.38 * len(tasks)))
-    im = ax.imshow(weights, cmap="viridis", vmin=0, vmax=1, aspect="auto")
-    ax.set_xticks(range(len(experts)), [e.removesuffix("-v3") for e in experts], rotation=45,
-                  ha="right")
-    ax.set_yticks(range(len(tasks)), [t.removesuffix("-v3") for t in tasks])
-    for (i, j), v in np.ndenumerate(weights):
-        ax.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=7,
-                color="black" if v > 0.5 else "white")
-    # A narrow figure (few experts) would clip a long title: wrap it to the figure's width.
-    ax.set_title(textwrap.fill(title, width=max(20, int(width * 8))), fontsize=10)
-    fig.colorbar(im, ax=ax, fraction=0.05)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    with saved_figure(path, figsize=(width, 0.9 + 0.38 * len(tasks))) as (fig, ax):
+        im = ax.imshow(weights, cmap="viridis", vmin=0, vmax=1, aspect="auto")
+        ax.set_xticks(range(len(experts)), [e.removesuffix("-v3") for e in experts],
+                      rotation=45, ha="right")
+        ax.set_yticks(range(len(tasks)), [t.removesuffix("-v3") for t in tasks])
+        for (i, j), v in np.ndenumerate(weights):
+            ax.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=7,
+                    color="black" if v > 0.5 else "white")
+        # A narrow figure (few experts) would clip a long title: wrap it to the figure's width.
+        ax.set_title(textwrap.fill(title, width=max(20, int(width * 8))), fontsize=10)
+        fig.colorbar(im, ax=ax, fraction=0.05)

@@ -25,11 +25,12 @@ from lexpol.bundle import GatedPolicy, load_bundle, save_bundle
 from lexpol.catalogue import load_catalogue
 from lexpol.cpu import retain_freed_memory
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
-from lexpol.envs import ACT_DIM, EPISODE_STEPS, OBS_DIM, make_vector_env
+from lexpol.envs import EPISODE_STEPS, make_vector_env
 from lexpol.evaluation import LearningCurve, evaluate, plot_curves
 from lexpol.experts import NetworkExperts
 from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor, TwinCritic
 from lexpol.run_folder import ProgressFile, save_checkpoint, start_run
+from lexpol.spaces import ACT_DIM, OBS_DIM
 
 __all__ = ["METHODS", "ONE_HOT_METHODS", "SAC", "SPEED_ONLY_OPTIONS", "MultiTaskReplay",
            "SACConfig", "build_actor", "train_sac"]

@@ -1,19 +1,10 @@
 """The T-maze composition experiment: frozen single-task SAC experts composed by a language gate.
 
-A point agent moves in a T: a horizontal bar (the blue goal at its left end, the red goal at its
-right end) on a vertical stem; it starts anywhere in the T. Tasks: "go to the blue goal", "go to
-the red goal", and the composite "go to the red goal, then the blue goal" (a reward on reaching red,
-a later one on reaching blue, a penalty for blue first or for taking too long). The observation is
-``(x, y, red_reached)``: without the flag the way back from red to blue would look the same as the
-way to red. In the simple tasks the flag means nothing and is a random bit fixed per episode, so
-their experts learn to ignore it (trained with it always 0, the blue expert failed on the way back,
-where the gate hands it a state with the flag set).
-
-Setting 1 (`run_experiment`): one SAC expert per simple task, trained and frozen; then the LEXPOL
-gate (context plus state) is trained by SAC on the composite over them, experts fixed.
-Setting 2 (`run_end_to_end`): LEXPOL (k=2) trained end to end on both simple tasks at once, its
-experts then frozen and a new gate trained on the composite; its experts' actions are compared
-with setting 1's.
+The scene is :mod:`lexpol.tmaze_env`. Setting 1 (`run_experiment`): one SAC expert per simple
+task, trained and frozen; then the LEXPOL gate (context plus state) is trained by SAC on the
+composite over them, experts fixed. Setting 2 (`run_end_to_end`): LEXPOL (k=2) trained end to end
+on both simple tasks at once, its experts then frozen and a new gate trained on the composite;
+its experts' actions are compared with setting 1's.
 """
 
 from __future__ import annotations
@@ -24,113 +15,27 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 import torch
 from tqdm import tqdm
 
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
 from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor
+from lexpol.plotting import grid_and_legend, saved_figure
 from lexpol.sac import SAC, MultiTaskReplay, SACConfig
+from lexpol.tmaze_env import (
+    ACT_DIM,
+    BLUE,
+    GOAL_RADIUS,
+    OBS_DIM,
+    RED,
+    TASK_TEXTS,
+    TMazeEnv,
+    inside,
+)
 
-__all__ = [
-    "TASK_TEXTS", "TMazeConfig", "TMazeEnv", "gate_map", "load_actor", "plot_gate_maps",
-    "run_experiment",
-]
-
-TASK_TEXTS = {
-    "blue": "go to the blue goal",
-    "red": "go to the red goal",
-    "red-then-blue": "go to the red goal, then the blue goal",
-}
-BAR_Y = (0.7, 1.0)
-STEM_X = (-0.15, 0.15)
-BLUE = np.array([-0.9, 0.85])
-RED = np.array([0.9, 0.85])
-GOAL_RADIUS = 0.1
-STEP = 0.06
-
-
-def inside(x: float, y: float) -> bool:
-    """Is ``(x, y)`` in the T?"""
-    in_bar = -1.0 <= x <= 1.0 and BAR_Y[0] <= y <= BAR_Y[1]
-    in_stem = STEM_X[0] <= x <= STEM_X[1] and -1.0 <= y < BAR_Y[0]
-    return in_bar or in_stem
-
-
-def path_distance(p: np.ndarray, goal: np.ndarray) -> float:
-    """Distance along the T: up the stem to the bar, then along it."""
-    if p[1] >= BAR_Y[0]:
-        return float(np.linalg.norm(p - goal))
-    return float((goal[1] - p[1]) + abs(goal[0] - p[0]))
-
-
-class TMazeEnv(gym.Env):
-    """The T-maze (gymnasium API).
-
-    :param task: ``blue``, ``red`` or ``red-then-blue``.
-    :param max_steps: episode length.
-    """
-
-    metadata = {"render_modes": []}
-
-    def __init__(self, task: str = "red-then-blue", max_steps: int = 150) -> None:
-        if task not in TASK_TEXTS:
-            raise ValueError(f"unknown T-maze task {task!r}; use one of {list(TASK_TEXTS)}")
-        self.task, self.max_steps = task, max_steps
-        self.observation_space = gym.spaces.Box(-1.0, 1.0, (3,), np.float32)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-
-    def _obs(self) -> np.ndarray:
-        return np.array([*self.pos, float(self.red_reached)], dtype=np.float32)
-
-    def _subgoal(self) -> np.ndarray:
-        if self.task == "blue":
-            return BLUE
-        if self.task == "red":
-            return RED
-        return BLUE if self.red_reached else RED
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        while True:
-            p = self.np_random.uniform([-1.0, -1.0], [1.0, 1.0])
-            far = min(np.linalg.norm(p - BLUE), np.linalg.norm(p - RED)) > 2 * GOAL_RADIUS
-            if inside(*p) and far:
-                break
-        if options and "pos" in options:
-            p = np.asarray(options["pos"], dtype=float)
-        flag = self.task != "red-then-blue" and bool(self.np_random.integers(2))
-        self.pos, self.red_reached, self.t = p, flag, 0
-        return self._obs(), {}
-
-    def step(self, action):
-        a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0) * STEP
-        goal = self._subgoal()
-        before = path_distance(self.pos, goal)
-        for move in (a, np.array([a[0], 0.0]), np.array([0.0, a[1]])):  # slide along walls
-            if inside(*(self.pos + move)):
-                self.pos = self.pos + move
-                break
-        self.t += 1
-        reward = 10.0 * (before - path_distance(self.pos, goal)) - 0.01
-        terminated, success = False, False
-        at_blue = np.linalg.norm(self.pos - BLUE) < GOAL_RADIUS
-        at_red = np.linalg.norm(self.pos - RED) < GOAL_RADIUS
-        if self.task == "blue" and at_blue or self.task == "red" and at_red:
-            reward, terminated, success = reward + 10.0, True, True
-        elif self.task == "red-then-blue":
-            if at_red and not self.red_reached:
-                self.red_reached = True
-                reward += 10.0
-            elif at_blue and self.red_reached:
-                reward, terminated, success = reward + 10.0, True, True
-            elif at_blue:
-                reward, terminated = reward - 10.0, True  # the wrong order
-        truncated = not terminated and self.t >= self.max_steps
-        if truncated:
-            reward -= 5.0  # taking too long
-        return self._obs(), float(reward), terminated, truncated, {"success": success}
+__all__ = ["TMazeConfig", "export_bundle", "gate_map", "load_actor", "plot_gate_maps",
+           "run_end_to_end", "run_experiment"]
 
 
 @dataclass
@@ -177,13 +82,13 @@ def evaluate_tmaze(act, task: str, episodes: int = 20, seed: int = 10_000) -> fl
 def _train(agent: SAC, task: str, steps: int, cfg: TMazeConfig, label: str,
            rng: np.random.Generator) -> list[tuple[int, float]]:
     env = TMazeEnv(task)
-    replay = MultiTaskReplay(1, steps, 3, 2)
+    replay = MultiTaskReplay(1, steps, OBS_DIM, ACT_DIM)
     obs, _ = env.reset(seed=int(rng.integers(1 << 30)))
     curve = []
     zero = np.zeros(1, dtype=int)
     for step in tqdm(range(1, steps + 1), desc=label, unit="step", mininterval=2.0):
         if step <= cfg.init_steps:
-            action = rng.uniform(-1, 1, 2).astype(np.float32)
+            action = rng.uniform(-1, 1, ACT_DIM).astype(np.float32)
         else:
             action = agent.act(obs[None], zero)[0]
         nxt, rew, term, trunc, _ = env.step(action)
@@ -208,10 +113,10 @@ def _sac_config(cfg: TMazeConfig, **kw) -> SACConfig:
 def _composite_gate_agent(cfg: TMazeConfig, ctx: dict[str, torch.Tensor],
                           experts: GaussianExperts) -> SAC:
     """SAC that learns only a state-aware gate over the frozen ``experts`` on the composite task."""
-    gate = GatingNetwork(ctx["red-then-blue"].shape[1], 2, state_dim=3)
+    gate = GatingNetwork(ctx["red-then-blue"].shape[1], 2, state_dim=OBS_DIM)
     gate.fit_normalizer(torch.cat(list(ctx.values())))
     return SAC(_sac_config(cfg, freeze_experts=True, gate_uses_state=True), ctx["red-then-blue"],
-               actor=LexpolActor(experts, gate), obs_dim=3, act_dim=2)
+               actor=LexpolActor(experts, gate), obs_dim=OBS_DIM, act_dim=ACT_DIM)
 
 
 def stack_experts(experts: list[GaussianExperts]) -> GaussianExperts:
@@ -245,33 +150,27 @@ def plot_gate_maps(actor: LexpolActor, ctx: torch.Tensor, names: list[str], path
                    title: str) -> None:
     """Two panels (before and after red is reached): colour = dominant expert, intensity = its
     gate weight."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.patches import Circle
 
     colours = {"blue": np.array([0.15, 0.35, 0.95]), "red": np.array([0.9, 0.15, 0.15])}
-    fig, axes = plt.subplots(1, 2, figsize=(9, 4.5))
-    for ax, flag in zip(axes, (False, True), strict=True):
-        xs, ys, w = gate_map(actor, ctx, flag)
-        img = np.ones((*w.shape[:2], 3))
-        valid = ~np.isnan(w[..., 0])
-        dom = np.nanargmax(np.where(valid[..., None], w, -1), axis=-1)
-        for k, name in enumerate(names):
-            sel = valid & (dom == k)
-            strength = w[..., k][sel][:, None]
-            img[sel] = 1 - strength * (1 - colours[name])
-        img[~valid] = 0.2
-        ax.imshow(img, origin="lower", extent=(-1, 1, -1, 1))
-        ax.add_patch(plt.Circle(BLUE, GOAL_RADIUS, fill=False, color="navy", lw=2))
-        ax.add_patch(plt.Circle(RED, GOAL_RADIUS, fill=False, color="darkred", lw=2))
-        ax.set_title("before red is reached" if not flag else "after red (way back to blue)")
-        ax.set_xticks([])
-        ax.set_yticks([])
-    fig.suptitle(f"{title}\ncolour: dominant expert (blue / red), intensity: its gate weight")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    with saved_figure(path, 1, 2, figsize=(9, 4.5)) as (fig, axes):
+        for ax, flag in zip(axes, (False, True), strict=True):
+            xs, ys, w = gate_map(actor, ctx, flag)
+            img = np.ones((*w.shape[:2], 3))
+            valid = ~np.isnan(w[..., 0])
+            dom = np.nanargmax(np.where(valid[..., None], w, -1), axis=-1)
+            for k, name in enumerate(names):
+                sel = valid & (dom == k)
+                strength = w[..., k][sel][:, None]
+                img[sel] = 1 - strength * (1 - colours[name])
+            img[~valid] = 0.2
+            ax.imshow(img, origin="lower", extent=(-1, 1, -1, 1))
+            ax.add_patch(Circle(BLUE, GOAL_RADIUS, fill=False, color="navy", lw=2))
+            ax.add_patch(Circle(RED, GOAL_RADIUS, fill=False, color="darkred", lw=2))
+            ax.set_title("before red is reached" if not flag else "after red (way back to blue)")
+            ax.set_xticks([])
+            ax.set_yticks([])
+        fig.suptitle(f"{title}\ncolour: dominant expert (blue / red), intensity: its gate weight")
 
 
 def run_experiment(cfg: TMazeConfig) -> dict:
@@ -287,7 +186,7 @@ def run_experiment(cfg: TMazeConfig) -> dict:
     curves: dict[str, list] = {}
     experts = []
     for task in ("blue", "red"):
-        agent = SAC(_sac_config(cfg, num_experts=1), ctx[task], obs_dim=3, act_dim=2)
+        agent = SAC(_sac_config(cfg, num_experts=1), ctx[task], obs_dim=OBS_DIM, act_dim=ACT_DIM)
         curves[task] = _train(agent, task, cfg.expert_steps, cfg, f"expert {task}", rng)
         experts.append(copy.deepcopy(agent.actor.experts))
     expert_minutes = (time.monotonic() - t0) / 60
@@ -323,13 +222,13 @@ def _train_two_tasks(agent: SAC, steps: int, cfg: TMazeConfig,
     """End-to-end LEXPOL on "blue" and "red" together: one env per task, one replay per task."""
     tasks = ("blue", "red")
     envs = [TMazeEnv(t) for t in tasks]
-    replay = MultiTaskReplay(2, steps, 3, 2)
+    replay = MultiTaskReplay(2, steps, OBS_DIM, ACT_DIM)
     obs = np.stack([e.reset(seed=int(rng.integers(1 << 30)))[0] for e in envs])
     ids = np.arange(2)
     curve = []
     for step in tqdm(range(1, steps + 1), desc="end-to-end", unit="step", mininterval=2.0):
         if step <= cfg.init_steps:
-            actions = rng.uniform(-1, 1, (2, 2)).astype(np.float32)
+            actions = rng.uniform(-1, 1, (2, ACT_DIM)).astype(np.float32)
         else:
             actions = agent.act(obs, ids)
         results = [e.step(a) for e, a in zip(envs, actions, strict=True)]
@@ -383,7 +282,7 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
     ctx = {t: torch.as_tensor(encoder.encode(text))[None] for t, text in TASK_TEXTS.items()}
     simple = torch.cat([ctx["blue"], ctx["red"]])
     t0 = time.monotonic()
-    e2e = SAC(_sac_config(cfg, num_experts=2), simple, obs_dim=3, act_dim=2)
+    e2e = SAC(_sac_config(cfg, num_experts=2), simple, obs_dim=OBS_DIM, act_dim=ACT_DIM)
     curve = _train_two_tasks(e2e, 2 * cfg.expert_steps, cfg, rng)
     e2e_minutes = (time.monotonic() - t0) / 60
     experts = copy.deepcopy(e2e.actor.experts)
@@ -433,11 +332,11 @@ def load_actor(out_dir: str | Path, encoder: TextEncoder | None = None
     out = Path(out_dir)
     summary = json.loads((out / "summary.json").read_text())
     hidden = tuple(summary["config"]["hidden"])
-    experts = GaussianExperts(2, 3, 2, hidden)
-    experts.load_state_dict(torch.load(out / "experts.pt", weights_only=True))
-    gate = GatingNetwork(384, 2, state_dim=3)
-    gate.load_state_dict(torch.load(out / "gate.pt", weights_only=True))
     encoder = encoder or TextEncoder(summary["config"]["encoder"])
+    experts = GaussianExperts(2, OBS_DIM, ACT_DIM, hidden)
+    experts.load_state_dict(torch.load(out / "experts.pt", weights_only=True))
+    gate = GatingNetwork(encoder.dim, 2, state_dim=OBS_DIM)
+    gate.load_state_dict(torch.load(out / "gate.pt", weights_only=True))
     ctx = torch.as_tensor(encoder.encode(TASK_TEXTS["red-then-blue"]))[None]
     return LexpolActor(experts, gate).eval(), ctx
 
@@ -448,26 +347,19 @@ def export_bundle(out_dir: str | Path) -> Path:
     from lexpol.bundle import GatedPolicy, save_bundle
     from lexpol.experts import NetworkExperts
 
-    actor, _ = load_actor(out_dir)
+    summary = json.loads((Path(out_dir) / "summary.json").read_text())
+    encoder = TextEncoder(summary["config"]["encoder"])
+    actor, _ = load_actor(out_dir, encoder)
     served = GatedPolicy(NetworkExperts(actor.experts, ["go-blue", "go-red"]), actor.gate,
-                         TextEncoder().encoder_id, ("tmaze-red-then-blue",),
+                         encoder.encoder_id, ("tmaze-red-then-blue",),
                          {"trainer": "lexpol tmaze"})
     return save_bundle(served, Path(out_dir) / "bundle")
 
 
 def _plot_success(curves: dict[str, list], path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for label, pts in curves.items():
-        if pts:
-            ax.plot(*zip(*pts, strict=True), marker="o", label=TASK_TEXTS[label])
-    ax.set(xlabel="SAC steps", ylabel="success (20 episodes)", ylim=(-0.02, 1.02))
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    with saved_figure(path) as (_, ax):
+        for label, pts in curves.items():
+            if pts:
+                ax.plot(*zip(*pts, strict=True), marker="o", label=TASK_TEXTS[label])
+        grid_and_legend(ax, xlabel="SAC steps", ylabel="success (20 episodes)",
+                        ylim=(-0.02, 1.02))

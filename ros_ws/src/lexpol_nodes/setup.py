@@ -26,5 +26,7 @@ setup(
             "gating_policy_node = lexpol_nodes.gating_policy_node:main",
             "recorder_node = lexpol_nodes.recorder_node:main",
         ],
+        # the ROS subcommands of `lexpol` (up, task, topic, replay, demo): see lexpol.cli
+        "lexpol.commands": ["ros = lexpol_nodes.commands:add_subcommands"],
     },
 )

@@ -1,4 +1,5 @@
-# lexpol task catalogue: MetaWorld v3 task names, a canonical description and training paraphrases.
+# lexpol task catalogue: MetaWorld v3 task names, a canonical description, training paraphrases,
+# and (optional) the phrasing `lexpol demo` types for the task (default: the description).
 version: "1.0"
 benchmarks:
   MT10: [reach-v3, push-v3, pick-place-v3, door-open-v3, drawer-open-v3, drawer-close-v3, button-press-topdown-v3, peg-insert-side-v3, window-open-v3, window-close-v3]
@@ -21,6 +22,7 @@ tasks:
   push-v3:
     scripted_policy: SawyerPushV3Policy
     description: Push the puck to a goal.
+    demo: "shove that puck over to the goal spot"
     paraphrases:
       - "Push the puck to the goal position."
       - "Slide the puck across the table to the target."
@@ -33,6 +35,7 @@ tasks:
   pick-place-v3:
     scripted_policy: SawyerPickPlaceV3Policy
     description: Pick and place a puck to a goal.
+    demo: "pick up the puck and drop it on the target"
     paraphrases:
       - "Pick up the puck and place it at the goal."
       - "Grab the puck and put it down at the target position."
@@ -45,6 +48,7 @@ tasks:
   door-open-v3:
     scripted_policy: SawyerDoorOpenV3Policy
     description: Open a door with a revolving joint.
+    demo: "open the door please"
     paraphrases:
       - "Open the door."
       - "Swing the door open."
@@ -69,6 +73,7 @@ tasks:
   drawer-close-v3:
     scripted_policy: SawyerDrawerCloseV3Policy
     description: Push and close a drawer.
+    demo: "please push the drawer shut"
     paraphrases:
       - "Close the drawer."
       - "Push the drawer shut."
@@ -81,6 +86,7 @@ tasks:
   button-press-topdown-v3:
     scripted_policy: SawyerButtonPressTopdownV3Policy
     description: Press a button from the top.
+    demo: "press the button from above"
     paraphrases:
       - "Press the button from above."
       - "Push the button down from the top."
@@ -105,6 +111,7 @@ tasks:
   window-open-v3:
     scripted_policy: SawyerWindowOpenV3Policy
     description: Push and open a window.
+    demo: "slide the window open"
     paraphrases:
       - "Open the window."
       - "Slide the window open."

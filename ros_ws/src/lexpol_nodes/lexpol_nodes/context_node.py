@@ -14,7 +14,7 @@ from std_msgs.msg import String
 
 from lexpol.encoder import DEFAULT_ENCODER, InvalidTaskTextError, TextEncoder
 from lexpol.serving import ContextResolver
-from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_CONTEXT, TOPIC_TASK
+from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_CONTEXT, TOPIC_TASK, deserialize_string
 from lexpol_nodes.runtime import run_node
 
 
@@ -32,7 +32,7 @@ class ContextNode(Node):
                                f"resolving to {len(self.resolver.tasks)} tasks")
 
     def on_text(self, raw: bytes) -> None:
-        text = _cdr_string(raw)
+        text = deserialize_string(raw)
         try:
             ctx = self.resolver.resolve(text)
         except InvalidTaskTextError as e:
@@ -46,12 +46,6 @@ class ContextNode(Node):
         self.pub.publish(msg)
         self.get_logger().info(f"context {self.revision}: {ctx.text!r} -> {ctx.task} "
                                f"(similarity {ctx.similarity:.2f})")
-
-
-def _cdr_string(raw: bytes) -> bytes:
-    """The payload bytes of a CDR-serialized std_msgs/String (4-byte header, u32 length)."""
-    n = int.from_bytes(raw[4:8], "little")
-    return raw[8:8 + n].rstrip(b"\0")
 
 
 def main(args=None) -> None:

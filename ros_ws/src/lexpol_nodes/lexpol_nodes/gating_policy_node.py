@@ -16,7 +16,7 @@ from lexpol_msgs.srv import LoadBundle
 from rclpy.node import Node
 
 from lexpol.bundle import BundleError, GatedPolicy, load_bundle
-from lexpol.envs import InvalidObservationError
+from lexpol.spaces import ACT_DIM, OBS_DIM, InvalidObservationError
 from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_ACTION, TOPIC_CONTEXT, TOPIC_OBSERVATION
 from lexpol_nodes.runtime import run_node
 
@@ -25,8 +25,8 @@ class GatingPolicyNode(Node):
     def __init__(self) -> None:
         super().__init__("gating_policy")
         path = self.declare_parameter("bundle", "").value
-        self.obs_dim = self.declare_parameter("obs_dim", 39).value
-        self.act_dim = self.declare_parameter("act_dim", 4).value
+        self.obs_dim = self.declare_parameter("obs_dim", OBS_DIM).value
+        self.act_dim = self.declare_parameter("act_dim", ACT_DIM).value
         self.policy: GatedPolicy | None = None
         self.task_context: TaskContext | None = None
         self.embedding: np.ndarray | None = None

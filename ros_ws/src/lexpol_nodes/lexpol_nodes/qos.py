@@ -1,4 +1,5 @@
-"""QoS profiles, topic names and message types shared by the lexpol nodes and tools."""
+"""QoS profiles, topic names, message types and the CDR string codec shared by the lexpol nodes
+and tools."""
 
 import importlib
 
@@ -36,3 +37,15 @@ def message_class(type_name: str):
     """The Python class of a ROS message type ``pkg/msg/Type``."""
     pkg, kind, name = type_name.split("/")
     return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+def serialize_string(payload: bytes) -> bytes:
+    """``payload`` as a CDR-serialized std_msgs/String, bytes as given (even if not UTF-8)."""
+    data = payload + b"\0"
+    return b"\x00\x01\x00\x00" + len(data).to_bytes(4, "little") + data
+
+
+def deserialize_string(raw: bytes) -> bytes:
+    """The payload bytes of a CDR-serialized std_msgs/String (4-byte header, u32 length)."""
+    n = int.from_bytes(raw[4:8], "little")
+    return raw[8:8 + n].rstrip(b"\0")

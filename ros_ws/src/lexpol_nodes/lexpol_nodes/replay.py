@@ -1,0 +1,72 @@
+"""``lexpol replay``: republish a bag with its timing (like ``ros2 bag play``), or re-run a
+policy on its observations."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from lexpol_nodes.topic_tools import make_node, spin_for
+
+
+def cmd_replay(args: argparse.Namespace) -> int:
+    from lexpol.bags import BagError, read_messages
+
+    if args.policy:
+        from lexpol.review import replay_policy
+
+        try:
+            r = replay_policy(args.bag, args.policy)
+        except (BagError, ValueError) as e:
+            print(f"lexpol replay: error: {e}", file=sys.stderr)
+            return 2
+        print(f"{args.policy} on {args.bag}: {r.actions} actions, mean |diff| "
+              f"{r.mean_abs_diff:.3g}, max |diff| {r.max_abs_diff:.3g}, identical "
+              f"{r.identical_fraction:.1%}")
+        return 0
+    import rclpy
+
+    from lexpol_nodes.qos import GRAPH_TOPICS, LATCHED, STREAM, message_class
+
+    topics = set(args.topics) if args.topics else None
+    try:
+        messages = list(read_messages(args.bag, topics))
+    except BagError as e:
+        print(f"lexpol replay: error: {e}", file=sys.stderr)
+        return 2
+    node = make_node("lexpol_replay")
+    pubs = {}
+    for m in messages:
+        if m.topic not in pubs:
+            latched = GRAPH_TOPICS.get(m.topic, ("", False))[1]
+            pubs[m.topic] = node.create_publisher(message_class(m.type_name), m.topic,
+                                                  LATCHED if latched else STREAM)
+    spin_for(node, 1.0)  # discovery
+    if args.wait_for_subscribers:
+        end = time.monotonic() + args.wait_for_subscribers
+        while any(p.get_subscription_count() == 0 for p in pubs.values()):
+            if time.monotonic() > end:
+                print("lexpol replay: not every topic has a subscriber; playing anyway",
+                      file=sys.stderr)
+                break
+            spin_for(node, 0.05)
+    try:
+        while True:
+            start_wall, start_bag = time.monotonic(), messages[0].log_time_ns
+            for m in messages:
+                due = start_wall + (m.log_time_ns - start_bag) * 1e-9 / args.rate
+                delay = due - time.monotonic()
+                if delay > 0:
+                    time.sleep(delay)
+                pubs[m.topic].publish(m.data)  # serialized CDR, republished as recorded
+            print(f"replayed {len(messages)} messages on {len(pubs)} topics", flush=True)
+            if not args.loop:
+                break
+    except KeyboardInterrupt:
+        pass
+    finally:
+        spin_for(node, 0.3)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

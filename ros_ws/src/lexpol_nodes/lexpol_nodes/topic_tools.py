@@ -1,0 +1,113 @@
+"""``lexpol task`` and ``lexpol topic``: what ``ros2 topic pub --once`` and ``ros2 topic
+list|echo`` do, for machines without ros2cli (it is not on PyPI)."""
+
+from __future__ import annotations
+
+import argparse
+import array
+import sys
+import time
+
+
+def make_node(name: str):
+    """An rclpy node on a freshly initialised context (the commands' own short-lived node)."""
+    import rclpy
+
+    rclpy.init()
+    return rclpy.createnode(name)
+
+
+def spin_for(node, seconds: float) -> None:
+    """Spin ``node`` for ``seconds`` (discovery, delivery)."""
+    import rclpy
+
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.05)
+
+
+def publish_task(text: str | bytes, wait_s: float = 10.0) -> bool:
+    """Publish one task description once a subscriber is matched (``ros2 topic pub --once``)."""
+    import rclpy
+    from std_msgs.msg import String
+
+    from lexpol_nodes.qos import STREAM, TOPIC_TASK, serialize_string
+
+    node = make_node("lexpol_task")
+    try:
+        pub = node.create_publisher(String, TOPIC_TASK, STREAM)
+        end = time.monotonic() + wait_s
+        while pub.get_subscription_count() == 0 and time.monotonic() < end:
+            spin_for(node, 0.05)
+        if pub.get_subscription_count() == 0:
+            return False
+        if isinstance(text, bytes):  # raw bytes: published serialized, as given
+            pub.publish(serialize_string(text))
+        else:
+            pub.publish(String(data=text))
+        spin_for(node, 0.3)  # let reliable delivery finish before the node goes away
+        return True
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def cmd_task(args: argparse.Namespace) -> int:
+    if not publish_task(args.text, args.wait):
+        print(f"lexpol task: no subscriber on /task_description within {args.wait} s "
+              "(is the graph up?)", file=sys.stderr)
+        return 1
+    print(f"published: {args.text!r}")
+    return 0
+
+
+def _to_plain(msg, max_array: int = 8):
+    if hasattr(msg, "get_fields_and_field_types"):
+        return {f: _to_plain(getattr(msg, f), max_array) for f in msg.get_fields_and_field_types()}
+    if isinstance(msg, bytes | bytearray | array.array) or hasattr(msg, "dtype"):
+        msg = [m.item() if hasattr(m, "item") else m for m in msg]
+    if isinstance(msg, list | tuple):
+        items = [_to_plain(m, max_array) for m in msg[:max_array]]
+        return items + [f"... ({len(msg)} items)"] if len(msg) > max_array else items
+    return msg
+
+
+def cmd_topic(args: argparse.Namespace) -> int:
+    import yaml
+
+    node = make_node("lexpol_topic")
+    try:
+        spin_for(node, args.discovery)
+        topics = dict(node.get_topic_names_and_types())
+        if args.action == "list":
+            for name, types in sorted(topics.items()):
+                print(f"{name}  [{', '.join(types)}]" if args.types else name)
+            return 0
+        if args.topic not in topics:
+            print(f"lexpol topic echo: no topic {args.topic!r}; known: {sorted(topics)}",
+                  file=sys.stderr)
+            return 1
+        from lexpol_nodes.qos import LATCHED, STREAM, message_class
+
+        cls = message_class(topics[args.topic][0])
+        seen = [0]
+
+        def show(msg) -> None:
+            seen[0] += 1
+            print(yaml.safe_dump(_to_plain(msg, args.max_array), sort_keys=False).rstrip())
+            print("---", flush=True)
+
+        latched = args.topic in ("/task_context", "/episode_summary")
+        node.create_subscription(cls, args.topic, show, LATCHED if latched else STREAM)
+        import rclpy
+
+        while args.count <= 0 or seen[0] < args.count:
+            rclpy.spin_once(node, timeout_sec=0.1)
+        return 0
+    except KeyboardInterrupt:
+        return 0
+    finally:
+        node.destroy_node()
+        import rclpy
+
+        rclpy.try_shutdown()
