@@ -108,9 +108,13 @@ def main() -> None:
     p.add_argument("--updates", type=int, default=20, help="SAC updates timed per precision")
     p.add_argument("--skip", type=int, nargs="*", default=[], help="sections not to run")
     p.add_argument("--threads", type=int, help="torch threads (default: torch's, the cores)")
+    p.add_argument("--profile", action="store_true",
+                   help="only print torch.profiler's top operators of 5 LEXPOL bf16 updates")
     args = p.parse_args()
     if args.threads:
         torch.set_num_threads(args.threads)
+    if args.profile:
+        args.skip.append(1)
     print(f"torch {torch.__version__}, threads {torch.get_num_threads()}, "
           f"load average {os.getloadavg()[0]:.2f} (other work lowers absolute numbers)")
 
@@ -130,6 +134,17 @@ def main() -> None:
         ctx = torch.eye(10) if method in ONE_HOT_METHODS else language
         return SAC(SACConfig(method=method, num_experts=4, bf16=bf16, device=device, **options),
                    ctx)
+
+    if args.profile:
+        from torch.profiler import profile
+
+        lexpol = agent(bf16=True)
+        update_time({"lexpol": lexpol}, batch, 3)
+        with profile() as prof:
+            for _ in range(5):
+                lexpol.update(batch)
+        print(prof.key_averages().table(sort_by="self_cpu_time_total", row_limit=20))
+        return
 
     if 2 not in args.skip:
         t = update_time({"fp32": agent(), "bf16": agent(bf16=True)}, batch, args.updates)

@@ -80,6 +80,18 @@ def test_bundle_refuses_other_encoder(network_bundle):
         load_bundle(path, embedding_dim=768)
 
 
+def test_served_bundle_brings_its_own_encoder(network_bundle):
+    from lexpol.bundle_eval import load_served
+
+    _, path = network_bundle
+    policy, encoder = load_served(path)
+    assert encoder.encoder_id == policy.encoder_id == "all-MiniLM-L6-v2"
+    assert encoder.dim == policy.gate.ctx_dim
+    edit_manifest(path, lambda m: m["encoder"].update(id="my-encoder"))
+    with pytest.raises(BundleError, match="trained on encoder 'my-encoder', which is not here"):
+        load_served(path)
+
+
 def test_bundle_refuses_unknown_scripted_expert(tmp_path, mt10):
     policy = GatedPolicy(ScriptedExperts(mt10[:2]), GatingNetwork(384, 2), "all-MiniLM-L6-v2")
     path = save_bundle(policy, tmp_path / "s")

@@ -48,3 +48,18 @@ def test_unknown_names_are_refused_with_the_known_ones():
     with pytest.raises(UnknownTaskError, match=r"\['MT11'\].*'MT10', 'MT50'"):
         cat.benchmark("MT11")
     assert cat.benchmark("reach-v3, push-v3") == ("reach-v3", "push-v3")
+
+
+def test_a_task_list_names_its_benchmark():
+    cat = load_catalogue()
+    assert cat.benchmark_of(cat.benchmark("MT10")) == "MT10"
+    assert cat.benchmark_of(cat.benchmark("TMAZE")) == "TMAZE"
+    assert cat.benchmark_of(("reach-v3", "push-v3")) == "reach-v3,push-v3"
+    assert cat.benchmark(cat.benchmark_of(("push-v3", "reach-v3"))) == ("push-v3", "reach-v3")
+
+
+def test_demo_texts_default_to_the_description():
+    cat = load_catalogue()
+    assert cat.task("drawer-close-v3").demo_text == "please push the drawer shut"
+    assert cat.task("reach-v3").demo_text == cat.task("reach-v3").description
+

@@ -113,7 +113,7 @@ class BagWriter:
             raise BagError(f"{self.path} already holds a bag")
         self.path.mkdir(parents=True, exist_ok=True)
         self.file_path = self.path / f"{self.path.name}_0.mcap"
-        self._file = open(self.file_path, "wb")  # noqa: SIM115 (closed in close())
+        self._file = open(self.file_path, "wb")  # closed in close()
         kinds = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
                  "none": CompressionType.NONE}
         self._writer = Writer(self._file, compression=kinds[compression])
@@ -309,7 +309,7 @@ def repair(bag_dir: str | Path) -> RepairReport:
                 elif isinstance(record, Message):
                     messages.append(record)
                 read_upto = f.tell()
-        except Exception:  # noqa: S110  the torn tail (mcap, zstd or lz4 error)
+        except Exception:  # the torn tail (mcap, zstd or lz4 error)
             pass
     if not messages:
         raise BagError(f"{file}: no readable message to recover")

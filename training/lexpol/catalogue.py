@@ -74,6 +74,14 @@ class TaskCatalogue:
             )
         return names
 
+    def benchmark_of(self, tasks: tuple[str, ...]) -> str:
+        """The name of the benchmark made of exactly ``tasks`` (in order), else the task names
+        joined by commas (which :meth:`benchmark` reads back)."""
+        for name, names in self.benchmarks.items():
+            if tuple(names) == tuple(tasks):
+                return name
+        return ",".join(tasks)
+
 
 @cache
 def load_catalogue() -> TaskCatalogue:

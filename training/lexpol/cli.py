@@ -109,72 +109,10 @@ def cmd_results(args: argparse.Namespace) -> int:
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
-    from lexpol.bundle import load_bundle
-    from lexpol.catalogue import load_catalogue, load_heldout
-    from lexpol.encoder import TextEncoder
-    from lexpol.envs import make_vector_env
-    from lexpol.evaluation import evaluate, mean_stderr
-    from lexpol.routing import expert_task_matrix, routing_report, solves
+    from lexpol.bundle_eval import evaluate_bundle
 
-    encoder = TextEncoder()
-    policy = load_bundle(args.bundle, encoder_id=encoder.encoder_id, embedding_dim=encoder.dim)
-    catalogue = load_catalogue()
-    bench = args.benchmark or ("MT10" if len(policy.tasks) == 10 else "MT50")
-    tasks = catalogue.benchmark(bench)
-    report: dict = {"bundle": str(args.bundle), "benchmark": bench, "seeds": args.seeds}
-    phrasing_sets = {"canonical": {t: [catalogue.task(t).description] for t in tasks}}
-    if args.heldout:
-        phrasing_sets["heldout"] = {t: list(v) for t, v in load_heldout().items() if t in tasks}
-    for label, phrasings in phrasing_sets.items():
-        scores = []
-        n_phr = min(len(v) for v in phrasings.values())
-        for seed in args.seeds:
-            envs = make_vector_env(bench, seed=seed, terminate_on_success=True)
-            for j in range(n_phr):
-                ctx = encoder.encode([phrasings[t][j] for t in tasks])
-                result = evaluate(lambda o, c=ctx: policy.act(o, c).action, envs, args.episodes)
-                scores.append(result.mean)
-                print(f"[{label}] seed {seed} phrasing {j}: mean success {result.mean:.3f}  "
-                      + " ".join(f"{t.removesuffix('-v3')}={s:.1f}"
-                                 for t, s in result.per_task.items()))
-            envs.close()
-        m, se = mean_stderr(scores)
-        report[f"success_{label}"] = {"mean": m, "stderr": se, "runs": scores}
-        print(f"[{label}] mean success {m:.3f} +- {se:.3f} over {len(scores)} evaluations "
-              f"({args.episodes} episodes per task each)")
-    if args.gate_plot:
-        from lexpol.routing import plot_gate_weights, route_texts
-
-        weights = route_texts(policy, encoder, [catalogue.task(t).description for t in tasks])
-        plot_gate_weights(weights, tasks, policy.expert_names, args.gate_plot,
-                          f"gate weights, canonical texts ({Path(args.bundle).name})")
-        report["gate_weights"] = {"tasks": list(tasks), "weights": weights.tolist()}
-        print(f"gate weights per task written to {args.gate_plot}")
-    if args.routing:
-        names, matrix = expert_task_matrix(policy.experts, bench, episodes=args.episodes)
-        report["matrix"] = {"tasks": list(names), "experts": list(policy.expert_names),
-                            "success": matrix.tolist(), "solves": solves(matrix).tolist()}
-        print("\nexpert-by-task success (rows: task, columns: expert)")
-        short = [e.removesuffix("-v3")[:8] for e in policy.expert_names]
-        print(f"{'':24s}" + " ".join(f"{s:>8s}" for s in short))
-        for t, row in zip(names, matrix, strict=True):
-            print(f"{t:24s}" + " ".join(f"{v:8.1f}" for v in row))
-        sets = {"canonical": {t: [catalogue.task(t).description] for t in names},
-                "training paraphrases": {t: list(catalogue.task(t).paraphrases) for t in names}}
-        heldout = {t: list(v) for t, v in load_heldout().items() if t in names}
-        if heldout:
-            sets["held-out paraphrases"] = heldout
-        report["routing"] = {}
-        for label, phrasings in sets.items():
-            r = routing_report(policy, encoder, phrasings, names, matrix)
-            report["routing"][label] = {"n": r.n, "to_solver": r.to_solver, "to_own": r.to_own,
-                                        "routed_success": r.routed_success,
-                                        "misrouted": [list(x) for x in r.misrouted]}
-            print(f"routing [{label}] n={r.n}: to a solving expert {r.to_solver:.1%}, "
-                  f"to the task's own expert {r.to_own:.1%}, "
-                  f"mean success of the preferred expert {r.routed_success:.2f}")
-            for task, text, e in r.misrouted:
-                print(f"    misrouted: {task}: {text!r} -> {e}")
+    report = evaluate_bundle(args.bundle, args.benchmark, args.seeds, args.episodes,
+                             args.heldout, args.routing, args.gate_plot)
     if args.report:
         Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
         print(f"report written to {args.report}")
@@ -182,12 +120,10 @@ def cmd_eval(args: argparse.Namespace) -> int:
 
 
 def cmd_route(args: argparse.Namespace) -> int:
-    from lexpol.bundle import load_bundle
+    from lexpol.bundle_eval import load_served
     from lexpol.catalogue import load_catalogue
-    from lexpol.encoder import TextEncoder
 
-    encoder = TextEncoder()
-    policy = load_bundle(args.bundle, encoder_id=encoder.encoder_id, embedding_dim=encoder.dim)
+    policy, encoder = load_served(args.bundle)
     if policy.gate.state_dim:
         raise SystemExit("lexpol route: this bundle's gate also reads the state; "
                          "routing by text alone is undefined for it")

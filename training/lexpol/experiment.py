@@ -364,7 +364,7 @@ def _run_on_ray(exp: ExperimentConfig, todo: list[Run], poll_s: float, report) -
                 run = pending.pop(ref)
                 try:
                     report(run, ray.get(ref), None, failures)
-                except Exception as e:  # noqa: BLE001 - a failed run must not stop the others
+                except Exception as e:  # a failed run must not stop the others
                     report(run, None, e, failures)
             if not finished:
                 _print_progress(list(pending.values()))

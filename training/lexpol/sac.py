@@ -385,7 +385,7 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     if ckpt.is_file():
         try:
             state = torch.load(ckpt, weights_only=False)
-        except Exception as e:  # noqa: BLE001 - any unreadable checkpoint gets the same advice
+        except Exception as e:  # any unreadable checkpoint gets the same advice
             raise ValueError(f"checkpoint {ckpt} cannot be read ({e}); delete it to start the "
                              "run over") from e
         agent.load_state_dict(state["agent"])

@@ -51,7 +51,7 @@ class Graph:
                 cmd += ["-p", a]
             out = subprocess.DEVNULL if quiet else None
             if log_dir is not None:
-                out = open(Path(log_dir) / f"{node}.log", "w")  # noqa: SIM115 (lives with the process)
+                out = open(Path(log_dir) / f"{node}.log", "w")  # lives with the process
             self.procs.append(subprocess.Popen(
                 cmd, stdout=out, stderr=subprocess.STDOUT if out is not None else None,
                 start_new_session=True))

@@ -14,7 +14,7 @@ def make_node(name: str):
     import rclpy
 
     rclpy.init()
-    return rclpy.createnode(name)
+    return rclpy.create_node(name)
 
 
 def spin_for(node, seconds: float) -> None:

@@ -1,0 +1,107 @@
+"""What ``lexpol eval`` measures of a policy bundle, with the bundle's own encoder and tasks.
+
+Success under the canonical texts (and, optionally, every held-out phrasing) on unseen env
+seeds, the gate's weights per task, and the expert-by-task matrix with the routing reports.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from lexpol.bundle import BundleError, GatedPolicy, load_bundle
+from lexpol.catalogue import load_catalogue, load_heldout
+from lexpol.encoder import TextEncoder
+from lexpol.envs import make_vector_env
+from lexpol.evaluation import evaluate, mean_stderr
+from lexpol.routing import (
+    expert_task_matrix,
+    plot_gate_weights,
+    route_texts,
+    routing_report,
+    solves,
+)
+
+__all__ = ["evaluate_bundle", "load_served"]
+
+
+def load_served(path: str | Path, encoder: str | None = None) -> tuple[GatedPolicy, TextEncoder]:
+    """The bundle at ``path`` and the text encoder it was trained on (``encoder``: an id or model
+    folder to use instead, e.g. where the bundle names a folder of another machine)."""
+    policy = load_bundle(path)
+    try:
+        text_encoder = TextEncoder(encoder or policy.encoder_id)
+    except FileNotFoundError as e:
+        raise BundleError(f"bundle {path} was trained on encoder {policy.encoder_id!r}, which is "
+                          f"not here ({e}); pass its model folder") from None
+    if (text_encoder.encoder_id, text_encoder.dim) != (policy.encoder_id, policy.gate.ctx_dim):
+        raise BundleError(f"bundle {path} was trained on encoder {policy.encoder_id!r} "
+                          f"({policy.gate.ctx_dim}-d), but {text_encoder.encoder_id!r} "
+                          f"({text_encoder.dim}-d) is in use")
+    return policy, text_encoder
+
+
+def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Sequence[int] = (100,),
+                    episodes: int = 5, heldout: bool = False, routing: bool = False,
+                    gate_plot: str | None = None, log: Callable[[str], object] = print) -> dict:
+    """Everything ``lexpol eval`` reports, as a dict; progress lines go to ``log``.
+
+    :param benchmark: tasks to evaluate on (default: the bundle's own tasks).
+    """
+    policy, encoder = load_served(path)
+    catalogue = load_catalogue()
+    bench = benchmark or catalogue.benchmark_of(policy.tasks)
+    tasks = catalogue.benchmark(bench)
+    report: dict = {"bundle": str(path), "benchmark": bench, "seeds": list(seeds)}
+    phrasing_sets = {"canonical": {t: [catalogue.task(t).description] for t in tasks}}
+    if heldout:
+        phrasing_sets["heldout"] = {t: list(v) for t, v in load_heldout().items() if t in tasks}
+    for label, phrasings in phrasing_sets.items():
+        scores = []
+        n_phr = min(len(v) for v in phrasings.values())
+        for seed in seeds:
+            envs = make_vector_env(bench, seed=seed, terminate_on_success=True)
+            for j in range(n_phr):
+                ctx = encoder.encode([phrasings[t][j] for t in tasks])
+                result = evaluate(lambda o, c=ctx: policy.act(o, c).action, envs, episodes)
+                scores.append(result.mean)
+                log(f"[{label}] seed {seed} phrasing {j}: mean success {result.mean:.3f}  "
+                      + " ".join(f"{t.removesuffix('-v3')}={s:.1f}"
+                                 for t, s in result.per_task.items()))
+            envs.close()
+        m, se = mean_stderr(scores)
+        report[f"success_{label}"] = {"mean": m, "stderr": se, "runs": scores}
+        log(f"[{label}] mean success {m:.3f} +- {se:.3f} over {len(scores)} evaluations "
+              f"({episodes} episodes per task each)")
+    if gate_plot:
+        weights = route_texts(policy, encoder, [catalogue.task(t).description for t in tasks])
+        plot_gate_weights(weights, tasks, policy.expert_names, gate_plot,
+                          f"gate weights, canonical texts ({Path(path).name})")
+        report["gate_weights"] = {"tasks": list(tasks), "weights": weights.tolist()}
+        log(f"gate weights per task written to {gate_plot}")
+    if routing:
+        names, matrix = expert_task_matrix(policy.experts, bench, episodes=episodes)
+        report["matrix"] = {"tasks": list(names), "experts": list(policy.expert_names),
+                            "success": matrix.tolist(), "solves": solves(matrix).tolist()}
+        log("\nexpert-by-task success (rows: task, columns: expert)")
+        short = [e.removesuffix("-v3")[:8] for e in policy.expert_names]
+        log(f"{'':24s}" + " ".join(f"{s:>8s}" for s in short))
+        for t, row in zip(names, matrix, strict=True):
+            log(f"{t:24s}" + " ".join(f"{v:8.1f}" for v in row))
+        sets = {"canonical": {t: [catalogue.task(t).description] for t in names},
+                "training paraphrases": {t: list(catalogue.task(t).paraphrases) for t in names}}
+        heldout = {t: list(v) for t, v in load_heldout().items() if t in names}
+        if heldout:
+            sets["held-out paraphrases"] = heldout
+        report["routing"] = {}
+        for label, phrasings in sets.items():
+            r = routing_report(policy, encoder, phrasings, names, matrix)
+            report["routing"][label] = {"n": r.n, "to_solver": r.to_solver, "to_own": r.to_own,
+                                        "routed_success": r.routed_success,
+                                        "misrouted": [list(x) for x in r.misrouted]}
+            log(f"routing [{label}] n={r.n}: to a solving expert {r.to_solver:.1%}, "
+                  f"to the task's own expert {r.to_own:.1%}, "
+                  f"mean success of the preferred expert {r.routed_success:.2f}")
+            for task, text, e in r.misrouted:
+                log(f"    misrouted: {task}: {text!r} -> {e}")
+    return report
