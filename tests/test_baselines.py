@@ -13,6 +13,7 @@ from lexpol.baselines import (
 )
 from lexpol.sac import METHODS, ONE_HOT_METHODS, SAC, SACConfig, build_actor
 from lexpol.tmaze import TMazeConfig, _sac_config, _train, evaluate_tmaze
+from lexpol.tmaze_env import ACT_DIM, OBS_DIM
 
 
 def test_care_attention_is_a_distribution_and_mtsac_sees_the_task():
@@ -75,8 +76,8 @@ def test_each_method_learns_the_easy_tmaze_task(method):
     ctx = torch.eye(1) if method in ONE_HOT_METHODS else torch.randn(1, 384)
     kw = {"care": {"num_encoders": 2}, "lexpol": {"num_experts": 2}, "amesac": {"num_experts": 2},
           "lexpol_care": {"num_encoders": 2, "num_experts": 2}}.get(method, {})
-    agent = SAC(_sac_config(cfg, method=method, **kw), ctx, obs_dim=3, act_dim=2)
+    agent = SAC(_sac_config(cfg, method=method, **kw), ctx, obs_dim=OBS_DIM, act_dim=ACT_DIM)
     zero = np.zeros(1, dtype=int)
     before = evaluate_tmaze(lambda o: agent.act(o[None], zero, deterministic=True)[0], "red")
-    curve = _train(agent, "red", 5000, cfg, method, rng)
+    curve, _ = _train(agent, "red", 5000, cfg, method, rng, agent.actor)
     assert curve[-1][1] >= 0.8 > before, (before, curve)

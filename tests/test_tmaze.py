@@ -83,22 +83,71 @@ def test_both_settings_run_on_a_tiny_budget(tmp_path):
     import json
 
     from lexpol.bundle import load_bundle
-    from lexpol.tmaze import TMazeConfig, run_end_to_end, run_experiment
+    from lexpol.tmaze import TMazeConfig, run_end_to_end, run_seeds
 
     cfg = TMazeConfig(expert_steps=300, gate_steps=300, init_steps=100, batch=32,
-                      eval_every=300, hidden=(16, 16), out_dir=str(tmp_path))
-    summary = run_experiment(cfg)
+                      eval_every=150, hidden=(16, 16), out_dir=str(tmp_path))
+    seeds = run_seeds(cfg, [0, 1])
+    assert [r["seed"] for r in seeds["seeds"]] == [0, 1] and seeds["shown_seed"] in (0, 1)
+    table = (tmp_path / "seeds.md").read_text()
+    assert "| 0 |" in table and "| 1 |" in table and "+-" in table
+    seed0 = tmp_path / "seed0"
+    summary = json.loads((seed0 / "summary.json").read_text())
     for name in ("experts.pt", "gate.pt", "summary.json", "gate_map.png", "curves.png"):
-        assert (tmp_path / name).is_file(), name
+        assert (seed0 / name).is_file(), name
     assert set(summary["expert_success"]) == {"blue", "red"}
-    assert 0.0 <= summary["composite_success_100"] <= 1.0
-    policy = load_bundle(tmp_path / "bundle", obs_dim=3, act_dim=2)  # the T-maze scene
+    assert summary["kept_step"]["red"] in (150, 300)  # the best of the two evaluations
+    assert summary["composite_success_100"] == seeds["seeds"][0]["composite"]
+    policy = load_bundle(seed0 / "bundle", obs_dim=3, act_dim=2)  # the T-maze scene
     assert list(policy.expert_names) == ["go-blue", "go-red"]
 
-    e2e = run_end_to_end(cfg, separate_experts=tmp_path / "experts.pt")
+    e2e = run_end_to_end(TMazeConfig(**{**summary["config"], "hidden": (16, 16)}),
+                         separate_experts=seed0 / "experts.pt")
     for name in ("e2e_experts.pt", "e2e_gate.pt", "e2e_summary.json", "e2e_gate_map.png",
                  "e2e_curves.png"):
-        assert (tmp_path / name).is_file(), name
+        assert (seed0 / name).is_file(), name
     cos = e2e["action_cosine_e2e_vs_separate"]
     assert all(-1.0 <= v <= 1.0 for row in cos.values() for v in row.values())
-    assert json.loads((tmp_path / "e2e_summary.json").read_text())["gate_minutes"] >= 0
+    assert json.loads((seed0 / "e2e_summary.json").read_text())["gate_minutes"] >= 0
+
+
+def test_a_trainer_hands_on_its_best_evaluated_expert(monkeypatch):
+    """The evaluation scores are forced (1.0 at the first evaluation, 0.0 later); training, the
+    env and the kept weights are real: the expert handed on acts as it did at the first one."""
+    import lexpol.tmaze as tmaze
+    from lexpol.sac import SAC
+
+    probe = torch.tensor([[0.0, 0.8, 0.0], [0.5, 0.85, 1.0], [0.0, -0.5, 0.0]])
+    seen = []
+
+    def scripted_score(act, task, episodes=20, seed=10_000):
+        seen.append(np.stack([act(o.numpy()) for o in probe]))
+        return 1.0 if len(seen) == 1 else 0.0
+
+    monkeypatch.setattr(tmaze, "evaluate_tmaze", scripted_score)
+    cfg = tmaze.TMazeConfig(init_steps=50, batch=32, eval_every=100, hidden=(16, 16))
+    torch.manual_seed(0)
+    agent = SAC(tmaze._sac_config(cfg, num_experts=1), torch.randn(1, 384), obs_dim=3, act_dim=2)
+    curve, kept = tmaze._train(agent, "red", 300, cfg, "test", np.random.default_rng(0),
+                               agent.actor.experts)
+    assert [s for _, s in curve] == [1.0, 0.0, 0.0] and kept == 100
+    handed_on = np.stack([agent.act(o.numpy()[None], np.zeros(1, int), deterministic=True)[0]
+                          for o in probe])
+    np.testing.assert_allclose(handed_on, seen[0], atol=1e-6)
+    assert not np.allclose(handed_on, seen[-1], atol=1e-3)  # training did move it
+
+
+def test_best_snapshot_keeps_the_latest_of_equal_scores():
+    from lexpol.run_folder import BestSnapshot
+
+    net = torch.nn.Linear(2, 2)
+    best = BestSnapshot(net)
+    states = []
+    for step, score in enumerate([0.2, 0.5, 0.5, 0.1]):
+        with torch.no_grad():
+            net.weight.add_(1.0)
+        states.append(net.weight.clone())
+        best.offer(step, score)
+    best.restore()
+    assert best.step == 2 and best.score == 0.5
+    torch.testing.assert_close(net.weight, states[2])

@@ -173,6 +173,17 @@ def cmd_tmaze(args: argparse.Namespace) -> int:
     from lexpol.tmaze import TMazeConfig, run_experiment
 
     cfg = load_config(TMazeConfig, args.config, out_dir=args.out)
+    if args.seeds:
+        from lexpol.tmaze import run_seeds
+
+        s = run_seeds(cfg, args.seeds, args.end_to_end)
+        for r in s["seeds"]:
+            print(f"seed {r['seed']}: blue {r['simple']['blue']:.2f}, red {r['simple']['red']:.2f}"
+                  f", composite {r['composite']:.2f}")
+        print(f"composite {s['composite_mean']:.2f} +- {s['composite_stderr']:.2f} over "
+              f"{len(s['seeds'])} seeds ({s['seeds_at_least_0.9']} at >= 0.9); table: "
+              f"{cfg.out_dir}/{'e2e_' if args.end_to_end else ''}seeds.md")
+        return 0
     if args.end_to_end:
         from lexpol.tmaze import run_end_to_end
 
@@ -271,6 +282,8 @@ def build_parser() -> argparse.ArgumentParser:
     tm.add_argument("--out", help="output folder (default runs/tmaze)")
     tm.add_argument("--end-to-end", action="store_true",
                     help="setting 2 (needs setting 1's experts in the output folder)")
+    tm.add_argument("--seeds", type=int, nargs="+",
+                    help="run once per seed into OUT/seedN and write the per-seed table")
     tm.set_defaults(func=cmd_tmaze)
 
     r = sub.add_parser("route", help="print the gate's weight on each expert for a text")

@@ -9,6 +9,7 @@ Long runs belong outside the checkout, so that a new clone on the same machine r
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 import time
@@ -17,8 +18,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
-__all__ = ["PROGRESS_FILE", "RUN_FILES", "ProgressFile", "default_runs_dir", "read_progress",
-           "save_checkpoint", "start_run"]
+__all__ = ["PROGRESS_FILE", "RUN_FILES", "BestSnapshot", "ProgressFile", "default_runs_dir",
+           "read_progress", "save_checkpoint", "start_run"]
 
 PROGRESS_FILE = "progress.json"
 RUN_FILES = ("config.yaml", "curve.csv", "returns.csv", "summary.json")
@@ -83,3 +84,31 @@ def read_progress(folder: Path) -> dict | None:
         return json.loads(path.read_text())
     except (FileNotFoundError, json.JSONDecodeError):
         return None
+
+
+class BestSnapshot:
+    """A module's weights at its best evaluation so far (the latest of equals), so that a trainer
+    hands on the policy that evaluated best rather than the last one.
+
+    :param module: the module whose state is kept (an actor, its experts or its gate).
+    """
+
+    def __init__(self, module: torch.nn.Module) -> None:
+        self.module = module
+        self.score = -float("inf")
+        self.step: int | None = None
+        self._state: dict | None = None
+
+    def offer(self, step: int, score: float) -> bool:
+        """Keep the module's current weights if ``score`` is at least the best so far."""
+        if score < self.score:
+            return False
+        self.score, self.step = score, step
+        self._state = copy.deepcopy(self.module.state_dict())
+        return True
+
+    def restore(self) -> None:
+        """Put the best weights back into the module (nothing to do before any evaluation)."""
+        if self._state is not None:
+            self.module.load_state_dict(self._state)
+

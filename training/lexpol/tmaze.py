@@ -12,7 +12,7 @@ from __future__ import annotations
 import copy
 import json
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -20,8 +20,10 @@ import torch
 from tqdm import tqdm
 
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
+from lexpol.evaluation import mean_stderr
 from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor
 from lexpol.plotting import grid_and_legend, saved_figure
+from lexpol.run_folder import BestSnapshot
 from lexpol.sac import SAC, MultiTaskReplay, SACConfig
 from lexpol.tmaze_env import (
     ACT_DIM,
@@ -35,7 +37,7 @@ from lexpol.tmaze_env import (
 )
 
 __all__ = ["TMazeConfig", "export_bundle", "gate_map", "load_actor", "plot_gate_maps",
-           "run_end_to_end", "run_experiment"]
+           "run_end_to_end", "run_experiment", "run_seeds"]
 
 
 @dataclass
@@ -61,8 +63,17 @@ class TMazeConfig:
     """Text encoder for the task texts."""
     seed: int = 0
     """Seed of torch, numpy and the environment."""
+    deterministic: bool = False
+    """Use only torch's deterministic algorithms (and one thread), so that a run can be replayed
+    exactly on the same machine; other machines may still differ (their kernels)."""
     out_dir: str = "runs/tmaze"
     """Where experts, gate, curves and figures go."""
+
+
+def _set_determinism(cfg: TMazeConfig) -> None:
+    if cfg.deterministic:
+        torch.use_deterministic_algorithms(True)
+        torch.set_num_threads(1)
 
 
 def evaluate_tmaze(act, task: str, episodes: int = 20, seed: int = 10_000) -> float:
@@ -80,7 +91,10 @@ def evaluate_tmaze(act, task: str, episodes: int = 20, seed: int = 10_000) -> fl
 
 
 def _train(agent: SAC, task: str, steps: int, cfg: TMazeConfig, label: str,
-           rng: np.random.Generator) -> list[tuple[int, float]]:
+           rng: np.random.Generator, keep: torch.nn.Module) -> tuple[list[tuple[int, float]], int]:
+    """SAC on one T-maze task; ``keep`` (the part handed on) ends at its best evaluation.
+    Returns the curve and the step the kept weights come from."""
+    best = BestSnapshot(keep)
     env = TMazeEnv(task)
     replay = MultiTaskReplay(1, steps, OBS_DIM, ACT_DIM)
     obs, _ = env.reset(seed=int(rng.integers(1 << 30)))
@@ -101,7 +115,9 @@ def _train(agent: SAC, task: str, steps: int, cfg: TMazeConfig, label: str,
         if step % cfg.eval_every == 0:
             curve.append((step, evaluate_tmaze(
                 lambda o: agent.act(o[None], zero, deterministic=True)[0], task)))
-    return curve
+            best.offer(step, curve[-1][1])
+    best.restore()
+    return curve, best.step or steps
 
 
 def _sac_config(cfg: TMazeConfig, **kw) -> SACConfig:
@@ -178,6 +194,7 @@ def run_experiment(cfg: TMazeConfig) -> dict:
     ``experts.pt``, ``gate.pt``, ``summary.json``, ``gate_map.png`` and ``curves.png``."""
     out = Path(cfg.out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    _set_determinism(cfg)
     torch.manual_seed(cfg.seed)
     rng = np.random.default_rng(cfg.seed)
     encoder = TextEncoder(cfg.encoder)
@@ -185,16 +202,19 @@ def run_experiment(cfg: TMazeConfig) -> dict:
     t0 = time.monotonic()
     curves: dict[str, list] = {}
     experts = []
+    kept_steps = {}
     for task in ("blue", "red"):
         agent = SAC(_sac_config(cfg, num_experts=1), ctx[task], obs_dim=OBS_DIM, act_dim=ACT_DIM)
-        curves[task] = _train(agent, task, cfg.expert_steps, cfg, f"expert {task}", rng)
+        curves[task], kept_steps[task] = _train(agent, task, cfg.expert_steps, cfg,
+                                                f"expert {task}", rng, agent.actor.experts)
         experts.append(copy.deepcopy(agent.actor.experts))
     expert_minutes = (time.monotonic() - t0) / 60
     stacked = stack_experts(experts)
     torch.save(stacked.state_dict(), out / "experts.pt")
     agent = _composite_gate_agent(cfg, ctx, stacked)
     t1 = time.monotonic()
-    curves["red-then-blue"] = _train(agent, "red-then-blue", cfg.gate_steps, cfg, "gate", rng)
+    curves["red-then-blue"], kept_steps["red-then-blue"] = _train(
+        agent, "red-then-blue", cfg.gate_steps, cfg, "gate", rng, agent.actor.gate)
     gate_minutes = (time.monotonic() - t1) / 60
     torch.save(agent.actor.gate.state_dict(), out / "gate.pt")
     plot_gate_maps(agent.actor, ctx["red-then-blue"], ["blue", "red"], out / "gate_map.png",
@@ -203,9 +223,11 @@ def run_experiment(cfg: TMazeConfig) -> dict:
     zero = np.zeros(1, dtype=int)
     summary = {
         "config": asdict(cfg),
-        "expert_success": {t: curves[t][-1][1] for t in ("blue", "red")},
+        "expert_success": {t: dict(curves[t])[kept_steps[t]] for t in ("blue", "red")},
+        "expert_success_final": {t: curves[t][-1][1] for t in ("blue", "red")},
         "composite_success_final": curves["red-then-blue"][-1][1],
         "composite_success_best": max(s for _, s in curves["red-then-blue"]),
+        "kept_step": kept_steps,
         "composite_success_100": evaluate_tmaze(
             lambda o: agent.act(o[None], zero, deterministic=True)[0], "red-then-blue", 100),
         "expert_minutes": round(expert_minutes, 2),
@@ -217,9 +239,12 @@ def run_experiment(cfg: TMazeConfig) -> dict:
     return summary
 
 
-def _train_two_tasks(agent: SAC, steps: int, cfg: TMazeConfig,
-                     rng: np.random.Generator) -> list[tuple[int, float, float]]:
-    """End-to-end LEXPOL on "blue" and "red" together: one env per task, one replay per task."""
+def _train_two_tasks(agent: SAC, steps: int, cfg: TMazeConfig, rng: np.random.Generator
+                     ) -> tuple[list[tuple[int, float, float]], int]:
+    """End-to-end LEXPOL on "blue" and "red" together: one env per task, one replay per task.
+    The actor ends at its best evaluation (mean over the two tasks); returns the curve and that
+    evaluation's step."""
+    best = BestSnapshot(agent.actor)
     tasks = ("blue", "red")
     envs = [TMazeEnv(t) for t in tasks]
     replay = MultiTaskReplay(2, steps, OBS_DIM, ACT_DIM)
@@ -245,7 +270,9 @@ def _train_two_tasks(agent: SAC, steps: int, cfg: TMazeConfig,
             curve.append((step, *(evaluate_tmaze(
                 lambda o, i=i: agent.act(o[None], np.array([i]), deterministic=True)[0], t)
                 for i, t in enumerate(tasks))))
-    return curve
+            best.offer(step, float(np.mean(curve[-1][1:])))
+    best.restore()
+    return curve, best.step or steps
 
 
 def expert_similarity(a: GaussianExperts, b: GaussianExperts, n: int = 2000,
@@ -276,6 +303,7 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
     :func:`run_experiment` (``separate_experts``, default ``out_dir/experts.pt``)."""
     out = Path(cfg.out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    _set_determinism(cfg)
     torch.manual_seed(cfg.seed + 1)
     rng = np.random.default_rng(cfg.seed + 1)
     encoder = TextEncoder(cfg.encoder)
@@ -283,7 +311,7 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
     simple = torch.cat([ctx["blue"], ctx["red"]])
     t0 = time.monotonic()
     e2e = SAC(_sac_config(cfg, num_experts=2), simple, obs_dim=OBS_DIM, act_dim=ACT_DIM)
-    curve = _train_two_tasks(e2e, 2 * cfg.expert_steps, cfg, rng)
+    curve, e2e_step = _train_two_tasks(e2e, 2 * cfg.expert_steps, cfg, rng)
     e2e_minutes = (time.monotonic() - t0) / 60
     experts = copy.deepcopy(e2e.actor.experts)
     torch.save(experts.state_dict(), out / "e2e_experts.pt")
@@ -291,10 +319,11 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
         simple_weights = e2e.actor.gate(simple).numpy()
     agent = _composite_gate_agent(cfg, ctx, experts)
     t1 = time.monotonic()
-    gate_curve = _train(agent, "red-then-blue", cfg.gate_steps, cfg, "e2e gate", rng)
+    gate_curve, gate_step = _train(agent, "red-then-blue", cfg.gate_steps, cfg, "e2e gate", rng,
+                                   agent.actor.gate)
     gate_minutes = (time.monotonic() - t1) / 60
     torch.save(agent.actor.gate.state_dict(), out / "e2e_gate.pt")
-    separate = GaussianExperts(2, 3, 2, cfg.hidden)
+    separate = GaussianExperts(2, OBS_DIM, ACT_DIM, cfg.hidden)
     separate.load_state_dict(torch.load(Path(separate_experts or out / "experts.pt"),
                                         weights_only=True))
     sim = expert_similarity(experts, separate)
@@ -304,6 +333,9 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
     zero = np.zeros(1, dtype=int)
     summary = {
         "simple_task_success_final": {"blue": curve[-1][1], "red": curve[-1][2]},
+        "simple_task_success": dict(zip(("blue", "red"), dict((c[0], c[1:]) for c in curve)[
+            e2e_step], strict=True)),
+        "kept_step": {"end_to_end": e2e_step, "gate": gate_step},
         "simple_task_gate_weights": {"blue": simple_weights[0].tolist(),
                                      "red": simple_weights[1].tolist()},
         "composite_success_100": evaluate_tmaze(
@@ -316,6 +348,49 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
     }
     (out / "e2e_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     plot_end_to_end_curves(summary, out / "e2e_curves.png")
+    return summary
+
+
+def run_seeds(cfg: TMazeConfig, seeds: list[int], end_to_end: bool = False) -> dict:
+    """Setting 1 (or 2) once per seed, each in ``out_dir/seed{N}``; writes ``seeds.md`` and
+    ``seeds.json`` (``e2e_seeds.*`` for setting 2) in ``out_dir`` with the per-seed figures and
+    the composite's mean +- stderr. The seed whose figures stand for the experiment is the median
+    one by composite success (the lower of the two middle seeds for an even count)."""
+    out = Path(cfg.out_dir)
+    rows = []
+    for seed in seeds:
+        seed_cfg = replace(cfg, seed=seed, out_dir=str(out / f"seed{seed}"))
+        if end_to_end:
+            s = run_end_to_end(seed_cfg)
+            rows.append({"seed": seed, "simple": s["simple_task_success"],
+                         "composite": s["composite_success_100"], "kept_step": s["kept_step"]})
+        else:
+            s = run_experiment(seed_cfg)
+            rows.append({"seed": seed, "simple": s["expert_success"],
+                         "composite": s["composite_success_100"], "kept_step": s["kept_step"]})
+    composite = [r["composite"] for r in rows]
+    mean, se = mean_stderr(composite)
+    shown = sorted(rows, key=lambda r: (r["composite"], r["seed"]))[(len(rows) - 1) // 2]["seed"]
+    prefix = "e2e_" if end_to_end else ""
+    summary = {"setting": 2 if end_to_end else 1, "seeds": rows, "composite_mean": mean,
+               "composite_stderr": se, "seeds_at_least_0.9": sum(c >= 0.9 for c in composite),
+               "shown_seed": shown}
+    title = ("Setting 2: LEXPOL end to end, experts frozen, new gate" if end_to_end
+             else "Setting 1: separately trained experts, frozen, gate learned")
+    lines = [f"# T-maze {title}", "",
+             f"`lexpol tmaze --seeds {' '.join(map(str, seeds))}"
+             f"{' --end-to-end' if end_to_end else ''}`; simple-task success of the handed-on "
+             "(best-evaluated) experts, composite success over 100 episodes of the best gate.",
+             "", "| seed | blue | red | composite (100 episodes) | kept from step |",
+             "| --- | --- | --- | --- | --- |"]
+    for r in rows:
+        lines.append(f"| {r['seed']} | {r['simple']['blue']:.2f} | {r['simple']['red']:.2f} | "
+                     f"{r['composite']:.2f} | {json.dumps(r['kept_step'])} |")
+    lines += ["", f"Composite: **{mean:.2f} +- {se:.2f}** (mean +- stderr over {len(rows)} seeds); "
+              f"{summary['seeds_at_least_0.9']} of {len(rows)} seeds at >= 0.9. Figures: seed "
+              f"{shown} (the median seed), `seed{shown}/{prefix}gate_map.png`.", ""]
+    (out / f"{prefix}seeds.md").write_text("\n".join(lines))
+    (out / f"{prefix}seeds.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
 
 
