@@ -6,7 +6,7 @@ ROS := source scripts/ros_env.sh &&
 export MUJOCO_GL ?= egl
 export LEXPOL_CACHE ?= $(CURDIR)/.cache/lexpol
 
-.PHONY: setup demo test lint mt10-gate mt10-100k bf16-check bench bench-graph bench-recorder clean
+.PHONY: setup demo test lint mt10-gate mt10-100k bf16-check repro bench bench-graph bench-recorder clean
 
 setup:
 	bash scripts/setup.sh
@@ -35,6 +35,10 @@ mt10-100k: setup
 
 bf16-check: setup
 	.venv/bin/python scripts/check_bf16.py training/lexpol/configs/mt10-100k.yaml --seeds 0 1 --steps 20000 --bf16-runs training/results/mt10-100k
+
+## Re-run the cheap headline results from scratch; one line each: reproduced or differs (~25 min).
+repro: setup
+	$(PY) scripts/repro.py --out training/results/repro.txt
 
 bench: setup
 	$(PY) scripts/bench_core.py
