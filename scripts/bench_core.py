@@ -13,7 +13,9 @@
    fused Adam that SACConfig uses, and with that plus ``compile: true`` (ratios), and
 6. the LEXPOL k=4 bf16 update with glibc's default allocator (``LEXPOL_MALLOC=system``) against
    the retained freed memory that SAC sets (:func:`lexpol.cpu.retain_freed_memory`), each in
-   its own child process, the two alternated.
+   its own child process, the two alternated, and
+7. the simulator's scene switch (``EpisodeRunner.reset(task)``) to a scene it has not opened
+   against one it keeps cached (ratio).
 Timings are medians over repeats; the two sides of each ratio run interleaved in the same
 process, so machine noise hits both. The load average is printed: other work on this 2-core
 machine halves absolute numbers, ratios less so.
@@ -197,6 +199,32 @@ def main() -> None:
         system, retained = (statistics.median(v) for v in runs.values())
         print(f"   default allocator {system:7.1f} ms   retained {retained:7.1f} ms   "
               f"default/retained = {system / retained:.2f}x")
+
+    if 7 not in args.skip:
+        print("\n7. scene switch between 4 MT10 scenes, median per switch")
+        cold, warm = scene_switch_times()
+        print(f"   new scene {cold * 1e3:7.1f} ms   cached scene {warm * 1e3:6.2f} ms   "
+              f"new/cached = {cold / warm:.0f}x")
+
+
+def scene_switch_times(rounds: int = 3) -> tuple[float, float]:
+    """Median seconds of a switch with no cache (every scene built again) and with the cache."""
+    from lexpol.serving import EpisodeRunner
+
+    tasks = ("reach-v3", "push-v3", "drawer-open-v3", "window-close-v3")
+    uncached, cached = EpisodeRunner(tasks[0], cached_scenes=1), EpisodeRunner(tasks[0])
+    for task in tasks:
+        cached.reset(task)
+    times: dict[str, list[float]] = {"uncached": [], "cached": []}
+    for _ in range(rounds):
+        for task in tasks:  # interleaved, so load changes hit both
+            for kind, runner in (("uncached", uncached), ("cached", cached)):
+                t = time.perf_counter()
+                runner.reset(task)
+                times[kind].append(time.perf_counter() - t)
+    uncached.close()
+    cached.close()
+    return statistics.median(times["uncached"]), statistics.median(times["cached"])
 
 
 def update_gflop(agent: SAC, batch: dict) -> float:

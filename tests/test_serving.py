@@ -40,3 +40,20 @@ def test_episode_runner_counts_steps_and_success():
     names, pos, _ = runner.joint_state()
     assert names[0] == "right_j0" and len(pos) == len(names)
     runner.close()
+
+
+def test_a_scene_switch_reuses_the_opened_scene():
+    runner = EpisodeRunner("reach-v3", seed=3, cached_scenes=2)
+    reach = runner.env
+    runner.reset("push-v3")
+    push = runner.env
+    assert push is not reach and runner.task == "push-v3"
+    rec = runner.reset("reach-v3")  # back: the same env, reset, not built again
+    assert runner.env is reach and rec.task == "reach-v3" and rec.step == 0
+    rec = runner.step(np.zeros(4))
+    assert rec.step == 1 and not rec.done
+    runner.reset("window-open-v3")  # a third scene: the least recently used (push) is closed
+    assert set(runner._scenes) == {"reach-v3", "window-open-v3"}
+    runner.reset("push-v3")
+    assert runner.env is not push  # built anew after its eviction
+    runner.close()

@@ -5,6 +5,7 @@ The ROS nodes in ``ros_ws/src/lexpol_nodes`` only wire topics, parameters and ti
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -83,29 +84,48 @@ class EpisodeRunner:
     :param camera: MetaWorld camera name.
     :param width: image width.
     :param height: image height.
+    :param cached_scenes: how many opened scenes to keep (least recently used goes first), so
+        that switching back to one costs a reset instead of building its MuJoCo model again.
     """
 
     def __init__(self, task: str, seed: int = 0, episode_steps: int = EPISODE_STEPS,
                  terminate_on_success: bool = True, render: bool = False,
-                 camera: str = "corner", width: int = 128, height: int = 128) -> None:
+                 camera: str = "corner", width: int = 128, height: int = 128,
+                 cached_scenes: int = 64) -> None:
         self.seed, self.episode_steps = seed, episode_steps
         self.terminate_on_success = terminate_on_success
-        self.render_opts = dict(render_mode="rgb_array", camera_name=camera, width=width,
-                                height=height) if render and not task.startswith("tmaze-") else {}
+        self.render, self.camera_opts = render, dict(render_mode="rgb_array", camera_name=camera,
+                                                     width=width, height=height)
+        self.cached_scenes = max(1, cached_scenes)
+        self._scenes: OrderedDict[str, object] = OrderedDict()
         self.env = None
         self.task = ""
         self.episode_id = 0
         self._open(task)
 
     def _open(self, task: str) -> None:
-        env = make_single_env(task, seed=self.seed, episode_steps=self.episode_steps,
-                              terminate_on_success=self.terminate_on_success,
-                              **self.render_opts)  # raises UnknownTaskError before closing old
-        if self.env is not None:
-            self.env.close()
+        """Make ``task`` the current scene: the cached one, or a new one (seeded with ``seed``)."""
+        env = self._scenes.pop(task, None)
+        if env is None:
+            render_opts = self._render_opts(task)
+            env = make_single_env(task, seed=self.seed, episode_steps=self.episode_steps,
+                                  terminate_on_success=self.terminate_on_success,
+                                  **render_opts)  # raises UnknownTaskError: the old scene stays
+            if render_opts:
+                _fast_rendering(env)
+        self._scenes[task] = env  # most recently used last
+        while len(self._scenes) > self.cached_scenes:
+            _, oldest = self._scenes.popitem(last=False)
+            oldest.close()
         self.env, self.task = env, task
-        if self.render_opts:
-            _fast_rendering(env)
+
+    def _render_opts(self, task: str) -> dict:
+        return self.camera_opts if self.render and not task.startswith("tmaze-") else {}
+
+    @property
+    def render_opts(self) -> dict:
+        """The current scene's rendering options (empty: no camera)."""
+        return self._render_opts(self.task)
 
     def reset(self, task: str | None = None, seed: int | None = None) -> StepRecord:
         """Start a new episode, in scene ``task`` when given."""
@@ -164,8 +184,9 @@ class EpisodeRunner:
         return self.env.render()
 
     def close(self) -> None:
-        if self.env is not None:
-            self.env.close()
+        for env in self._scenes.values():
+            env.close()
+        self._scenes.clear()
 
 
 def _fast_rendering(env) -> None:
