@@ -163,6 +163,16 @@ def test_gating_node_refuses_a_bundle_that_does_not_fit(tmp_path):
     assert "missing weights.safetensors" in out.stdout + out.stderr
 
 
+@pytest.mark.parametrize("param", ["rate_hz:=0.0", "action_timeout_s:=-1.0"])
+def test_simulator_refuses_a_rate_or_timeout_that_is_not_positive(param):
+    out = subprocess.run([sys.executable, "-m", "lexpol_nodes.simulator_node", "--ros-args",
+                          "-p", "mode:=fixed_rate", "-p", param], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode != 0
+    assert f"{param.split(':=')[0]} must be positive" in out.stdout + out.stderr
+    assert "ZeroDivisionError" not in out.stderr
+
+
 def test_the_end_to_end_sac_bundle_serves_by_name(tmp_path):
     """The committed end-to-end LEXPOL bundle (SAC experts and gate), named, drives the arm: every
     served action is the bundle's own action for that observation and context."""

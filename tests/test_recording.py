@@ -181,3 +181,10 @@ def test_replay_republishes_with_timing():
         assert elapsed > duration / 4
     finally:
         probe.close()
+
+
+def test_replay_of_a_topic_the_bag_lacks_names_the_bag_topics():
+    out = subprocess.run([sys.executable, "-m", "lexpol.cli", "replay", str(SAMPLE), "--topics",
+                          "/none"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2
+    assert "no messages on ['/none']" in out.stderr and "/observation" in out.stderr

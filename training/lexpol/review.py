@@ -100,8 +100,11 @@ def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False) -> dict[s
                      rrb.TimeSeriesView(origin="/", contents=["reward", "success"],
                                         name="reward and success")))))
     rec.flush()
-    if spawn:
-        rr.spawn()
+    if spawn:  # the viewer, on the recording just written (rr.spawn() would open an empty one)
+        import subprocess
+        import sys
+
+        subprocess.Popen([sys.executable, "-m", "rerun", str(rrd)], start_new_session=True)
     return dict(counts)
 
 

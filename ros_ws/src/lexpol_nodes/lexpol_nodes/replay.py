@@ -35,6 +35,14 @@ def cmd_replay(args: argparse.Namespace) -> int:
     except BagError as e:
         print(f"lexpol replay: error: {e}", file=sys.stderr)
         return 2
+    if not messages:
+        from lexpol.bags import bag_info
+
+        known = sorted(bag_info(args.bag)["topics"])
+        wanted = f"on {sorted(topics)}" if topics else "at all"
+        print(f"lexpol replay: error: {args.bag} has no messages {wanted}; its topics: {known}",
+              file=sys.stderr)
+        return 2
     node = make_node("lexpol_replay")
     pubs = {}
     for m in messages:

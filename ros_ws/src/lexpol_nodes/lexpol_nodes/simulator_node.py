@@ -54,6 +54,9 @@ class SimulatorNode(Node):
             raise SystemExit(f"mode must be 'lockstep' or 'fixed_rate', not {self.mode!r}")
         rate_hz = p("rate_hz", 50.0).value
         self.action_timeout = p("action_timeout_s", 1.0).value
+        for name, value in (("rate_hz", rate_hz), ("action_timeout_s", self.action_timeout)):
+            if not value > 0:
+                raise SystemExit(f"{name} must be positive, got {value}")
         self.camera_period = 1.0 / max(p("camera_rate_hz", 10.0).value, 1e-3)
         joint_rate = p("joint_state_rate_hz", 50.0).value
         self.joint_period = 1.0 / joint_rate if joint_rate > 0 else 0.0
