@@ -100,6 +100,8 @@ class SACConfig:
     """Initial entropy temperature."""
     per_task_alpha: bool = True
     """One learned temperature per task (CARE) instead of one for all."""
+    target_entropy: float | None = None
+    """Entropy the temperature steers the policy to (``None``: minus the action size)."""
     episode_steps: int = EPISODE_STEPS
     """Episode length."""
     eval_every: int = 10_000
@@ -240,7 +242,8 @@ class SAC:
         self.log_alpha = torch.full((n_alpha,), float(np.log(cfg.init_temperature)),
                                     device=self.device, requires_grad=True)
         self.alpha_opt = self._adam([self.log_alpha], cfg.alpha_lr)
-        self.target_entropy = -float(act_dim)
+        self.target_entropy = (-float(act_dim) if cfg.target_entropy is None
+                               else float(cfg.target_entropy))
         self._update_step = torch.compile(self._step) if cfg.compile else self._step
 
     def _adam(self, params, lr: float) -> torch.optim.Adam:

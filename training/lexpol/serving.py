@@ -94,8 +94,8 @@ class EpisodeRunner:
                  cached_scenes: int = 64) -> None:
         self.seed, self.episode_steps = seed, episode_steps
         self.terminate_on_success = terminate_on_success
-        self.render, self.camera_opts = render, dict(render_mode="rgb_array", camera_name=camera,
-                                                     width=width, height=height)
+        self._camera = dict(render_mode="rgb_array", camera_name=camera, width=width,
+                            height=height) if render else {}
         self.cached_scenes = max(1, cached_scenes)
         self._scenes: OrderedDict[str, object] = OrderedDict()
         self.env = None
@@ -120,7 +120,7 @@ class EpisodeRunner:
         self.env, self.task = env, task
 
     def _render_opts(self, task: str) -> dict:
-        return self.camera_opts if self.render and not task.startswith("tmaze-") else {}
+        return {} if task.startswith("tmaze-") else self._camera
 
     @property
     def render_opts(self) -> dict:

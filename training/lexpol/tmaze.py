@@ -12,7 +12,7 @@ from __future__ import annotations
 import copy
 import json
 import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -59,6 +59,10 @@ class TMazeConfig:
     (measured: experts reached success 1.0, then fell to 0 as the entropy term took over)."""
     eval_every: int = 2000
     """Evaluate (20 episodes) every this many steps."""
+    reward_scale: float = 1.0
+    """Factor on every reward SAC learns from (the evaluation counts successes)."""
+    sac: dict = field(default_factory=dict)
+    """Further SACConfig options of every T-maze SAC, e.g. ``{alpha_lr: 1.0e-4}``."""
     encoder: str = DEFAULT_ENCODER
     """Text encoder for the task texts."""
     seed: int = 0
@@ -106,7 +110,8 @@ def _train(agent: SAC, task: str, steps: int, cfg: TMazeConfig, label: str,
         else:
             action = agent.act(obs[None], zero)[0]
         nxt, rew, term, trunc, _ = env.step(action)
-        replay.add(obs[None], action[None], np.array([rew]), nxt[None], np.array([float(term)]))
+        replay.add(obs[None], action[None], np.array([rew * cfg.reward_scale]), nxt[None],
+                   np.array([float(term)]))
         obs = nxt
         if term or trunc:
             obs, _ = env.reset(seed=int(rng.integers(1 << 30)))
@@ -121,9 +126,10 @@ def _train(agent: SAC, task: str, steps: int, cfg: TMazeConfig, label: str,
 
 
 def _sac_config(cfg: TMazeConfig, **kw) -> SACConfig:
-    return SACConfig(expert_hidden=cfg.hidden, critic_hidden=cfg.hidden, batch_per_task=cfg.batch,
-                     init_steps=cfg.init_steps, init_temperature=cfg.init_temperature,
-                     device="cpu", per_task_alpha=False, **kw)
+    options = dict(expert_hidden=cfg.hidden, critic_hidden=cfg.hidden, batch_per_task=cfg.batch,
+                   init_steps=cfg.init_steps, init_temperature=cfg.init_temperature,
+                   device="cpu", per_task_alpha=False)
+    return SACConfig(**{**options, **cfg.sac, **kw})
 
 
 def _composite_gate_agent(cfg: TMazeConfig, ctx: dict[str, torch.Tensor],
@@ -258,7 +264,7 @@ def _train_two_tasks(agent: SAC, steps: int, cfg: TMazeConfig, rng: np.random.Ge
             actions = agent.act(obs, ids)
         results = [e.step(a) for e, a in zip(envs, actions, strict=True)]
         nxt = np.stack([r[0] for r in results])
-        replay.add(obs, actions, np.array([r[1] for r in results]), nxt,
+        replay.add(obs, actions, np.array([r[1] * cfg.reward_scale for r in results]), nxt,
                    np.array([float(r[2]) for r in results]))
         obs = nxt.copy()
         for i, (e, r) in enumerate(zip(envs, results, strict=True)):
