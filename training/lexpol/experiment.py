@@ -15,8 +15,9 @@ sees). Folder layout::
 
 ``out_dir`` defaults to ``$LEXPOL_RUNS`` (else ``runs``): put it outside the checkout and a new
 clone resumes the runs where they stopped. With ``results_dir`` set, each run's small files
-(config, curve, returns, summary) are copied there as soon as it completes, and the table there
-is rewritten, so the committed results never wait for the whole experiment.
+(config, curve, returns, summary) are copied there as soon as it completes (``lexpol
+experiment`` then rewrites the table there), so the committed results never wait for the whole
+experiment, and a run found complete there is not trained again.
 
 ``lexpol results`` (:mod:`lexpol.results`) turns these folders into the paper's tables.
 """
@@ -254,7 +255,8 @@ def progress_of(run: Run) -> str:
     done, total, rate = record["step"], record["total"], record["steps_per_s"]
     if not rate:
         return f"{done}/{total}"
-    left = time.strftime("%H:%M:%S", time.gmtime((total - done) / rate))
+    minutes, seconds = divmod(round((total - done) / rate), 60)
+    left = f"{minutes // 60:02d}:{minutes % 60:02d}:{seconds:02d}"
     return f"{done}/{total}, {rate:.1f} step/s, {left} left"
 
 
