@@ -78,3 +78,21 @@ def test_an_unknown_bundle_name_lists_the_committed_ones():
     out = run("route", "no-such-bundle", "open the drawer")
     assert out.returncode == 2
     assert "no bundle 'no-such-bundle'" in out.stderr and "mt10-scripted-gate" in out.stderr
+
+
+def test_train_with_seeds_reports_each_seed_and_copies_the_median_bundle(tmp_path):
+    cfg = tmp_path / "gate.yaml"
+    cfg.write_text(yaml.safe_dump({
+        "algorithm": "gate", "benchmark": "reach-v3", "expert_tasks": ["reach-v3", "push-v3"],
+        "episodes_per_task": 8, "batch_episodes": 4, "eval_every": 1000, "eval_episodes": 1}))
+    out = run("train", str(cfg), "--out", str(tmp_path / "runs"), "--seeds", "0", "1",
+              "--bundle", str(tmp_path / "bundle"))
+    assert out.returncode == 0, out.stderr
+    report = json.loads((tmp_path / "runs" / "seeds.json").read_text())
+    assert sorted(report["seeds"]) == ["0", "1"] and report["median_seed"] in (0, 1)
+    for seed in (0, 1):
+        summary = json.loads((tmp_path / "runs" / f"seed{seed}" / "summary.json").read_text())
+        assert report["seeds"][str(seed)] == summary["best_mean_success"]
+    median = tmp_path / "runs" / f"seed{report['median_seed']}" / "bundle" / "manifest.json"
+    assert (tmp_path / "bundle" / "manifest.json").read_text() == median.read_text()
+    assert "per seed: seed 0" in out.stdout

@@ -30,6 +30,8 @@ def _trainer_config(path: str | None, algorithm: str | None = None):
 
 
 def cmd_train(args: argparse.Namespace) -> int:
+    import dataclasses
+
     from lexpol.config import config_to_yaml
 
     if args.defaults:
@@ -40,7 +42,36 @@ def cmd_train(args: argparse.Namespace) -> int:
     cfg = _trainer_config(args.config)
     if args.out:
         cfg.out_dir = args.out
-    print(f"lexpol train: {type(cfg).__name__} from {args.config} -> {cfg.out_dir}")
+    if not args.seeds:
+        out = _train_one(args.config, cfg)
+    else:  # one run per seed in out_dir/seedN; the median seed's bundle stands for them
+        from lexpol.evaluation import mean_stderr
+
+        runs = {}
+        for seed in args.seeds:
+            seed_cfg = dataclasses.replace(cfg, seed=seed, out_dir=str(Path(cfg.out_dir)
+                                                                        / f"seed{seed}"))
+            out = _train_one(args.config, seed_cfg)
+            runs[seed] = json.loads((out / "summary.json").read_text())["best_mean_success"]
+        mean, se = mean_stderr(list(runs.values()))
+        median = sorted(runs, key=lambda s: (runs[s], s))[(len(runs) - 1) // 2]
+        out = Path(cfg.out_dir) / f"seed{median}"
+        report = {"seeds": runs, "mean": mean, "stderr": se, "median_seed": median}
+        (Path(cfg.out_dir) / "seeds.json").write_text(json.dumps(report, indent=2) + "\n")
+        print("per seed: " + ", ".join(f"seed {k} {v:.3f}" for k, v in runs.items())
+              + f"; mean {mean:.3f} +- {se:.3f}; median seed {median} "
+              f"({Path(cfg.out_dir) / 'seeds.json'})")
+    if args.bundle:
+        dest = Path(args.bundle)
+        shutil.rmtree(dest, ignore_errors=True)
+        shutil.copytree(out / "bundle", dest)
+        print(f"bundle copied to {dest}")
+    return 0
+
+
+def _train_one(config: str, cfg) -> Path:
+    """Train ``cfg`` (resuming from its checkpoint), print its summary; its out_dir."""
+    print(f"lexpol train: {type(cfg).__name__} from {config} -> {cfg.out_dir}")
     if cfg.algorithm == "gate":
         from lexpol.gate_training import train_gate
 
@@ -57,12 +88,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     for task, s in per_task.items():
         print(f"  {task:28s} {s:.2f}")
     print(f"curve: {out / 'curve.csv'}, {out / 'curve.png'}; bundle: {out / 'bundle'}")
-    if args.bundle:
-        dest = Path(args.bundle)
-        shutil.rmtree(dest, ignore_errors=True)
-        shutil.copytree(out / "bundle", dest)
-        print(f"bundle copied to {dest}")
-    return 0
+    return out
 
 
 def cmd_experiment(args: argparse.Namespace) -> int:
@@ -228,7 +254,11 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("config", nargs="?", help="YAML config (see --defaults for every option)")
     t.add_argument("--defaults", choices=["gate", "sac"], help="print a trainer's defaults")
     t.add_argument("--out", help="override out_dir")
-    t.add_argument("--bundle", help="also copy the resulting bundle to this directory")
+    t.add_argument("--bundle", help="also copy the resulting bundle to this directory (with "
+                                    "--seeds: the median seed's, by best mean success)")
+    t.add_argument("--seeds", type=int, nargs="+",
+                   help="train once per seed into OUT/seedN; per-seed scores and mean +- stderr "
+                        "in OUT/seeds.json")
     t.set_defaults(func=cmd_train)
 
     x = sub.add_parser("experiment", help="methods x seeds from one config: resumable runs")
