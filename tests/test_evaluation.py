@@ -59,3 +59,11 @@ def test_mean_stderr_and_welch_bonferroni():
     by = {r["method"]: r for r in rows}
     assert by["mtsac"]["significant"] and not by["care"]["significant"]
     assert by["care"]["p_bonferroni"] == pytest.approx(min(1.0, 2 * by["care"]["p"]))
+
+
+def test_median_seed_is_the_lower_middle_one_by_score():
+    from lexpol.evaluation import median_seed
+
+    assert median_seed({0: 1.0, 1: 0.0, 2: 0.5}) == 2
+    assert median_seed({0: 1.0, 1: 0.0, 2: 1.0, 3: 0.5}) == 3  # ranked 1, 3, 0, 2
+    assert median_seed({4: 0.7}) == 4

@@ -25,15 +25,14 @@ from lexpol.routing import (
 __all__ = ["evaluate_bundle", "load_served"]
 
 
-def load_served(path: str | Path, encoder: str | None = None) -> tuple[GatedPolicy, TextEncoder]:
-    """The bundle at ``path`` and the text encoder it was trained on (``encoder``: an id or model
-    folder to use instead, e.g. where the bundle names a folder of another machine)."""
+def load_served(path: str | Path) -> tuple[GatedPolicy, TextEncoder]:
+    """The bundle at ``path`` and the text encoder it was trained on."""
     policy = load_bundle(path)
     try:
-        text_encoder = TextEncoder(encoder or policy.encoder_id)
+        text_encoder = TextEncoder(policy.encoder_id)
     except FileNotFoundError as e:
         raise BundleError(f"bundle {path} was trained on encoder {policy.encoder_id!r}, which is "
-                          f"not here ({e}); pass its model folder") from None
+                          f"not here ({e})") from None
     if (text_encoder.encoder_id, text_encoder.dim) != (policy.encoder_id, policy.gate.ctx_dim):
         raise BundleError(f"bundle {path} was trained on encoder {policy.encoder_id!r} "
                           f"({policy.gate.ctx_dim}-d), but {text_encoder.encoder_id!r} "
@@ -66,13 +65,13 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
                 result = evaluate(lambda o, c=ctx: policy.act(o, c).action, envs, episodes)
                 scores.append(result.mean)
                 log(f"[{label}] seed {seed} phrasing {j}: mean success {result.mean:.3f}  "
-                      + " ".join(f"{t.removesuffix('-v3')}={s:.1f}"
-                                 for t, s in result.per_task.items()))
+                    + " ".join(f"{t.removesuffix('-v3')}={s:.1f}"
+                               for t, s in result.per_task.items()))
             envs.close()
         m, se = mean_stderr(scores)
         report[f"success_{label}"] = {"mean": m, "stderr": se, "runs": scores}
         log(f"[{label}] mean success {m:.3f} +- {se:.3f} over {len(scores)} evaluations "
-              f"({episodes} episodes per task each)")
+            f"({episodes} episodes per task each)")
     if gate_plot:
         weights = route_texts(policy, encoder, [catalogue.task(t).description for t in tasks])
         plot_gate_weights(weights, tasks, policy.expert_names, gate_plot,
@@ -100,8 +99,8 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
                                         "routed_success": r.routed_success,
                                         "misrouted": [list(x) for x in r.misrouted]}
             log(f"routing [{label}] n={r.n}: to a solving expert {r.to_solver:.1%}, "
-                  f"to the task's own expert {r.to_own:.1%}, "
-                  f"mean success of the preferred expert {r.routed_success:.2f}")
+                f"to the task's own expert {r.to_own:.1%}, "
+                f"mean success of the preferred expert {r.routed_success:.2f}")
             for task, text, e in r.misrouted:
                 log(f"    misrouted: {task}: {text!r} -> {e}")
     return report

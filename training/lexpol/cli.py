@@ -45,7 +45,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     if not args.seeds:
         out = _train_one(args.config, cfg)
     else:  # one run per seed in out_dir/seedN; the median seed's bundle stands for them
-        from lexpol.evaluation import mean_stderr
+        from lexpol.evaluation import mean_stderr, median_seed
 
         runs = {}
         for seed in args.seeds:
@@ -54,7 +54,7 @@ def cmd_train(args: argparse.Namespace) -> int:
             out = _train_one(args.config, seed_cfg)
             runs[seed] = json.loads((out / "summary.json").read_text())["best_mean_success"]
         mean, se = mean_stderr(list(runs.values()))
-        median = sorted(runs, key=lambda s: (runs[s], s))[(len(runs) - 1) // 2]
+        median = median_seed(runs)
         out = Path(cfg.out_dir) / f"seed{median}"
         report = {"seeds": runs, "mean": mean, "stderr": se, "median_seed": median}
         (Path(cfg.out_dir) / "seeds.json").write_text(json.dumps(report, indent=2) + "\n")

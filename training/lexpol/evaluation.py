@@ -149,6 +149,13 @@ def mean_stderr(values: Sequence[float]) -> tuple[float, float]:
     return float(arr.mean()), se
 
 
+def median_seed(scores: dict[int, float]) -> int:
+    """The seed whose figures stand for a set of runs: the median by score (the lower of the two
+    middle ones for an even count; ties broken by the lower seed)."""
+    ranked = sorted(scores, key=lambda seed: (scores[seed], seed))
+    return ranked[(len(ranked) - 1) // 2]
+
+
 def compare_methods(
     scores: dict[str, Sequence[float]], reference: str, alpha: float = 0.05
 ) -> list[dict]:

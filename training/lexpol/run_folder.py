@@ -1,8 +1,9 @@
 """The run folder: where a training run keeps its checkpoint, curve and progress.
 
-Every trainer (SAC, the gate, the T-maze) starts its run with :func:`start_run`, writes its
-resumable state with :func:`save_checkpoint` and its progress with :class:`ProgressFile`, which
-``lexpol experiment`` reads (:func:`read_progress`) instead of the console text.
+SAC and the gate trainer start their runs with :func:`start_run` and write their resumable
+state with :func:`save_checkpoint`; SAC writes its progress with :class:`ProgressFile`, which
+``lexpol experiment`` reads (:func:`read_progress`) instead of the console text. Trainers that
+hand a policy on keep its best-evaluated weights with :class:`BestSnapshot`.
 Long runs belong outside the checkout, so that a new clone on the same machine resumes them:
 ``LEXPOL_RUNS`` names the default parent folder of experiments (``runs`` when unset).
 """

@@ -20,7 +20,7 @@ import torch
 from tqdm import tqdm
 
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
-from lexpol.evaluation import mean_stderr
+from lexpol.evaluation import mean_stderr, median_seed
 from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor
 from lexpol.plotting import grid_and_legend, saved_figure
 from lexpol.run_folder import BestSnapshot
@@ -364,19 +364,15 @@ def run_seeds(cfg: TMazeConfig, seeds: list[int], end_to_end: bool = False) -> d
     one by composite success (the lower of the two middle seeds for an even count)."""
     out = Path(cfg.out_dir)
     rows = []
+    run, simple = ((run_end_to_end, "simple_task_success") if end_to_end
+                   else (run_experiment, "expert_success"))
     for seed in seeds:
-        seed_cfg = replace(cfg, seed=seed, out_dir=str(out / f"seed{seed}"))
-        if end_to_end:
-            s = run_end_to_end(seed_cfg)
-            rows.append({"seed": seed, "simple": s["simple_task_success"],
-                         "composite": s["composite_success_100"], "kept_step": s["kept_step"]})
-        else:
-            s = run_experiment(seed_cfg)
-            rows.append({"seed": seed, "simple": s["expert_success"],
-                         "composite": s["composite_success_100"], "kept_step": s["kept_step"]})
+        s = run(replace(cfg, seed=seed, out_dir=str(out / f"seed{seed}")))
+        rows.append({"seed": seed, "simple": s[simple], "composite": s["composite_success_100"],
+                     "kept_step": s["kept_step"]})
     composite = [r["composite"] for r in rows]
     mean, se = mean_stderr(composite)
-    shown = sorted(rows, key=lambda r: (r["composite"], r["seed"]))[(len(rows) - 1) // 2]["seed"]
+    shown = median_seed({r["seed"]: r["composite"] for r in rows})
     prefix = "e2e_" if end_to_end else ""
     summary = {"setting": 2 if end_to_end else 1, "seeds": rows, "composite_mean": mean,
                "composite_stderr": se, "seeds_at_least_0.9": sum(c >= 0.9 for c in composite),
