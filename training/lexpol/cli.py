@@ -15,15 +15,16 @@ import yaml
 __all__ = ["main"]
 
 
-def _trainer_config(path: str | None, algorithm: str | None = None):
+def _trainer_config(path: str | None, algorithm: str | None = None, default: str = "gate"):
     from lexpol.config import load_config
+    from lexpol.distill import DistillConfig
     from lexpol.gate_training import GateTrainConfig
     from lexpol.sac import SACConfig
 
-    classes = {"gate": GateTrainConfig, "sac": SACConfig}
+    classes = {"gate": GateTrainConfig, "sac": SACConfig, "distill": DistillConfig}
     if algorithm is None:
         raw = yaml.safe_load(Path(path).read_text()) or {} if path else {}
-        algorithm = raw.get("algorithm", "gate")
+        algorithm = raw.get("algorithm", default)
     if algorithm not in classes:
         raise SystemExit(f"lexpol: unknown algorithm {algorithm!r}; use one of {sorted(classes)}")
     return load_config(classes[algorithm], path)
@@ -34,12 +35,17 @@ def cmd_train(args: argparse.Namespace) -> int:
 
     from lexpol.config import config_to_yaml
 
+    if args.command == "distill":
+        args.defaults = "distill" if args.defaults else None
     if args.defaults:
         print(config_to_yaml(_trainer_config(None, args.defaults)), end="")
         return 0
     if not args.config:
-        raise SystemExit("lexpol train: give a config file (or --defaults gate|sac)")
-    cfg = _trainer_config(args.config)
+        raise SystemExit(f"lexpol {args.command}: give a config file (or --defaults)")
+    cfg = _trainer_config(args.config, default="distill" if args.command == "distill" else "gate")
+    if args.command == "distill" and cfg.algorithm != "distill":
+        raise SystemExit(f"lexpol distill: {args.config} is a config of algorithm "
+                         f"{cfg.algorithm!r}; train it with `lexpol train`")
     if args.out:
         cfg.out_dir = args.out
     if not args.seeds:
@@ -76,6 +82,10 @@ def _train_one(config: str, cfg) -> Path:
         from lexpol.gate_training import train_gate
 
         summary = train_gate(cfg)
+    elif cfg.algorithm == "distill":
+        from lexpol.distill import train_distill
+
+        summary = train_distill(cfg)
     else:
         from lexpol.sac import train_sac
 
@@ -251,15 +261,25 @@ def build_parser() -> argparse.ArgumentParser:
         plugin.load()(sub)
 
     t = sub.add_parser("train", help="train a policy from a config file")
-    t.add_argument("config", nargs="?", help="YAML config (see --defaults for every option)")
-    t.add_argument("--defaults", choices=["gate", "sac"], help="print a trainer's defaults")
-    t.add_argument("--out", help="override out_dir")
-    t.add_argument("--bundle", help="also copy the resulting bundle to this directory (with "
-                                    "--seeds: the median seed's, by best mean success)")
-    t.add_argument("--seeds", type=int, nargs="+",
-                   help="train once per seed into OUT/seedN; per-seed scores and mean +- stderr "
-                        "in OUT/seeds.json")
-    t.set_defaults(func=cmd_train)
+    d = sub.add_parser("distill", help="distil the scripted controllers into a LEXPOL actor "
+                                       "(DAgger) from a config file")
+    for cmd, parser in (("train", t), ("distill", d)):
+        parser.add_argument("config", nargs="?", help="YAML config (see --defaults for every "
+                                                      "option)")
+        if cmd == "train":
+            parser.add_argument("--defaults", choices=["gate", "sac", "distill"],
+                                help="print a trainer's defaults")
+        else:
+            parser.add_argument("--defaults", action="store_true",
+                                help="print every option with its default")
+        parser.add_argument("--out", help="override out_dir")
+        parser.add_argument("--bundle", help="also copy the resulting bundle to this directory "
+                                             "(with --seeds: the median seed's, by best mean "
+                                             "success)")
+        parser.add_argument("--seeds", type=int, nargs="+",
+                            help="train once per seed into OUT/seedN; per-seed scores and mean "
+                                 "+- stderr in OUT/seeds.json")
+        parser.set_defaults(func=cmd_train)
 
     x = sub.add_parser("experiment", help="methods x seeds from one config: resumable runs")
     x.add_argument("config", nargs="?", help="YAML experiment config (see --defaults)")
