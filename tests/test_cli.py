@@ -96,3 +96,35 @@ def test_train_with_seeds_reports_each_seed_and_copies_the_median_bundle(tmp_pat
     median = tmp_path / "runs" / f"seed{report['median_seed']}" / "bundle" / "manifest.json"
     assert (tmp_path / "bundle" / "manifest.json").read_text() == median.read_text()
     assert "per seed: seed 0" in out.stdout
+
+
+@pytest.mark.parametrize("line, problem", [
+    ("reach-v3 reach the goal", "found no tab"),
+    ("reach-v3\t  ", "the text for 'reach-v3' is empty"),
+    ("stack-v3\tstack the blocks", "task 'stack-v3' is not one of this policy's tasks"),
+])
+def test_eval_texts_refuses_a_malformed_line_by_its_number(tmp_path, line, problem):
+    path = tmp_path / "texts.tsv"
+    path.write_text(f"# task<TAB>text\nreach-v3\tgo to the goal\n{line}\n")
+    out = run("eval", "mt10-scripted-gate", "--texts", str(path))
+    assert out.returncode != 0
+    assert f"{path}:3: " in out.stderr and problem in out.stderr
+    assert "Traceback" not in out.stderr
+
+
+def test_eval_texts_drives_each_task_with_each_line(tmp_path):
+    """Every line gets its own success, in file order, and the printed mean is theirs."""
+    path, report = tmp_path / "texts.tsv", tmp_path / "report.json"
+    path.write_text("reach-v3\tReach the goal position.\n"
+                    "drawer-close-v3\tPush the drawer shut.\n"
+                    "drawer-close-v3\tPull the drawer open.\n")
+    out = run("eval", "mt10-scripted-gate", "--texts", str(path), "--episodes", "2",
+              "--report", str(report))
+    assert out.returncode == 0, out.stderr
+    lines = json.loads(report.read_text())["lines"]
+    assert [(x["task"], x["text"]) for x in lines] == [
+        ("reach-v3", "Reach the goal position."), ("drawer-close-v3", "Push the drawer shut."),
+        ("drawer-close-v3", "Pull the drawer open.")]
+    mean = sum(x["success"] for x in lines) / 3
+    assert f"mean success {mean:.3f} over 3 texts" in out.stdout
+    assert lines[1]["success"] == 1.0

@@ -173,12 +173,13 @@ def test_simulator_refuses_a_rate_or_timeout_that_is_not_positive(param):
     assert "ZeroDivisionError" not in out.stderr
 
 
-def test_the_end_to_end_sac_bundle_serves_by_name(tmp_path):
-    """The committed end-to-end LEXPOL bundle (SAC experts and gate), named, drives the arm: every
-    served action is the bundle's own action for that observation and context."""
+@pytest.mark.parametrize("bundle", ["mt10-lexpol-sac", "mt10-distilled"])
+def test_a_network_bundle_serves_by_name(tmp_path, bundle):
+    """A committed bundle of network experts (SAC-trained, or distilled by DAgger), named, drives
+    the arm: every served action is the bundle's own action for that observation and context."""
     from lexpol.bundle import load_bundle
 
-    graph = Graph("mt10-lexpol-sac", "reach-v3", log_dir=tmp_path)
+    graph = Graph(bundle, "reach-v3", log_dir=tmp_path)
     probe = Probe()
     try:
         probe.spin_until(lambda: probe.node.count_publishers(TOPIC_ACTION) > 0
@@ -189,7 +190,7 @@ def test_the_end_to_end_sac_bundle_serves_by_name(tmp_path):
         ctx = probe.contexts[-1][1]
         probe.spin_until(lambda: sum(a.context_revision == ctx.revision and not a.hold
                                      for a in probe.actions) >= 20, 60, "20 served actions")
-        policy = load_bundle("mt10-lexpol-sac")
+        policy = load_bundle(bundle)
         states = {(o.episode_id, o.step): np.array(o.state) for _, o in probe.observations}
         served = [a for a in probe.actions if a.context_revision == ctx.revision and not a.hold
                   and (a.episode_id, a.step) in states]

@@ -10,7 +10,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from lexpol.bundle import BundleError, GatedPolicy, load_bundle
-from lexpol.catalogue import load_catalogue, load_heldout
+from lexpol.catalogue import load_catalogue, load_heldout, read_task_texts
 from lexpol.encoder import TextEncoder
 from lexpol.envs import make_vector_env
 from lexpol.evaluation import evaluate, mean_stderr
@@ -22,7 +22,7 @@ from lexpol.routing import (
     solves,
 )
 
-__all__ = ["evaluate_bundle", "load_served"]
+__all__ = ["evaluate_bundle", "evaluate_texts", "load_served"]
 
 
 def load_served(path: str | Path) -> tuple[GatedPolicy, TextEncoder]:
@@ -42,11 +42,16 @@ def load_served(path: str | Path) -> tuple[GatedPolicy, TextEncoder]:
 
 def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Sequence[int] = (100,),
                     episodes: int = 5, heldout: bool = False, routing: bool = False,
-                    gate_plot: str | None = None, log: Callable[[str], object] = print) -> dict:
+                    gate_plot: str | None = None, texts: str | Path | None = None,
+                    log: Callable[[str], object] = print) -> dict:
     """Everything ``lexpol eval`` reports, as a dict; progress lines go to ``log``.
 
     :param benchmark: tasks to evaluate on (default: the bundle's own tasks).
+    :param texts: a ``task<TAB>text`` file: each of its lines drives its task with that text
+        (see :func:`evaluate_texts`); then only those are evaluated.
     """
+    if texts is not None:
+        return evaluate_texts(path, texts, seeds, episodes, log)
     policy, encoder = load_served(path)
     catalogue = load_catalogue()
     bench = benchmark or catalogue.benchmark_of(policy.tasks)
@@ -104,3 +109,41 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
             for task, text, e in r.misrouted:
                 log(f"    misrouted: {task}: {text!r} -> {e}")
     return report
+
+
+def evaluate_texts(path: str | Path, texts: str | Path, seeds: Sequence[int] = (100,),
+                   episodes: int = 5, log: Callable[[str], object] = print) -> dict:
+    """Success of every ``task<TAB>text`` line of ``texts``: its task driven by that text, on
+    the bundle's task set (one vector env per seed). Lines are evaluated in rounds: round ``j``
+    gives every task its ``j``-th line (tasks without one run their canonical text, not counted).
+    """
+    policy, encoder = load_served(path)
+    catalogue = load_catalogue()
+    tasks = policy.tasks
+    pairs = read_task_texts(texts, tasks)
+    by_task: dict[str, list[int]] = {t: [] for t in tasks}
+    for i, (task, _) in enumerate(pairs):
+        by_task[task].append(i)
+    rounds = max(len(v) for v in by_task.values())
+    success = [[] for _ in pairs]
+    for seed in seeds:
+        envs = make_vector_env(catalogue.benchmark_of(tasks), seed=seed, terminate_on_success=True)
+        for j in range(rounds):
+            lines = [by_task[t][j] if j < len(by_task[t]) else None for t in tasks]
+            ctx = encoder.encode([pairs[i][1] if i is not None else catalogue.task(t).description
+                                  for t, i in zip(tasks, lines, strict=True)])
+            result = evaluate(lambda o, c=ctx: policy.act(o, c).action, envs, episodes)
+            for t, i in zip(tasks, lines, strict=True):
+                if i is not None:
+                    success[i].append(result.per_task[t])
+        envs.close()
+    per_line = [float(sum(s) / len(s)) for s in success]
+    for (task, text), s in zip(pairs, per_line, strict=True):
+        log(f"{s:.2f}  {task:28s} {text}")
+    mean = float(sum(per_line) / len(per_line))
+    log(f"mean success {mean:.3f} over {len(pairs)} texts ({len(seeds)} seeds x {episodes} "
+        f"episodes each)")
+    return {"bundle": str(path), "texts": str(texts), "seeds": list(seeds),
+            "lines": [{"task": t, "text": x, "success": s}
+                      for (t, x), s in zip(pairs, per_line, strict=True)],
+            "mean_success": mean}

@@ -10,10 +10,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
+from pathlib import Path
 
 import yaml
 
-__all__ = ["Task", "TaskCatalogue", "UnknownTaskError", "load_catalogue", "load_heldout"]
+__all__ = ["Task", "TaskCatalogue", "TaskTextsError", "UnknownTaskError", "load_catalogue",
+           "load_heldout", "read_task_texts"]
+
+
+class TaskTextsError(ValueError):
+    """A ``task<TAB>text`` file that cannot be read; the message names the line."""
 
 
 class UnknownTaskError(KeyError):
@@ -112,3 +118,28 @@ def load_heldout() -> dict[str, tuple[str, ...]]:
         resources.files("lexpol.data").joinpath("heldout_paraphrases.yaml").read_text()
     )
     return {task: tuple(texts) for task, texts in raw["phrasings"].items()}
+
+
+def read_task_texts(path: str | Path, tasks: tuple[str, ...] | None = None
+                    ) -> list[tuple[str, str]]:
+    """``(task, text)`` pairs from a file of ``task<TAB>text`` lines (``#`` comments and blank
+    lines skipped), refusing with the line number a line without a tab, an empty text, or a task
+    outside ``tasks`` (default: the catalogue's)."""
+    known = tasks or tuple(load_catalogue().tasks)
+    pairs = []
+    for n, line in enumerate(Path(path).read_text().splitlines(), 1):
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        task, sep, text = line.partition("\t")
+        task, text = task.strip(), text.strip()
+        if not sep:
+            raise TaskTextsError(f"{path}:{n}: expected 'task<TAB>text', found no tab: {line!r}")
+        if not text:
+            raise TaskTextsError(f"{path}:{n}: the text for {task!r} is empty")
+        if task not in known:
+            raise TaskTextsError(f"{path}:{n}: task {task!r} is not one of this policy's tasks "
+                                 f"({', '.join(known[:5])}{', ...' if len(known) > 5 else ''})")
+        pairs.append((task, text))
+    if not pairs:
+        raise TaskTextsError(f"{path}: no 'task<TAB>text' lines")
+    return pairs

@@ -146,9 +146,13 @@ def cmd_results(args: argparse.Namespace) -> int:
 
 def cmd_eval(args: argparse.Namespace) -> int:
     from lexpol.bundle_eval import evaluate_bundle
+    from lexpol.catalogue import TaskTextsError
 
-    report = evaluate_bundle(args.bundle, args.benchmark, args.seeds, args.episodes,
-                             args.heldout, args.routing, args.gate_plot)
+    try:
+        report = evaluate_bundle(args.bundle, args.benchmark, args.seeds, args.episodes,
+                                 args.heldout, args.routing, args.gate_plot, args.texts)
+    except TaskTextsError as e:
+        raise SystemExit(f"lexpol eval: {e}") from None
     if args.report:
         Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
         print(f"report written to {args.report}")
@@ -312,6 +316,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--routing", action="store_true",
                    help="expert-by-task success matrix and routing of all phrasings")
     e.add_argument("--gate-plot", metavar="PNG", help="heatmap of the gate's weights per task")
+    e.add_argument("--texts", metavar="TSV",
+                   help="drive each task with the texts of this file (lines task<TAB>text); "
+                        "per-line success and the mean")
     e.add_argument("--report", help="write everything measured as JSON here")
     e.set_defaults(func=cmd_eval)
 
