@@ -35,9 +35,9 @@ def test_heldout_phrasings_are_never_training_texts():
     cat = load_catalogue()
     training = {t.lower() for task in cat.tasks.values() for t in task.training_texts}
     heldout = load_heldout()
-    assert set(heldout) == set(cat.benchmark("MT10"))
+    assert set(heldout) == set(cat.benchmark("MT50"))
     for texts in heldout.values():
-        assert len(texts) >= 5
+        assert len(texts) >= 6
         assert not {t.lower() for t in texts} & training
 
 

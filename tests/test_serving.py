@@ -13,7 +13,7 @@ def test_heldout_phrasings_resolve_to_their_own_task(encoder, capsys):
     resolver = ContextResolver(encoder, "MT10")
     heldout = load_heldout()
     hits = [resolver.resolve(text).task == task for task, texts in heldout.items()
-            for text in texts]
+            for text in texts if task in resolver.tasks]
     with capsys.disabled():
         print(f"\nheld-out phrasings resolved to their own task: {sum(hits)}/{len(hits)}")
     assert sum(hits) >= 0.9 * len(hits)
