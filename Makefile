@@ -6,7 +6,7 @@ ROS := source scripts/ros_env.sh &&
 export MUJOCO_GL ?= egl
 export LEXPOL_CACHE ?= $(CURDIR)/.cache/lexpol
 
-.PHONY: setup demo test lint mt10-gate mt10-100k bf16-check repro bench bench-graph bench-recorder clean
+.PHONY: setup demo test lint mt10-gate mt50-gate mt10-distilled mt50-distilled mt10-100k bf16-check repro bench bench-graph bench-recorder clean
 
 setup:
 	bash scripts/setup.sh
@@ -27,6 +27,21 @@ lint: setup
 mt10-gate: setup
 	.venv/bin/lexpol train training/lexpol/configs/mt10-scripted-gate.yaml --bundle training/bundles/mt10-scripted-gate
 	.venv/bin/lexpol eval training/bundles/mt10-scripted-gate --seeds 100 101 102 --heldout --routing --report training/bundles/mt10-scripted-gate/report.json
+
+## The language gate over MT50's 50 frozen scripted controllers, its bundle and its report
+## (the expert-by-task matrix included).
+mt50-gate: setup
+	.venv/bin/lexpol train training/lexpol/configs/mt50-scripted-gate.yaml --bundle training/bundles/mt50-scripted-gate
+	.venv/bin/lexpol eval training/bundles/mt50-scripted-gate --seeds 100 --heldout --routing --matrix training/results/mt50-scripted-gate/expert_by_task.csv --gate-plot training/results/mt50-scripted-gate/gate.png --report training/bundles/mt50-scripted-gate/report.json
+
+## The scripted controllers distilled by DAgger into a LEXPOL network (experts + gate), bundled.
+mt10-distilled: setup
+	.venv/bin/lexpol distill training/lexpol/configs/mt10-distilled.yaml --bundle training/bundles/mt10-distilled
+	.venv/bin/lexpol eval training/bundles/mt10-distilled --seeds 100 101 102 --heldout --gate-plot training/bundles/mt10-distilled/gate.png --report training/bundles/mt10-distilled/report.json
+
+mt50-distilled: setup
+	.venv/bin/lexpol distill training/lexpol/configs/mt50-distilled.yaml --bundle training/bundles/mt50-distilled
+	.venv/bin/lexpol eval training/bundles/mt50-distilled --seeds 100 --heldout --gate-plot training/bundles/mt50-distilled/gate.png --report training/bundles/mt50-distilled/report.json
 
 ## The paper's MT10 100k comparison: every method and seed, resumable (days of CPU). Runs live in
 ## $$LEXPOL_RUNS (else runs/); each completed run's small files go to training/results/mt10-100k.

@@ -3,7 +3,8 @@ committed number, within the tolerance stated beside it.
 
 One line per result: ``reproduced`` or ``differs``, the committed and the new number. Results:
 the T-maze's settings 1 and 2 at seed 0 (committed in ``training/results/tmaze/seed0``) and the
-MT10 gate over the scripted experts (``training/bundles/mt10-scripted-gate/summary.json``). Runs
+MT10 gate over the scripted experts (``training/bundles/mt10-scripted-gate/summary.json``) and
+the first rounds of the MT10 distillation (``training/results/mt10-distilled``). Runs
 go to a temporary folder (``--work`` keeps them). ``--out`` also writes the lines to a file.
 """
 
@@ -12,6 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,21 +24,29 @@ ROOT = Path(__file__).resolve().parents[1]
 class Result:
     name: str
     committed_file: Path
-    key: str
+    pick: Callable[[dict], float]
+    """The committed number, from the committed file's JSON."""
     tolerance: float
     """Largest absolute difference that still counts as reproduced."""
 
 
+SHORT_ROUNDS = 2
+"""The short distillation: the committed MT10 distillation's config, stopped after this round."""
+
 RESULTS = {
     "tmaze-1": Result("T-maze setting 1, seed 0: composite success (100 episodes)",
                       ROOT / "training/results/tmaze/seed0/summary.json",
-                      "composite_success_100", 0.10),
+                      lambda s: s["composite_success_100"], 0.10),
     "tmaze-2": Result("T-maze setting 2, seed 0: composite success (100 episodes)",
                       ROOT / "training/results/tmaze/seed0/e2e_summary.json",
-                      "composite_success_100", 0.10),
+                      lambda s: s["composite_success_100"], 0.10),
     "mt10-gate": Result("MT10 gate over the scripted experts: protocol score",
                         ROOT / "training/bundles/mt10-scripted-gate/summary.json",
-                        "best_mean_success", 0.05),
+                        lambda s: s["best_mean_success"], 0.05),
+    "mt10-distill": Result(f"MT10 distillation, first {SHORT_ROUNDS} DAgger rounds: success after "
+                           f"round {SHORT_ROUNDS}",
+                           ROOT / "training/results/mt10-distilled/summary.json",
+                           lambda s: dict(s["curve"])[SHORT_ROUNDS], 0.08),
 }
 
 
@@ -52,6 +62,13 @@ def rerun(key: str, work: Path) -> float:
                 return s1["composite_success_100"]
         return run_end_to_end(cfg)["composite_success_100"]
     from lexpol.config import load_config
+
+    if key == "mt10-distill":
+        from lexpol.distill import DistillConfig, train_distill
+
+        cfg = load_config(DistillConfig, ROOT / "training/lexpol/configs/mt10-distilled.yaml",
+                          out_dir=str(work / "mt10-distill"), rounds=SHORT_ROUNDS)
+        return dict(train_distill(cfg)["curve"])[SHORT_ROUNDS]
     from lexpol.gate_training import GateTrainConfig, train_gate
 
     cfg = load_config(GateTrainConfig, ROOT / "training/lexpol/configs/mt10-scripted-gate.yaml",
@@ -61,7 +78,7 @@ def rerun(key: str, work: Path) -> float:
 
 def compare(key: str, new: float) -> str:
     r = RESULTS[key]
-    committed = json.loads(r.committed_file.read_text())[r.key]
+    committed = r.pick(json.loads(r.committed_file.read_text()))
     verdict = "reproduced" if abs(new - committed) <= r.tolerance else "differs"
     return (f"{verdict:10s} {r.name}: committed {committed:.3f}, now {new:.3f} "
             f"(tolerance +- {r.tolerance})")

@@ -67,3 +67,19 @@ def test_median_seed_is_the_lower_middle_one_by_score():
     assert median_seed({0: 1.0, 1: 0.0, 2: 0.5}) == 2
     assert median_seed({0: 1.0, 1: 0.0, 2: 1.0, 3: 0.5}) == 3  # ranked 1, 3, 0, 2
     assert median_seed({4: 0.7}) == 4
+
+
+def test_expert_by_task_matrix_is_written_as_csv_and_heatmap(tmp_path):
+    import csv
+
+    from lexpol.routing import write_matrix
+
+    tasks = [f"task-{i}-v3" for i in range(50)]
+    experts = [f"expert-{i}-v3" for i in range(50)]
+    matrix = np.random.default_rng(0).uniform(size=(50, 50)).round(2)
+    png = write_matrix(tasks, experts, matrix, tmp_path / "m.csv")
+    rows = list(csv.reader(open(tmp_path / "m.csv")))
+    assert rows[0] == ["task", *experts]
+    assert [r[0] for r in rows[1:]] == tasks
+    np.testing.assert_allclose(np.array([[float(v) for v in r[1:]] for r in rows[1:]]), matrix)
+    assert png == tmp_path / "m.png" and png.stat().st_size > 10_000

@@ -20,6 +20,7 @@ from lexpol.routing import (
     route_texts,
     routing_report,
     solves,
+    write_matrix,
 )
 
 __all__ = ["evaluate_bundle", "evaluate_texts", "load_served"]
@@ -43,10 +44,13 @@ def load_served(path: str | Path) -> tuple[GatedPolicy, TextEncoder]:
 def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Sequence[int] = (100,),
                     episodes: int = 5, heldout: bool = False, routing: bool = False,
                     gate_plot: str | None = None, texts: str | Path | None = None,
+                    matrix_csv: str | Path | None = None,
                     log: Callable[[str], object] = print) -> dict:
     """Everything ``lexpol eval`` reports, as a dict; progress lines go to ``log``.
 
     :param benchmark: tasks to evaluate on (default: the bundle's own tasks).
+    :param matrix_csv: with ``routing``, also write the expert-by-task matrix here (CSV, and a
+        heatmap PNG beside it).
     :param texts: a ``task<TAB>text`` file: each of its lines drives its task with that text
         (see :func:`evaluate_texts`); then only those are evaluated.
     """
@@ -87,6 +91,9 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
         names, matrix = expert_task_matrix(policy.experts, bench, episodes=episodes)
         report["matrix"] = {"tasks": list(names), "experts": list(policy.expert_names),
                             "success": matrix.tolist(), "solves": solves(matrix).tolist()}
+        if matrix_csv:
+            png = write_matrix(names, policy.expert_names, matrix, matrix_csv)
+            log(f"expert-by-task matrix written to {matrix_csv} and {png}")
         log("\nexpert-by-task success (rows: task, columns: expert)")
         short = [e.removesuffix("-v3")[:8] for e in policy.expert_names]
         log(f"{'':24s}" + " ".join(f"{s:>8s}" for s in short))

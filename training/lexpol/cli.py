@@ -150,7 +150,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
 
     try:
         report = evaluate_bundle(args.bundle, args.benchmark, args.seeds, args.episodes,
-                                 args.heldout, args.routing, args.gate_plot, args.texts)
+                                 args.heldout, args.routing, args.gate_plot, args.texts,
+                                 args.matrix)
     except TaskTextsError as e:
         raise SystemExit(f"lexpol eval: {e}") from None
     if args.report:
@@ -316,6 +317,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--routing", action="store_true",
                    help="expert-by-task success matrix and routing of all phrasings")
     e.add_argument("--gate-plot", metavar="PNG", help="heatmap of the gate's weights per task")
+    e.add_argument("--matrix", metavar="CSV",
+                   help="with --routing: write the expert-by-task matrix here (and a heatmap "
+                        "PNG beside it)")
     e.add_argument("--texts", metavar="TSV",
                    help="drive each task with the texts of this file (lines task<TAB>text); "
                         "per-line success and the mean")

@@ -270,6 +270,7 @@ def train_distill(cfg: DistillConfig, progress: bool = True) -> dict:
     summary = {"best_mean_success": state["best"], "best_round": state["best_round"],
                "final_mean_success": curve.results[-1].mean, "rounds": state["round"],
                "states": len(data), "minutes": round(state["minutes"], 2),
-               "fit_loss": state["loss"], "per_task_at_best": best.per_task}
+               "fit_loss": state["loss"], "per_task_at_best": best.per_task,
+               "curve": [[r, res.mean] for r, res in zip(curve.steps, curve.results, strict=True)]}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary

@@ -7,9 +7,11 @@ reaches ~0.6 in 150 steps, and no other expert solves it at all).
 
 from __future__ import annotations
 
+import csv
 import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -20,8 +22,8 @@ from lexpol.evaluation import evaluate
 from lexpol.experts import FrozenExperts
 from lexpol.plotting import saved_figure
 
-__all__ = ["RoutingReport", "expert_task_matrix", "plot_gate_weights", "route_texts",
-           "routing_report", "solves"]
+__all__ = ["RoutingReport", "expert_task_matrix", "plot_gate_weights", "plot_task_heatmap",
+           "route_texts", "routing_report", "solves", "write_matrix"]
 
 SOLVE_THRESHOLD = 0.8
 
@@ -99,16 +101,43 @@ def routing_report(
 
 def plot_gate_weights(weights: np.ndarray, tasks: Sequence[str], experts: Sequence[str],
                       path: str, title: str = "gate weights") -> None:
-    """Heatmap of gate weights ``[task, expert]`` (rows: the tasks' texts), values printed."""
-    width = 1.2 + 0.9 * len(experts)
-    with saved_figure(path, figsize=(width, 0.9 + 0.38 * len(tasks))) as (fig, ax):
-        im = ax.imshow(weights, cmap="viridis", vmin=0, vmax=1, aspect="auto")
-        ax.set_xticks(range(len(experts)), [e.removesuffix("-v3") for e in experts],
-                      rotation=45, ha="right")
-        ax.set_yticks(range(len(tasks)), [t.removesuffix("-v3") for t in tasks])
-        for (i, j), v in np.ndenumerate(weights):
-            ax.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=7,
-                    color="black" if v > 0.5 else "white")
-        # A narrow figure (few experts) would clip a long title: wrap it to the figure's width.
+    """Heatmap of gate weights ``[task, expert]`` (rows: the tasks' texts)."""
+    plot_task_heatmap(weights, tasks, experts, path, title)
+
+
+def plot_task_heatmap(values: np.ndarray, tasks: Sequence[str], columns: Sequence[str],
+                      path: str | Path, title: str) -> None:
+    """Heatmap of ``values[task, column]`` in [0, 1]; values printed when the grid is small."""
+    small = len(columns) <= 12
+    cell_w, cell_h = (0.9, 0.38) if small else (0.22, 0.22)
+    width = 2.0 + cell_w * len(columns)
+    with saved_figure(path, figsize=(width, 1.4 + cell_h * len(tasks))) as (fig, ax):
+        im = ax.imshow(values, cmap="viridis", vmin=0, vmax=1, aspect="auto")
+        font = 8 if small else 6
+        ax.set_xticks(range(len(columns)), [e.removesuffix("-v3") for e in columns],
+                      rotation=45 if small else 90, ha="right" if small else "center",
+                      fontsize=font)
+        ax.set_yticks(range(len(tasks)), [t.removesuffix("-v3") for t in tasks], fontsize=font)
+        if small:
+            for (i, j), v in np.ndenumerate(values):
+                ax.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=7,
+                        color="black" if v > 0.5 else "white")
+        # A narrow figure (few columns) would clip a long title: wrap it to the figure's width.
         ax.set_title(textwrap.fill(title, width=max(20, int(width * 8))), fontsize=10)
         fig.colorbar(im, ax=ax, fraction=0.05)
+
+
+def write_matrix(tasks: Sequence[str], experts: Sequence[str], matrix: np.ndarray,
+                 csv_path: str | Path) -> Path:
+    """The expert-by-task matrix as CSV (rows: task, columns: expert) and a heatmap beside it
+    (same name, ``.png``); returns the PNG's path."""
+    csv_path = Path(csv_path)
+    with open(csv_path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["task", *experts])
+        for t, row in zip(tasks, matrix, strict=True):
+            w.writerow([t, *(f"{v:.2f}" for v in row)])
+    png = csv_path.with_suffix(".png")
+    plot_task_heatmap(matrix, tasks, experts, png,
+                      "success of each scripted expert (column) on each task (row)")
+    return png
