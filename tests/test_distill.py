@@ -99,3 +99,23 @@ def test_lexpol_distill_defaults_print_the_distill_options():
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert "algorithm: \"distill\"" in out.stdout and "beta_decay" in out.stdout
+
+
+def test_a_deterministic_run_replays_bit_for_bit(tmp_path):
+    """``deterministic: true``: two runs of one config give the same weights (own processes, as
+    the option changes torch globally)."""
+    from safetensors.torch import load_file
+
+    config = tmp_path / "tiny.yaml"
+    config.write_text("algorithm: distill\nbenchmark: reach-v3\nrounds: 1\nepisodes_per_round: 1\n"
+                      "updates_per_round: 20\nbatch: 64\nexpert_hidden: [32]\neval_episodes: 1\n"
+                      "deterministic: true\n")
+    weights = []
+    for run in ("a", "b"):
+        out = subprocess.run([sys.executable, "-m", "lexpol.cli", "distill", str(config), "--out",
+                              str(tmp_path / run)], capture_output=True, text=True, timeout=300)
+        assert out.returncode == 0, out.stderr
+        weights.append(load_file(str(tmp_path / run / "bundle" / "weights.safetensors")))
+    assert weights[0].keys() == weights[1].keys()
+    for key in weights[0]:
+        assert torch.equal(weights[0][key], weights[1][key]), key

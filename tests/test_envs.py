@@ -52,3 +52,17 @@ def test_unknown_task_and_bad_observations():
         check_observation(obs)
     with pytest.raises(InvalidObservationError, match=r"shape \(38,\)"):
         check_observation(np.zeros(38))
+
+
+def test_a_task_list_at_seed_0_draws_the_same_goals_in_every_process():
+    """MetaWorld's custom task lists take seed 0 as no seed; make_vector_env must not."""
+    import subprocess
+    import sys
+
+    code = ("from lexpol.envs import make_vector_env; import hashlib; "
+            "e = make_vector_env('reach-v3,push-v3', seed=0); o, _ = e.reset(); "
+            "print(hashlib.md5(o.tobytes()).hexdigest())")
+    runs = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                           timeout=120) for _ in range(2)]
+    assert all(r.returncode == 0 for r in runs), runs[0].stderr
+    assert runs[0].stdout == runs[1].stdout

@@ -92,6 +92,9 @@ class DistillConfig:
     """Episodes per task in each evaluation (the protocol's 5)."""
     seed: int = 0
     """Seed of torch, the rollouts and (offset by 1000) the evaluation env."""
+    deterministic: bool = False
+    """Use only torch's deterministic algorithms (and one thread), so that a run can be replayed
+    exactly on the same machine; other machines may still differ (their kernels)."""
     time_limit_min: float = 60.0
     """Stop after the round that crosses this many minutes."""
     out_dir: str = "runs/distill"
@@ -201,7 +204,7 @@ def train_distill(cfg: DistillConfig, progress: bool = True) -> dict:
     """Distil; write ``curve.csv``, ``curve.png``, ``checkpoint.pt``, ``summary.json`` and the
     best round's ``bundle/``. Resumes after the last completed round when a checkpoint is there.
     """
-    out, rng = start_run(cfg.out_dir, cfg.seed)
+    out, rng = start_run(cfg.out_dir, cfg.seed, cfg.deterministic)
     catalogue = load_catalogue()
     tasks = catalogue.benchmark(cfg.benchmark)
     teacher = ScriptedExperts(tasks)

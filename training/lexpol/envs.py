@@ -27,6 +27,10 @@ __all__ = [
 EPISODE_STEPS = 150
 """Default episode length (the CARE protocol's horizon)."""
 
+CUSTOM_SEED_ZERO = 1 << 20
+"""The seed a task list gets for ``seed=0``: MetaWorld's custom-mt-envs treat a seed of 0 as no
+seed at all (``None if not seed``), so every process would draw other goals."""
+
 # MetaWorld's declared goal bounds are low == high == 0, which gymnasium's checker warns about on
 # every step; the observations are fine, the declared space is not (don't normalise with it).
 warnings.filterwarnings("ignore", message=".*Box observation space maximum and minimum.*")
@@ -69,7 +73,7 @@ def make_vector_env(
             "Meta-World/custom-mt-envs",
             vector_strategy="sync",
             envs_list=list(tasks),
-            seed=seed,
+            seed=seed or CUSTOM_SEED_ZERO,
             max_episode_steps=episode_steps,
             terminate_on_success=terminate_on_success,
         )

@@ -79,6 +79,9 @@ class GateTrainConfig:
     """Episodes per task in each evaluation (the protocol's 5)."""
     seed: int = 0
     """Seed of torch, the training env and (offset by 1000) the evaluation env."""
+    deterministic: bool = False
+    """Use only torch's deterministic algorithms (and one thread), so that a run can be replayed
+    exactly on the same machine; other machines may still differ (their kernels)."""
     time_limit_min: float = 30.0
     """Stop training after this many minutes, whatever the budget says."""
     out_dir: str = "runs/gate"
@@ -96,7 +99,7 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
 
     Resumes from ``out_dir/checkpoint.pt`` when one is there. Returns a summary dict.
     """
-    out, rng = start_run(cfg.out_dir, cfg.seed)
+    out, rng = start_run(cfg.out_dir, cfg.seed, cfg.deterministic)
     catalogue = load_catalogue()
     tasks = catalogue.benchmark(cfg.benchmark)
     experts = _frozen_experts(cfg, tasks)

@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
-__all__ = ["PROGRESS_FILE", "RUN_FILES", "BestSnapshot", "ProgressFile", "default_runs_dir",
-           "read_progress", "save_checkpoint", "start_run"]
+__all__ = ["PROGRESS_FILE", "RUN_FILES", "BestSnapshot", "ProgressFile",
+           "default_runs_dir", "read_progress", "save_checkpoint", "set_determinism", "start_run"]
 
 PROGRESS_FILE = "progress.json"
 RUN_FILES = ("config.yaml", "curve.csv", "returns.csv", "summary.json")
@@ -32,10 +32,21 @@ def default_runs_dir() -> str:
     return os.environ.get("LEXPOL_RUNS") or "runs"
 
 
-def start_run(out_dir: str | Path, seed: int) -> tuple[Path, np.random.Generator]:
-    """Make ``out_dir`` and seed torch; returns the folder and the run's numpy RNG."""
+def set_determinism(deterministic: bool) -> None:
+    """Force torch's deterministic algorithms and one thread, so that a run can be replayed
+    exactly on the same machine (other machines' kernels may still differ)."""
+    if deterministic:
+        torch.use_deterministic_algorithms(True)
+        torch.set_num_threads(1)
+
+
+def start_run(out_dir: str | Path, seed: int, deterministic: bool = False
+              ) -> tuple[Path, np.random.Generator]:
+    """Make ``out_dir``, seed torch (and force determinism when asked); returns the folder and
+    the run's numpy RNG."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    set_determinism(deterministic)
     torch.manual_seed(seed)
     return out, np.random.default_rng(seed)
 

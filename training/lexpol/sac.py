@@ -116,6 +116,9 @@ class SACConfig:
     """``auto`` (CUDA when present), ``cpu`` or ``cuda``."""
     seed: int = 0
     """Seed of torch, numpy and the envs."""
+    deterministic: bool = False
+    """Use only torch's deterministic algorithms (and one thread), so that a run can be replayed
+    exactly on the same machine; other machines may still differ (their kernels)."""
     out_dir: str = "runs/sac"
     """Where curve, checkpoint and bundle are written."""
 
@@ -360,7 +363,7 @@ class SAC:
 
 def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     """Train LEXPOL with SAC on ``cfg.benchmark``; resumable from ``out_dir/checkpoint.pt``."""
-    out, rng = start_run(cfg.out_dir, cfg.seed)
+    out, rng = start_run(cfg.out_dir, cfg.seed, cfg.deterministic)
     catalogue = load_catalogue()
     tasks = catalogue.benchmark(cfg.benchmark)
     encoder = TextEncoder(cfg.encoder)

@@ -23,7 +23,7 @@ from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
 from lexpol.evaluation import mean_stderr, median_seed
 from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor
 from lexpol.plotting import grid_and_legend, saved_figure
-from lexpol.run_folder import BestSnapshot
+from lexpol.run_folder import BestSnapshot, set_determinism
 from lexpol.sac import SAC, MultiTaskReplay, SACConfig
 from lexpol.tmaze_env import (
     ACT_DIM,
@@ -72,12 +72,6 @@ class TMazeConfig:
     exactly on the same machine; other machines may still differ (their kernels)."""
     out_dir: str = "runs/tmaze"
     """Where experts, gate, curves and figures go."""
-
-
-def _set_determinism(cfg: TMazeConfig) -> None:
-    if cfg.deterministic:
-        torch.use_deterministic_algorithms(True)
-        torch.set_num_threads(1)
 
 
 def evaluate_tmaze(act, task: str, episodes: int = 20, seed: int = 10_000) -> float:
@@ -200,7 +194,7 @@ def run_experiment(cfg: TMazeConfig) -> dict:
     ``experts.pt``, ``gate.pt``, ``summary.json``, ``gate_map.png`` and ``curves.png``."""
     out = Path(cfg.out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    _set_determinism(cfg)
+    set_determinism(cfg.deterministic)
     torch.manual_seed(cfg.seed)
     rng = np.random.default_rng(cfg.seed)
     encoder = TextEncoder(cfg.encoder)
@@ -309,7 +303,7 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
     :func:`run_experiment` (``separate_experts``, default ``out_dir/experts.pt``)."""
     out = Path(cfg.out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    _set_determinism(cfg)
+    set_determinism(cfg.deterministic)
     torch.manual_seed(cfg.seed + 1)
     rng = np.random.default_rng(cfg.seed + 1)
     encoder = TextEncoder(cfg.encoder)
