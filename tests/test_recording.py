@@ -188,3 +188,79 @@ def test_replay_of_a_topic_the_bag_lacks_names_the_bag_topics():
                           "/none"], cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert out.returncode == 2
     assert "no messages on ['/none']" in out.stderr and "/observation" in out.stderr
+
+
+def _string_bag(path: Path, times_s, topic: str = "/chatter") -> Path:
+    from lexpol_nodes.qos import serialize_string
+
+    w = BagWriter(path)
+    w.add_topic(topic, "std_msgs/msg/String")
+    for t in times_s:
+        w.write(topic, serialize_string(f"hello {t}".encode()), log_time_ns=int(t * 1e9))
+    w.close()
+    return path
+
+
+def _split_bag(tmp_path: Path) -> Path:
+    """A bag split as rosbag2 splits one: split_0.mcap, split_1.mcap, ..., split_10.mcap."""
+    from lexpol.bags import write_metadata
+
+    bag = tmp_path / "split"
+    bag.mkdir(parents=True)
+    for i in range(11):
+        part = _string_bag(tmp_path / f"part{i}", [10 * i + j for j in range(3)])
+        (part / f"part{i}_0.mcap").rename(bag / f"split_{i}.mcap")
+    write_metadata(bag)
+    return bag
+
+
+def test_a_split_bag_is_read_whole_in_order(tmp_path):
+    """Every file of a split bag counts: info (from metadata.yaml), the reader, rosbags."""
+    bag = _split_bag(tmp_path)
+    info = bag_info(bag)
+    assert info["source"] == "metadata.yaml" and info["count"] == 33
+    assert info["files"] == [f"split_{i}.mcap" for i in range(11)]
+    times = [m.log_time_ns for m in read_messages(bag)]
+    assert times == sorted(times) and len(times) == 33
+    assert times[-1] == int(102 * 1e9)
+    assert len(anyreader_messages(bag)) == 33
+    out = subprocess.run([sys.executable, "-m", "lexpol.cli", "bag", "info", str(bag)],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0 and "33 messages" in out.stdout and "11 file(s)" in out.stdout
+
+
+def test_a_bag_whose_files_and_metadata_disagree_is_refused_by_name(tmp_path):
+    missing = _split_bag(tmp_path / "missing")
+    (missing / "split_3.mcap").unlink()
+    with pytest.raises(BagError, match=r"lists \['split_3.mcap'\], which are not in the bag"):
+        list(read_messages(missing))
+    stray = _split_bag(tmp_path / "stray")
+    _string_bag(tmp_path / "x", [600.0])
+    (tmp_path / "x" / "x_0.mcap").rename(stray / "stray.mcap")
+    with pytest.raises(BagError, match=r"\['stray.mcap'\] are in the bag but not in metadata"):
+        bag_info(stray)
+
+
+def test_view_leaves_out_types_it_does_not_review_and_says_so(tmp_path):
+    from lexpol.review import write_rerun
+
+    bag = tmp_path / "talker"
+    w = BagWriter(bag)
+    w.add_topic("/task_description", "std_msgs/msg/String")
+    w.add_topic("/rosout", "rcl_interfaces/msg/Log")
+    from lexpol_nodes.qos import serialize_string
+
+    for i in range(4):
+        w.write("/task_description", serialize_string(f"open the drawer {i}".encode()),
+                log_time_ns=(i + 1) * 10**9)
+        w.write("/rosout", bytes(64), log_time_ns=(i + 1) * 10**9 + 1)
+    w.close()
+    skipped: dict[str, int] = {}
+    counts = write_rerun(bag, tmp_path / "talker.rrd", skipped=skipped)
+    assert counts == {"/task_description": 4}
+    assert skipped == {"/rosout (rcl_interfaces/msg/Log)": 4}
+    out = subprocess.run([sys.executable, "-m", "lexpol.cli", "view", str(bag), "--no-viewer"],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "left out (types lexpol does not review): /rosout (rcl_interfaces/msg/Log) 4" \
+        in out.stdout

@@ -25,6 +25,7 @@ __all__ = [
     "BagMessage",
     "BagWriter",
     "bag_info",
+    "mcap_files",
     "msg_definition",
     "read_messages",
     "repair",
@@ -183,31 +184,74 @@ class BagMessage:
     schema_text: str
 
 
-def _mcap_file(path: str | Path) -> Path:
-    path = Path(path)
-    if path.is_dir():
-        files = sorted(path.glob("*.mcap"))
-        if not files:
-            raise BagError(f"{path} is not a bag: no .mcap file in it")
-        return files[0]
-    if not path.is_file():
-        raise BagError(f"{path} does not exist")
-    with open(path, "rb") as f:
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
+def _check_mcap(file: Path) -> Path:
+    if not file.is_file():
+        raise BagError(f"{file} does not exist")
+    with open(file, "rb") as f:
         magic = f.read(8)
-    if magic != b"\x89MCAP0\r\n":
-        raise BagError(f"{path} is not an MCAP bag (its first bytes are {magic[:8]!r})")
-    return path
+    if magic != MCAP_MAGIC:
+        raise BagError(f"{file} is not an MCAP bag (its first bytes are {magic[:8]!r})")
+    return file
 
 
-def read_messages(path: str | Path, topics: set[str] | None = None) -> Iterator[BagMessage]:
-    """Messages of a bag (directory or .mcap) in log-time order.
+def _metadata(bag_dir: Path) -> dict | None:
+    meta = bag_dir / "metadata.yaml"
+    if not meta.is_file():
+        return None
+    try:
+        return (yaml.safe_load(meta.read_text()) or {})["rosbag2_bagfile_information"]
+    except (yaml.YAMLError, KeyError, TypeError) as e:
+        raise BagError(f"{meta} is not rosbag2 metadata ({type(e).__name__}: {e})") from None
 
-    Raises :class:`BagError` for a missing, non-MCAP, truncated or corrupt file, with a hint to
-    ``lexpol bag repair`` where a repair can help.
-    """
+
+def mcap_files(path: str | Path) -> list[Path]:
+    """The ``.mcap`` files of a bag, in recording order: a bag directory's files as its
+    ``metadata.yaml`` lists them (rosbag2 splits long recordings into several), else every
+    ``.mcap`` in it by name; or the one file given."""
+    path = Path(path)
+    if not path.is_dir():
+        if not path.exists():
+            raise BagError(f"{path} does not exist")
+        return [_check_mcap(path)]
+    meta = _metadata(path)
+    listed = (meta or {}).get("relative_file_paths") or []
+    if listed:
+        missing = [name for name in listed if not (path / name).is_file()]
+        if missing:
+            raise BagError(f"{path}: metadata.yaml lists {missing}, which are not in the bag")
+        unlisted = sorted({f.name for f in path.glob("*.mcap")} - set(listed))
+        if unlisted:
+            raise BagError(f"{path}: {unlisted} are in the bag but not in metadata.yaml; "
+                           f"`lexpol bag repair {path}` rewrites it")
+        return [_check_mcap(path / name) for name in listed]
+    files = _by_split_index(path.glob("*.mcap"))
+    if not files:
+        raise BagError(f"{path} is not a bag: no .mcap file in it")
+    return [_check_mcap(f) for f in files]
+
+
+def _by_split_index(files) -> list[Path]:
+    """Files in rosbag2's split order: by the number ending the stem, then by name."""
+    def key(f: Path) -> tuple:
+        m = re.search(r"(\d+)$", f.stem)
+        return (f.stem[:m.start()] if m else f.stem, int(m.group(1)) if m else -1, f.name)
+    return sorted(files, key=key)
+
+
+def _mcap_file(path: str | Path) -> Path:
+    """The bag's one ``.mcap`` file; a bag split into several is refused by name."""
+    files = mcap_files(path)
+    if len(files) > 1:
+        raise BagError(f"{path} has {len(files)} files; this operation takes one at a time")
+    return files[0]
+
+
+def _file_messages(file: Path, topics: set[str] | None, bag: Path) -> Iterator[BagMessage]:
     from mcap.reader import make_reader
 
-    file = _mcap_file(path)
     with open(file, "rb") as f:
         try:
             reader = make_reader(f)
@@ -217,7 +261,20 @@ def read_messages(path: str | Path, topics: set[str] | None = None) -> Iterator[
                                  message.data, schema.data.decode() if schema else "")
         except Exception as e:  # mcap, zstd and lz4 each raise their own errors on bad bytes
             raise BagError(f"{file} is truncated or corrupt ({type(e).__name__}: {e}); "
-                           f"`lexpol bag repair {Path(path)}` recovers what was flushed") from None
+                           f"`lexpol bag repair {bag}` recovers what was flushed") from None
+
+
+def read_messages(path: str | Path, topics: set[str] | None = None) -> Iterator[BagMessage]:
+    """Messages of a bag (directory or .mcap), every file of it, in log-time order.
+
+    Raises :class:`BagError` for a missing, non-MCAP, truncated or corrupt file, with a hint to
+    ``lexpol bag repair`` where a repair can help.
+    """
+    import heapq
+
+    files = mcap_files(path)
+    yield from heapq.merge(*(_file_messages(f, topics, Path(path)) for f in files),
+                           key=lambda m: m.log_time_ns)
 
 
 def _summarise(file: Path) -> dict:
@@ -242,27 +299,36 @@ def _summarise(file: Path) -> dict:
 
 
 def write_metadata(bag_dir: str | Path) -> Path:
-    """Write rosbag2's ``metadata.yaml`` for the bag's .mcap file."""
+    """Write rosbag2's ``metadata.yaml`` for the bag's .mcap files (all of them, in split
+    order: ``bag_0.mcap``, ``bag_1.mcap``, ..., ``bag_10.mcap``)."""
     bag_dir = Path(bag_dir)
-    file = _mcap_file(bag_dir)
-    s = _summarise(file)
+    files = _by_split_index(bag_dir.glob("*.mcap"))
+    if not files:
+        raise BagError(f"{bag_dir} is not a bag: no .mcap file in it")
+    parts = [_summarise(_check_mcap(f)) for f in files]
+    topics: dict[str, dict] = {}
+    for part in parts:
+        for name, t in part["topics"].items():
+            topics.setdefault(name, {**t, "count": 0})["count"] += t["count"]
+    start = min(p["start"] for p in parts)
+    end = max(p["end"] for p in parts)
     info = {"rosbag2_bagfile_information": {
         "version": 9,
         "storage_identifier": "mcap",
-        "duration": {"nanoseconds": max(0, s["end"] - s["start"])},
-        "starting_time": {"nanoseconds_since_epoch": s["start"]},
-        "message_count": s["count"],
+        "duration": {"nanoseconds": max(0, end - start)},
+        "starting_time": {"nanoseconds_since_epoch": start},
+        "message_count": sum(p["count"] for p in parts),
         "topics_with_message_count": [
             {"topic_metadata": {"name": name, "type": t["type"], "serialization_format": "cdr",
                                 "offered_qos_profiles": t["qos"], "type_description_hash": ""},
              "message_count": t["count"]}
-            for name, t in sorted(s["topics"].items())],
+            for name, t in sorted(topics.items())],
         "compression_format": "",
         "compression_mode": "",
-        "relative_file_paths": [file.name],
-        "files": [{"path": file.name, "starting_time": {"nanoseconds_since_epoch": s["start"]},
-                   "duration": {"nanoseconds": max(0, s["end"] - s["start"])},
-                   "message_count": s["count"]}],
+        "relative_file_paths": [f.name for f in files],
+        "files": [{"path": f.name, "starting_time": {"nanoseconds_since_epoch": p["start"]},
+                   "duration": {"nanoseconds": max(0, p["end"] - p["start"])},
+                   "message_count": p["count"]} for f, p in zip(files, parts, strict=True)],
         "custom_data": {},
         "ros_distro": "jazzy",
     }}
@@ -272,8 +338,38 @@ def write_metadata(bag_dir: str | Path) -> Path:
 
 
 def bag_info(path: str | Path) -> dict:
-    """Topics with types and counts, message count and duration of a bag."""
-    return _summarise(_mcap_file(path))
+    """Topics with types and counts, message count, time range and files of a bag.
+
+    A bag directory is described by its ``metadata.yaml``, as ``ros2 bag info`` does; without one
+    (or for a single ``.mcap`` file) by the summaries of its files.
+    """
+    path = Path(path)
+    meta = _metadata(path) if path.is_dir() else None
+    if meta is not None:
+        files = mcap_files(path)
+        start = int(meta.get("starting_time", {}).get("nanoseconds_since_epoch", 0))
+        topics = {}
+        for entry in meta.get("topics_with_message_count", []):
+            t = entry["topic_metadata"]
+            qos = t.get("offered_qos_profiles", [])
+            topics[t["name"]] = {"type": t["type"], "count": int(entry["message_count"]),
+                                 "qos": yaml.safe_load(qos) if isinstance(qos, str) else qos}
+        return {"topics": topics, "start": start,
+                "end": start + int(meta.get("duration", {}).get("nanoseconds", 0)),
+                "count": int(meta.get("message_count", 0)), "files": [f.name for f in files],
+                "source": "metadata.yaml"}
+    files = mcap_files(path)
+    parts = [_summarise(f) for f in files]
+    topics: dict[str, dict] = {}
+    for part in parts:
+        for name, t in part["topics"].items():
+            if name in topics:
+                topics[name]["count"] += t["count"]
+            else:
+                topics[name] = dict(t)
+    return {"topics": topics, "start": min(p["start"] for p in parts),
+            "end": max(p["end"] for p in parts), "count": sum(p["count"] for p in parts),
+            "files": [f.name for f in files], "source": "mcap summaries"}
 
 
 @dataclass(frozen=True)

@@ -191,7 +191,8 @@ def cmd_bag(args: argparse.Namespace) -> int:
               f"{r.lost_tail_bytes} bytes of torn tail dropped; metadata.yaml rewritten")
         return 0
     info = bag_info(args.bag)
-    print(f"{args.bag}: {info['count']} messages, {(info['end'] - info['start']) / 1e9:.1f} s")
+    print(f"{args.bag}: {info['count']} messages, {(info['end'] - info['start']) / 1e9:.1f} s, "
+          f"{len(info['files'])} file(s) ({info['source']})")
     for topic, t in sorted(info["topics"].items()):
         print(f"  {topic:20s} {t['type']:32s} {t['count']:8d}")
     return 0
@@ -203,9 +204,13 @@ def cmd_view(args: argparse.Namespace) -> int:
     out = Path(args.output or Path(args.bag).with_suffix(".rrd"))
     display = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
     spawn = not args.no_viewer and bool(display)
-    counts = write_rerun(args.bag, out, spawn=spawn)
+    skipped: dict[str, int] = {}
+    counts = write_rerun(args.bag, out, spawn=spawn, skipped=skipped)
     print(f"wrote {out} ({sum(counts.values())} messages from {len(counts)} topics); open it with "
           f"`rerun {out}`")
+    if skipped:
+        print("left out (types lexpol does not review): "
+              + ", ".join(f"{k} {n}" for k, n in sorted(skipped.items())))
     return 0
 
 

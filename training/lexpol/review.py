@@ -23,17 +23,23 @@ KNOWN = {
 }
 
 
-def decode_bag(path: str | Path, topics: set[str] | None = None):
+def decode_bag(path: str | Path, topics: set[str] | None = None,
+               skipped: dict[str, int] | None = None):
     """Yield ``(topic, type_name, log_time_ns, decoded message)`` of a bag.
 
-    Raises :class:`~lexpol.bags.BagError` for an unreadable bag or a message type that is not
-    the graph's (its schema is embedded, but lexpol does not know how to review it).
+    Raises :class:`~lexpol.bags.BagError` for an unreadable bag, or for a message type that is
+    not the graph's (its schema is embedded, but lexpol does not know how to review it) unless
+    ``skipped`` is given: then such messages are counted there per ``topic (type)`` instead.
     """
     from mcap_ros2.decoder import DecoderFactory
 
     factory = DecoderFactory()
     decoders = {}
     for m in read_messages(path, topics):
+        if m.type_name not in KNOWN and skipped is not None:
+            key = f"{m.topic} ({m.type_name})"
+            skipped[key] = skipped.get(key, 0) + 1
+            continue
         if m.type_name not in KNOWN:
             raise BagError(f"{path}: topic {m.topic} has message type {m.type_name!r}, which "
                            f"lexpol cannot review (known: {sorted(KNOWN)})")
@@ -47,9 +53,12 @@ def decode_bag(path: str | Path, topics: set[str] | None = None):
         yield m.topic, m.type_name, m.log_time_ns, decoders[m.type_name](m.data)
 
 
-def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False) -> dict[str, int]:
-    """Write a Rerun recording of a lexpol bag: camera, joints, gate weights per expert,
-    actions, reward, success markers and the task text, with a saved layout."""
+def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False,
+                skipped: dict[str, int] | None = None) -> dict[str, int]:
+    """Write a Rerun recording of a bag: camera, joints, gate weights per expert, actions,
+    reward, success markers and the task text, with a saved layout. Messages of other types
+    (``/rosout``, a user's own topics) are left out and counted in ``skipped``; returns the
+    logged messages per topic."""
     import rerun as rr
     import rerun.blueprint as rrb
 
@@ -57,7 +66,8 @@ def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False) -> dict[s
     rec = rr.RecordingStream("lexpol_review")
     rec.save(str(rrd))
     t0 = None
-    for topic, type_name, t_ns, msg in decode_bag(bag):
+    skipped = {} if skipped is None else skipped
+    for topic, type_name, t_ns, msg in decode_bag(bag, skipped=skipped):
         t0 = t_ns if t0 is None else t0
         rec.set_time("time", duration=(t_ns - t0) * 1e-9)
         counts[topic] += 1
