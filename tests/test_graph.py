@@ -203,3 +203,44 @@ def test_a_network_bundle_serves_by_name(tmp_path, bundle):
     finally:
         probe.close()
         graph.stop()
+
+
+def test_an_episode_cut_short_is_summarised_with_its_reason(graph_factory):
+    """A new context and a reset each end the running episode early; each such episode gets its
+    EpisodeSummary (the instruction it started with, the steps it ran, the reason)."""
+    from lexpol_msgs.msg import EpisodeSummary
+    from lexpol_msgs.srv import ResetEpisode
+
+    graph, probe = graph_factory({"mode": "fixed_rate", "rate_hz": 50.0, "episode_steps": 1000,
+                                  "terminate_on_success": False}, task="window-close-v3")
+    publish_from_another_process("Reach a goal position.")
+    probe.spin_until(lambda: any(o.task == "reach-v3" for _, o in probe.observations), 30,
+                     "the reach episode")
+    first_episode = next(o.episode_id for _, o in probe.observations if o.task == "reach-v3")
+    probe.spin_until(lambda: any(o.episode_id == first_episode and o.step >= 10
+                                 for _, o in probe.observations), 20, "10 steps")
+    publish_from_another_process("Open a drawer.")
+    probe.spin_until(lambda: any(s.episode_id == first_episode for s in probe.episodes), 30,
+                     "the first episode's summary")
+    cut = next(s for s in probe.episodes if s.episode_id == first_episode)
+    assert cut.end_reason == EpisodeSummary.END_CONTEXT
+    assert (cut.task, cut.instruction, cut.context_revision) == ("reach-v3",
+                                                                  "Reach a goal position.", 1)
+    assert 10 <= cut.steps < 1000
+
+    probe.spin_until(lambda: any(o.task == "drawer-open-v3" and o.step >= 5
+                                 for _, o in probe.observations), 20, "the drawer episode")
+    drawer_episode = next(o.episode_id for _, o in probe.observations
+                          if o.task == "drawer-open-v3")
+    client = probe.node.create_client(ResetEpisode, "/simulator/reset_episode")
+    assert client.wait_for_service(timeout_sec=10)
+    future = client.call_async(ResetEpisode.Request(task="", seed=-1))
+    probe.spin_until(future.done, 20, "the reset response")
+    assert future.result().ok
+    probe.spin_until(lambda: any(s.episode_id == drawer_episode for s in probe.episodes), 20,
+                     "the drawer episode's summary")
+    reset = next(s for s in probe.episodes if s.episode_id == drawer_episode)
+    assert reset.end_reason == EpisodeSummary.END_RESET
+    assert (reset.task, reset.instruction, reset.context_revision) == ("drawer-open-v3",
+                                                                        "Open a drawer.", 2)
+    assert graph.alive()

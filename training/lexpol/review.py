@@ -99,7 +99,8 @@ def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False,
         elif type_name.endswith("EpisodeSummary"):
             rec.log("events", rr.TextLog(
                 f"summary: episode {msg.episode_id} {msg.task} {msg.steps} steps "
-                f"success={msg.success} ({msg.instruction!r})"))
+                f"success={msg.success} ({msg.instruction!r}), ended: "
+                f"{getattr(msg, 'end_reason', '') or 'done'}"))  # bags before end_reason
     rec.send_blueprint(rrb.Blueprint(rrb.Horizontal(
         rrb.Vertical(rrb.Spatial2DView(origin="camera", name="camera"),
                      rrb.TextDocumentView(origin="task", name="task"),

@@ -2,7 +2,8 @@
 
 Publishes:  /observation (lexpol_msgs/Observation), /joint_states (sensor_msgs/JointState),
             /camera/image (sensor_msgs/Image, when camera_enabled), /episode_summary
-            (lexpol_msgs/EpisodeSummary)
+            (lexpol_msgs/EpisodeSummary: one per episode, also when a new context, a reset or
+            a scene switch cuts it short; end_reason says which)
 Subscribes: /gated_action (lexpol_msgs/GatedAction), /task_context (lexpol_msgs/TaskContext)
 Services:   ~/reset_episode (lexpol_msgs/ResetEpisode), ~/set_scene (lexpol_msgs/SetScene)
 Parameters (defaults):
@@ -28,7 +29,7 @@ from lexpol_msgs.srv import ResetEpisode, SetScene
 from rclpy.node import Node
 from sensor_msgs.msg import Image, JointState
 
-from lexpol.catalogue import UnknownTaskError
+from lexpol.catalogue import UnknownTaskError, load_catalogue
 from lexpol.serving import EpisodeRunner, StepRecord
 from lexpol_nodes.qos import (
     LATCHED,
@@ -67,6 +68,7 @@ class SimulatorNode(Node):
             render=p("camera_enabled", False).value, camera=p("camera_name", "corner").value,
             width=p("camera_width", 128).value, height=p("camera_height", 128).value)
         self.instruction, self.context_revision = "", 0
+        self.episode_context = ("", 0)  # (instruction, revision) the running episode started with
         self.latest_action = np.zeros(self.runner.act_dim)
         self.last_publish = 0.0
         self.last_image = 0.0
@@ -86,8 +88,16 @@ class SimulatorNode(Node):
         self.start_episode()
 
     # --- episodes -------------------------------------------------------------------------
-    def start_episode(self, task: str | None = None, seed: int | None = None) -> StepRecord:
+    def start_episode(self, task: str | None = None, seed: int | None = None,
+                      reason: str = EpisodeSummary.END_DONE) -> StepRecord:
+        """Start the next episode; one still running is summarised first, as cut short by
+        ``reason``. Raises UnknownTaskError for an unknown ``task`` (the episode runs on)."""
+        if task:
+            load_catalogue().task(task)
+        if self.runner.episode_id and not self.runner.last.done and self.runner.last.step > 0:
+            self.summarise(self.runner.last, reason)
         rec = self.runner.reset(task, seed)
+        self.episode_context = (self.instruction, self.context_revision)
         if len(self.latest_action) != self.runner.act_dim:  # a scene of another kind
             self.latest_action = np.zeros(self.runner.act_dim)
         self.get_logger().info(f"episode {rec.episode_id}: {rec.task}")
@@ -121,16 +131,19 @@ class SimulatorNode(Node):
         rec = self.runner.step(action)
         self.publish(rec)
         if rec.done:
-            summary = EpisodeSummary(episode_id=rec.episode_id, task=rec.task, steps=rec.step,
-                                     success=rec.episode_success,
-                                     total_reward=rec.total_reward,
-                                     instruction=self.instruction,
-                                     context_revision=self.context_revision)
-            summary.header.stamp = self.get_clock().now().to_msg()
-            self.episode_pub.publish(summary)
-            self.get_logger().info(f"episode {rec.episode_id} ({rec.task}) ended after "
-                                   f"{rec.step} steps: success={rec.episode_success}")
+            self.summarise(rec, EpisodeSummary.END_DONE)
             self.start_episode()
+
+    def summarise(self, rec: StepRecord, reason: str) -> None:
+        instruction, revision = self.episode_context
+        summary = EpisodeSummary(episode_id=rec.episode_id, task=rec.task, steps=rec.step,
+                                 success=rec.episode_success, total_reward=rec.total_reward,
+                                 instruction=instruction, context_revision=revision,
+                                 end_reason=reason)
+        summary.header.stamp = self.get_clock().now().to_msg()
+        self.episode_pub.publish(summary)
+        self.get_logger().info(f"episode {rec.episode_id} ({rec.task}) ended after {rec.step} "
+                               f"steps ({reason}): success={rec.episode_success}")
 
     # --- callbacks ------------------------------------------------------------------------
     def on_action(self, msg: GatedAction) -> None:
@@ -154,14 +167,15 @@ class SimulatorNode(Node):
         self.instruction, self.context_revision = msg.text, msg.revision
         if self.follow_context and msg.resolved_task:
             try:
-                self.start_episode(msg.resolved_task)
+                self.start_episode(msg.resolved_task, reason=EpisodeSummary.END_CONTEXT)
             except UnknownTaskError as e:
                 self.get_logger().error(f"context {msg.revision}: {e}")
 
     def on_reset(self, request, response):
         try:
             rec = self.start_episode(request.task or None,
-                                     None if request.seed < 0 else request.seed)
+                                     None if request.seed < 0 else request.seed,
+                                     reason=EpisodeSummary.END_RESET)
         except UnknownTaskError as e:
             response.ok, response.message = False, str(e)
             return response
@@ -170,7 +184,7 @@ class SimulatorNode(Node):
 
     def on_set_scene(self, request, response):
         try:
-            self.start_episode(request.task)
+            self.start_episode(request.task, reason=EpisodeSummary.END_SCENE)
         except UnknownTaskError as e:
             response.ok, response.message = False, str(e)
             return response
