@@ -80,10 +80,7 @@ class DistillConfig:
     batch: int = 1024
     """States per Adam step (the same number from every task)."""
     lr: float = 1e-3
-    """Adam learning rate at the start of every round's fit."""
-    final_lr_fraction: float = 0.05
-    """Each round's fit anneals the learning rate (cosine) to this fraction of ``lr``, so the
-    student handed on is not the noise of its last few batches."""
+    """Adam learning rate."""
     bf16: bool = True
     """bf16 autocast for the fit (CPU AMX or CUDA)."""
     episode_steps: int = EPISODE_STEPS
@@ -147,12 +144,7 @@ def fit_student(actor: LexpolActor, opt: torch.optim.Optimizer, data: DaggerData
     offsets = np.cumsum([0] + [len(e) for e in embeddings])[:-1]
     ctx_row = torch.from_numpy(offsets[data.task] + data.text)
     losses = []
-    schedule = 0.5 * (1 + np.cos(np.pi * np.arange(cfg.updates_per_round) / cfg.updates_per_round))
-    lrs = cfg.lr * (cfg.final_lr_fraction + (1 - cfg.final_lr_fraction) * schedule)
-    batches = rng.permutation(data.balanced_batches(cfg.batch, cfg.updates_per_round, rng))
-    for rows, lr in zip(batches, lrs, strict=True):
-        for group in opt.param_groups:
-            group["lr"] = float(lr)
+    for rows in rng.permutation(data.balanced_batches(cfg.batch, cfg.updates_per_round, rng)):
         rows = torch.from_numpy(rows)
         with autocast:
             action = student_action(actor, obs[rows], ctx_table[ctx_row[rows]])
