@@ -79,3 +79,20 @@ def test_the_bundle_format_loads_without_a_simulator():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          timeout=120, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_the_ros_package_declares_what_its_code_imports():
+    """lexpol_nodes' package.xml names every package its code (and launch file) imports, other
+    than the standard library and the pip-installed lexpol library."""
+    import xml.etree.ElementTree as ET
+
+    package = ROOT / "ros_ws" / "src" / "lexpol_nodes"
+    xml = ET.parse(package / "package.xml").getroot()
+    declared = {e.text for e in xml if e.tag.endswith("depend")}
+    rosdep_keys = {"numpy": "python3-numpy", "yaml": "python3-yaml"}
+    files = [*(package / "lexpol_nodes").glob("*.py"), *(package / "launch").glob("*.py")]
+    imported = {m.split(".")[0] for f in files for m in imports_of(f)}
+    needed = {rosdep_keys.get(m, m) for m in imported
+              if m not in sys.stdlib_module_names and m not in ("lexpol", "lexpol_nodes")}
+    assert "rclpy" in needed and "launch_ros" in needed  # the scan is real
+    assert needed - declared == set()

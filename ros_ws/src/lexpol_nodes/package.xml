@@ -7,11 +7,21 @@
   <maintainer email="maintainers@lexpol.dev">lexpol maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- The lexpol library (training/, with torch, mujoco, metaworld, transformers, mcap) is a pip
+       package with no rosdep key: `make setup` installs it into the venv the nodes run in. -->
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>lexpol_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <!-- launch/lexpol.launch.py -->
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>rcl_interfaces</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
