@@ -76,7 +76,7 @@ def test_distill_hands_on_the_best_round_and_resumes(tmp_path):
     assert first["best_mean_success"] == max(curve)
     bundle = load_bundle(tmp_path / "run" / "bundle")
     assert bundle.metadata["round"] == first["best_round"] == 1 + int(np.argmax(curve))
-    assert bundle.tasks == ("reach-v3",) and bundle.expert_names == ("reach-v3",)
+    assert bundle.tasks == ("reach-v3",) and bundle.expert_names == ("expert-0",)
 
     cfg.rounds = 3
     second = train_distill(cfg, progress=False)

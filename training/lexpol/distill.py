@@ -223,7 +223,8 @@ def train_distill(cfg: DistillConfig, progress: bool = True) -> dict:
 
     def policy() -> GatedPolicy:
         served = copy.deepcopy(actor)
-        names = tuple(tasks) if k == len(tasks) else tuple(f"expert-{i}" for i in range(k))
+        # the gate chooses which expert serves which task: expert i is not task i's
+        names = tuple(f"expert-{i}" for i in range(k))
         return GatedPolicy(NetworkExperts(served.experts, names), served.gate,
                            encoder.encoder_id, tasks,
                            {"config": asdict(cfg), "trainer": "distill-dagger",
