@@ -164,12 +164,12 @@ def test_gating_node_refuses_a_bundle_that_does_not_fit(tmp_path):
 
 
 @pytest.mark.parametrize("param", ["rate_hz:=0.0", "action_timeout_s:=-1.0"])
-def test_simulator_refuses_a_rate_or_timeout_that_is_not_positive(param):
+def test_simulator_refuses_a_rate_or_timeout_out_of_its_range(param):
     out = subprocess.run([sys.executable, "-m", "lexpol_nodes.simulator_node", "--ros-args",
                           "-p", "mode:=fixed_rate", "-p", param], capture_output=True, text=True,
                          timeout=120)
     assert out.returncode != 0
-    assert f"{param.split(':=')[0]} must be positive" in out.stdout + out.stderr
+    assert f"{param.split(':=')[0]} must be within [0.001, " in out.stdout + out.stderr
     assert "ZeroDivisionError" not in out.stderr
 
 
@@ -243,4 +243,55 @@ def test_an_episode_cut_short_is_summarised_with_its_reason(graph_factory):
     assert reset.end_reason == EpisodeSummary.END_RESET
     assert (reset.task, reset.instruction, reset.context_revision) == ("drawer-open-v3",
                                                                         "Open a drawer.", 2)
+    assert graph.alive()
+
+
+def test_simulator_parameters_are_described_and_change_live(graph_factory):
+    """Descriptors (description, range, read-only) are served; a live rate_hz changes the step
+    rate, an out-of-range or read-only set is refused by name and changes nothing."""
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    from rcl_interfaces.srv import DescribeParameters, SetParameters
+
+    graph, probe = graph_factory({"mode": "fixed_rate", "rate_hz": 50.0,
+                                  "terminate_on_success": False, "episode_steps": 10_000})
+
+    def call(srv, name, request):
+        client = probe.node.create_client(srv, f"/simulator/{name}")
+        assert client.wait_for_service(timeout_sec=10)
+        future = client.call_async(request)
+        probe.spin_until(future.done, 20, name)
+        return future.result()
+
+    described = call(DescribeParameters, "describe_parameters",
+                     DescribeParameters.Request(names=["rate_hz", "seed", "mode"]))
+    rate, seed, mode = described.descriptors
+    assert "fixed_rate" in rate.description and "(live)" in rate.description
+    assert rate.floating_point_range[0].from_value == pytest.approx(0.001)
+    assert seed.read_only and not rate.read_only
+    assert "lockstep" in mode.description and "fixed_rate" in mode.description
+
+    def set_param(name, value):
+        kind = ParameterType.PARAMETER_DOUBLE if isinstance(value, float) else \
+            ParameterType.PARAMETER_INTEGER
+        pv = ParameterValue(type=kind, double_value=value) if isinstance(value, float) else \
+            ParameterValue(type=kind, integer_value=value)
+        return call(SetParameters, "set_parameters",
+                    SetParameters.Request(parameters=[Parameter(name=name, value=pv)])).results[0]
+
+    def rate_now(seconds=1.5):
+        probe.spin_until(lambda: probe.observations, 20, "observations")
+        n0, t0 = len(probe.observations), time.monotonic()
+        time.sleep(seconds)
+        return (len(probe.observations) - n0) / (time.monotonic() - t0)
+
+    before = rate_now()
+    assert set_param("rate_hz", 10.0).successful
+    time.sleep(0.3)
+    after = rate_now(2.0)
+    assert 6.0 < after < 14.0 and before > 30.0, (before, after)
+    refused = set_param("rate_hz", 0.0)
+    assert not refused.successful
+    assert not set_param("seed", 5).successful
+    time.sleep(0.3)
+    assert 6.0 < rate_now(1.5) < 14.0  # the refused value changed nothing
     assert graph.alive()

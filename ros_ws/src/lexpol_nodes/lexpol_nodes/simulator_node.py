@@ -6,19 +6,9 @@ Publishes:  /observation (lexpol_msgs/Observation), /joint_states (sensor_msgs/J
             a scene switch cuts it short; end_reason says which)
 Subscribes: /gated_action (lexpol_msgs/GatedAction), /task_context (lexpol_msgs/TaskContext)
 Services:   ~/reset_episode (lexpol_msgs/ResetEpisode), ~/set_scene (lexpol_msgs/SetScene)
-Parameters (defaults):
-  task "reach-v3"          initial scene
-  follow_context true      switch scene to each new context's resolved task and start an episode
-  mode "lockstep"          lockstep: step when the action for the current observation arrives;
-                           fixed_rate: step at rate_hz with the latest action
-  rate_hz 50.0             step rate in fixed_rate mode
-  action_timeout_s 1.0     lockstep: republish the observation (arm holds) after this long
-  episode_steps 150        episode length
-  terminate_on_success true  end an episode at its first success
-  seed 0                   scene seed
-  camera_enabled false, camera_name "corner", camera_width 128, camera_height 128,
-  camera_rate_hz 10.0      camera images (software rendering, shadows and MSAA off)
-  joint_state_rate_hz 50.0 /joint_states rate (0: with every observation)
+Parameters: see their descriptors (`ros2 param describe /simulator <name>`); those marked
+  live (follow_context, mode, rate_hz, action_timeout_s, camera_rate_hz, joint_state_rate_hz)
+  take effect when set on the running node, the others are read-only.
 """
 
 import time
@@ -26,11 +16,13 @@ import time
 import numpy as np
 from lexpol_msgs.msg import EpisodeSummary, GatedAction, Observation, TaskContext
 from lexpol_msgs.srv import ResetEpisode, SetScene
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from sensor_msgs.msg import Image, JointState
 
 from lexpol.catalogue import UnknownTaskError, load_catalogue
 from lexpol.serving import EpisodeRunner, StepRecord
+from lexpol_nodes.params import declare
 from lexpol_nodes.qos import (
     LATCHED,
     STREAM,
@@ -43,30 +35,45 @@ from lexpol_nodes.qos import (
 )
 from lexpol_nodes.runtime import run_node
 
+MODES = ("lockstep", "fixed_rate")
+
 
 class SimulatorNode(Node):
     def __init__(self) -> None:
         super().__init__("simulator")
-        p = self.declare_parameter
-        task = p("task", "reach-v3").value
-        self.follow_context = p("follow_context", True).value
-        self.mode = p("mode", "lockstep").value
-        if self.mode not in ("lockstep", "fixed_rate"):
-            raise SystemExit(f"mode must be 'lockstep' or 'fixed_rate', not {self.mode!r}")
-        rate_hz = p("rate_hz", 50.0).value
-        self.action_timeout = p("action_timeout_s", 1.0).value
-        for name, value in (("rate_hz", rate_hz), ("action_timeout_s", self.action_timeout)):
-            if not value > 0:
-                raise SystemExit(f"{name} must be positive, got {value}")
-        self.camera_period = 1.0 / max(p("camera_rate_hz", 10.0).value, 1e-3)
-        joint_rate = p("joint_state_rate_hz", 50.0).value
+        task = declare(self, "task", "reach-v3", "initial scene (a catalogue task name)",
+                       read_only=True)
+        self.follow_context = declare(self, "follow_context", True, "switch the scene to each "
+                                      "new context's resolved task and start an episode (live)")
+        self.mode = declare(self, "mode", "lockstep", "lockstep: step when the action for the "
+                            "current observation arrives; fixed_rate: step at rate_hz with the "
+                            "latest action (live)", choices=MODES)
+        self.rate_hz = declare(self, "rate_hz", 50.0, "steps per second in fixed_rate mode (live)",
+                               minimum=0.001, maximum=10_000.0)
+        self.action_timeout = declare(self, "action_timeout_s", 1.0, "lockstep: republish the "
+                                      "observation (the arm holds) after this long without an "
+                                      "action (live)", minimum=0.001, maximum=3600.0)
+        camera_rate = declare(self, "camera_rate_hz", 10.0, "camera image rate (live)",
+                              minimum=0.001, maximum=1000.0)
+        self.camera_period = 1.0 / camera_rate
+        joint_rate = declare(self, "joint_state_rate_hz", 50.0, "/joint_states rate (0: with "
+                             "every observation) (live)", minimum=0.0, maximum=10_000.0)
         self.joint_period = 1.0 / joint_rate if joint_rate > 0 else 0.0
         self.last_joints = 0.0
+        fixed = dict(read_only=True)
         self.runner = EpisodeRunner(
-            task, seed=p("seed", 0).value, episode_steps=p("episode_steps", 150).value,
-            terminate_on_success=p("terminate_on_success", True).value,
-            render=p("camera_enabled", False).value, camera=p("camera_name", "corner").value,
-            width=p("camera_width", 128).value, height=p("camera_height", 128).value)
+            task,
+            seed=declare(self, "seed", 0, "scene seed", minimum=0, **fixed),
+            episode_steps=declare(self, "episode_steps", 150, "episode length", minimum=1,
+                                  **fixed),
+            terminate_on_success=declare(self, "terminate_on_success", True,
+                                         "end an episode at its first success", **fixed),
+            render=declare(self, "camera_enabled", False, "publish camera images", **fixed),
+            camera=declare(self, "camera_name", "corner", "MetaWorld camera name", **fixed),
+            width=declare(self, "camera_width", 128, "image width", minimum=16, maximum=4096,
+                          **fixed),
+            height=declare(self, "camera_height", 128, "image height", minimum=16,
+                           maximum=4096, **fixed))
         self.instruction, self.context_revision = "", 0
         self.episode_context = ("", 0)  # (instruction, revision) the running episode started with
         self.latest_action = np.zeros(self.runner.act_dim)
@@ -81,11 +88,44 @@ class SimulatorNode(Node):
         self.create_subscription(TaskContext, TOPIC_CONTEXT, self.on_context, LATCHED)
         self.create_service(ResetEpisode, "~/reset_episode", self.on_reset)
         self.create_service(SetScene, "~/set_scene", self.on_set_scene)
-        if self.mode == "fixed_rate":
-            self.create_timer(1.0 / rate_hz, self.on_tick)
-        else:
-            self.create_timer(min(0.1, self.action_timeout / 2), self.on_watchdog)
+        self.timer = None
+        self.start_timer()
+        self.add_on_set_parameters_callback(self.on_set_parameters)
         self.start_episode()
+
+    def start_timer(self) -> None:
+        """The fixed-rate stepper or the lockstep watchdog, for the current mode and rates."""
+        if self.timer is not None:
+            self.destroy_timer(self.timer)
+        if self.mode == "fixed_rate":
+            self.timer = self.create_timer(1.0 / self.rate_hz, self.on_tick)
+        else:
+            self.timer = self.create_timer(min(0.1, self.action_timeout / 2), self.on_watchdog)
+
+    def on_set_parameters(self, params) -> SetParametersResult:
+        """Live changes (ranges and read-only are enforced by rclpy from the descriptors)."""
+        for param in params:
+            if param.name == "mode" and param.value not in MODES:
+                return SetParametersResult(successful=False,
+                                           reason=f"mode must be one of {list(MODES)}")
+        for param in params:
+            if param.name == "mode":
+                self.mode = param.value
+            elif param.name == "rate_hz":
+                self.rate_hz = param.value
+            elif param.name == "action_timeout_s":
+                self.action_timeout = param.value
+            elif param.name == "follow_context":
+                self.follow_context = param.value
+            elif param.name == "camera_rate_hz":
+                self.camera_period = 1.0 / param.value
+            elif param.name == "joint_state_rate_hz":
+                self.joint_period = 1.0 / param.value if param.value > 0 else 0.0
+        if {p.name for p in params} & {"mode", "rate_hz", "action_timeout_s"}:
+            self.start_timer()
+            self.get_logger().info(f"mode {self.mode}, rate_hz {self.rate_hz}, "
+                                   f"action_timeout_s {self.action_timeout}")
+        return SetParametersResult(successful=True)
 
     # --- episodes -------------------------------------------------------------------------
     def start_episode(self, task: str | None = None, seed: int | None = None,
