@@ -295,3 +295,15 @@ def test_simulator_parameters_are_described_and_change_live(graph_factory):
     time.sleep(0.3)
     assert 6.0 < rate_now(1.5) < 14.0  # the refused value changed nothing
     assert graph.alive()
+
+
+def test_fixed_rate_never_steps_on_a_stale_action(graph_factory):
+    """In fixed_rate the arm holds while no fresh action comes (no context yet: the gate answers
+    hold), and steps once actions flow."""
+    graph, probe = graph_factory({"mode": "fixed_rate", "rate_hz": 50.0,
+                                  "action_timeout_s": 0.2})
+    time.sleep(2.0)
+    assert probe.observations and {o.step for _, o in probe.observations} == {0}
+    publish_from_another_process("Reach a goal position.")
+    probe.spin_until(lambda: any(o.step >= 10 for _, o in probe.observations), 30, "steps")
+    assert graph.alive()

@@ -1,8 +1,16 @@
-"""``lexpol up``: the graph supervisor that runs each lexpol node in its own process."""
+"""``lexpol up``: the graph supervisor that runs each lexpol node in its own process.
+
+Like launch's ``respawn``, a node that dies is started again after a back-off (1 s, doubling to
+30 s, reset once it has run for a minute), and each death is logged. The nodes die with the
+supervisor: each asks the kernel for SIGINT when its parent dies (``PR_SET_PDEATHSIG``, see
+:mod:`lexpol_nodes.runtime`), so a ``lexpol up`` that is killed outright leaves no node running
+on its domain.
+"""
 
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import subprocess
 import sys
@@ -11,6 +19,7 @@ import time
 from pathlib import Path
 
 from lexpol import tmaze_env
+from lexpol_nodes.runtime import SUPERVISED_ENV
 
 NODES = ("context_node", "gating_policy_node", "simulator_node")
 BUNDLE_HELP = ("policy bundle: a directory, or a committed bundle's name (mt10-scripted-gate, "
@@ -23,8 +32,15 @@ def default_bundle() -> str:
     return str(COMMITTED_BUNDLES / "mt10-scripted-gate")
 
 
+RESPAWN_BACKOFF_S = (1.0, 30.0)
+"""First and longest wait before a dead node is started again."""
+STABLE_AFTER_S = 60.0
+"""A node that ran this long before dying is respawned after the first back-off again."""
+
+
 class Graph:
-    """The lexpol nodes, each in its own process; stop() ends them all cleanly."""
+    """The lexpol nodes, each in its own process; stop() ends them all cleanly, respawn() starts
+    the dead ones again."""
 
     def __init__(self, bundle: str, task: str = "reach-v3", sim_params: dict | None = None,
                  quiet: bool = False, log_dir: Path | None = None,
@@ -42,22 +58,47 @@ class Graph:
         if record is not None:  # recorder parameters, e.g. {"output_dir": "bags"}
             params["recorder_node"] = record
             nodes.insert(0, "recorder_node")  # first, so it hears the first messages
-        self.procs: list[subprocess.Popen] = []
+        self.params, self.quiet, self.log_dir = params, quiet, log_dir
         self.names = nodes
-        for node in nodes:
-            args = [f"{k}:={v}" for k, v in params[node].items()]
-            cmd = [sys.executable, "-m", f"lexpol_nodes.{node}", "--ros-args"]
-            for a in args:
-                cmd += ["-p", a]
-            out = subprocess.DEVNULL if quiet else None
-            if log_dir is not None:
-                out = open(Path(log_dir) / f"{node}.log", "w")  # lives with the process
-            self.procs.append(subprocess.Popen(
-                cmd, stdout=out, stderr=subprocess.STDOUT if out is not None else None,
-                start_new_session=True))
+        self.procs = [self._start(node) for node in nodes]
+        self.started = [time.monotonic()] * len(nodes)
+        self.backoff = [RESPAWN_BACKOFF_S[0]] * len(nodes)
+        self.due: list[float | None] = [None] * len(nodes)
+        self.deaths: list[tuple[str, int]] = []
+        """Every death seen by :meth:`respawn`: (node, exit code)."""
+
+    def _start(self, node: str) -> subprocess.Popen:
+        cmd = [sys.executable, "-m", f"lexpol_nodes.{node}", "--ros-args"]
+        for k, v in self.params[node].items():
+            cmd += ["-p", f"{k}:={v}"]
+        out = subprocess.DEVNULL if self.quiet else None
+        if self.log_dir is not None:  # appended to: a respawned node keeps the earlier log
+            out = open(Path(self.log_dir) / f"{node}.log", "a")  # lives with the process
+        return subprocess.Popen(cmd, stdout=out,
+                                stderr=subprocess.STDOUT if out is not None else None,
+                                start_new_session=True,
+                                env=os.environ | {SUPERVISED_ENV: str(os.getpid())})
 
     def alive(self) -> bool:
         return all(p.poll() is None for p in self.procs)
+
+    def respawn(self, log=print) -> None:
+        """Start again each node that has died, once its back-off has passed."""
+        now = time.monotonic()
+        for i, (name, proc) in enumerate(zip(self.names, self.procs, strict=True)):
+            if proc.poll() is None:
+                continue
+            if self.due[i] is None:  # a new death
+                if now - self.started[i] > STABLE_AFTER_S:
+                    self.backoff[i] = RESPAWN_BACKOFF_S[0]
+                self.deaths.append((name, proc.returncode))
+                self.due[i] = now + self.backoff[i]
+                log(f"lexpol up: {name} died (exit code {proc.returncode}); respawning in "
+                    f"{self.backoff[i]:.0f} s")
+                self.backoff[i] = min(2 * self.backoff[i], RESPAWN_BACKOFF_S[1])
+            elif now >= self.due[i]:
+                self.procs[i], self.started[i], self.due[i] = self._start(name), now, None
+                log(f"lexpol up: {name} respawned (pid {self.procs[i].pid})")
 
     def stop(self, timeout: float = 10.0) -> list[int]:
         for p in self.procs:
@@ -81,8 +122,9 @@ def cmd_up(args: argparse.Namespace) -> int:
     stop = threading.Event()
     signal.signal(signal.SIGINT, lambda *_: stop.set())
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
-    while not stop.is_set() and graph.alive():
-        stop.wait(0.5)
+    while not stop.is_set():
+        graph.respawn(lambda line: print(line, flush=True))
+        stop.wait(0.2)
     codes = graph.stop()
     print(f"lexpol up: stopped (exit codes {codes})", flush=True)
-    return 0 if stop.is_set() else 1
+    return 0

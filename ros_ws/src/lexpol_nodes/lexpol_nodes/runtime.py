@@ -5,14 +5,33 @@ delivered neither the context node's raw subscription nor the simulator's transi
 context subscription, so every node spins on the default executor.
 """
 
+import ctypes
+import os
+import signal
 from collections.abc import Callable
 
 import rclpy
 from rclpy.node import Node
 
+SUPERVISED_ENV = "LEXPOL_SUPERVISOR_PID"
+"""Set by ``lexpol up`` to its pid: the node then dies with it."""
+PR_SET_PDEATHSIG = 1
+
+
+def die_with_supervisor() -> None:
+    """Under ``lexpol up``: have the kernel send SIGINT when the supervisor dies (and exit now if
+    it is already gone), so no node outlives it."""
+    supervisor = os.environ.get(SUPERVISED_ENV)
+    if not supervisor:
+        return
+    ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGINT)
+    if os.getppid() != int(supervisor):  # it died before the request took effect
+        raise SystemExit("the supervisor (lexpol up) is gone")
+
 
 def run_node(make: Callable[[], Node], cleanup: Callable[[Node], None] | None = None,
              args=None) -> None:
+    die_with_supervisor()
     rclpy.init(args=args)
     try:
         node = make()

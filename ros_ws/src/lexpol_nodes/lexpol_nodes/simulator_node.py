@@ -50,9 +50,10 @@ class SimulatorNode(Node):
                             "latest action (live)", choices=MODES)
         self.rate_hz = declare(self, "rate_hz", 50.0, "steps per second in fixed_rate mode (live)",
                                minimum=0.001, maximum=10_000.0)
-        self.action_timeout = declare(self, "action_timeout_s", 1.0, "lockstep: republish the "
-                                      "observation (the arm holds) after this long without an "
-                                      "action (live)", minimum=0.001, maximum=3600.0)
+        self.action_timeout = declare(self, "action_timeout_s", 1.0, "without a fresh action "
+                                      "for this long the arm holds and the observation is sent "
+                                      "again (both modes) (live)", minimum=0.001,
+                                      maximum=3600.0)
         camera_rate = declare(self, "camera_rate_hz", 10.0, "camera image rate (live)",
                               minimum=0.001, maximum=1000.0)
         self.camera_period = 1.0 / camera_rate
@@ -78,6 +79,7 @@ class SimulatorNode(Node):
         self.episode_context = ("", 0)  # (instruction, revision) the running episode started with
         self.latest_action = np.zeros(self.runner.act_dim)
         self.last_publish = 0.0
+        self.last_action_time = -float("inf")
         self.last_image = 0.0
 
         self.obs_pub = self.create_publisher(Observation, TOPIC_OBSERVATION, STREAM)
@@ -190,6 +192,7 @@ class SimulatorNode(Node):
         last = self.runner.last
         if not msg.hold and len(msg.action) == self.runner.act_dim:
             self.latest_action = np.asarray(msg.action, dtype=np.float64)
+            self.last_action_time = time.monotonic()
         if self.mode != "lockstep" or msg.hold:
             return  # a hold: the arm stays; the watchdog republishes the observation
         if (msg.episode_id, msg.step) != (last.episode_id, last.step):
@@ -197,6 +200,9 @@ class SimulatorNode(Node):
         self.advance(self.latest_action)
 
     def on_tick(self) -> None:
+        if time.monotonic() - self.last_action_time > self.action_timeout:
+            self.on_watchdog()  # no fresh action (the gate is gone or holds): the arm holds
+            return
         self.advance(self.latest_action)
 
     def on_watchdog(self) -> None:

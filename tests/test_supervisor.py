@@ -1,0 +1,93 @@
+"""`lexpol up` as a supervisor: a killed node is respawned and the graph recovers; killing the
+supervisor takes its nodes down. Real processes, real DDS, SIGKILL."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+from conftest import ROOT
+from graph_helpers import Probe, publish_from_another_process  # the isolated DDS domain
+from lexpol_nodes.qos import TOPIC_ACTION
+
+
+def _children(pid: int) -> dict[str, int]:
+    """The supervisor's node processes: module name -> pid."""
+    out = subprocess.run(["ps", "-o", "pid=,args=", "--ppid", str(pid)], capture_output=True,
+                         text=True).stdout
+    found = {}
+    for line in out.splitlines():
+        child, _, args = line.strip().partition(" ")
+        for part in args.split():
+            if part.startswith("lexpol_nodes."):
+                found[part.removeprefix("lexpol_nodes.")] = int(child)
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return subprocess.run(["ps", "-o", "stat=", "-p", str(pid)], capture_output=True,
+                          text=True).stdout.strip()[:1] not in ("Z", "")
+
+
+@pytest.fixture()
+def supervisor(tmp_path):
+    log = open(tmp_path / "up.log", "w")
+    proc = subprocess.Popen([sys.executable, "-m", "lexpol.cli", "up", "--task", "reach-v3"],
+                            cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
+    probe = Probe()
+    yield proc, probe, tmp_path / "up.log"
+    probe.close()
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        proc.wait(30)
+
+
+def test_a_killed_gate_is_respawned_and_the_held_episode_goes_on(supervisor):
+    proc, probe, log = supervisor
+    probe.spin_until(lambda: probe.node.count_publishers(TOPIC_ACTION) > 0
+                     and probe.node.count_subscribers("/task_description") > 0, 90, "the graph")
+    publish_from_another_process("Pull the drawer open.")
+    probe.spin_until(lambda: any(a.context_revision == 1 and not a.hold for a in probe.actions),
+                     30, "gated actions")
+    gate = _children(proc.pid)["gating_policy_node"]
+    os.kill(gate, signal.SIGKILL)
+    killed_at = time.monotonic()
+    time.sleep(0.5)
+    held = probe.observations[-1][1]
+    n = len(probe.actions)  # the old gate is gone: every later action is the new gate's
+    time.sleep(0.4)  # less than the respawn back-off (1 s)
+    during = [o for t, o in probe.observations if t > killed_at + 0.5]
+    # the arm holds: the last observation is sent again, the episode does not advance
+    assert {(o.episode_id, o.step) for o in during} <= {(held.episode_id, held.step)}
+    probe.spin_until(lambda: any(not a.hold and a.context_revision == 1
+                                 for a in probe.actions[n:]), 60, "actions from the new gate")
+    resumed = next(a for a in probe.actions[n:] if not a.hold)
+    # the new gate got the latched context and answers the held observation: same episode
+    assert (resumed.episode_id, resumed.step) == (held.episode_id, held.step)
+    probe.spin_until(lambda: probe.observations[-1][1].step > held.step + 5, 30, "steps again")
+    assert "gating_policy_node died (exit code -9); respawning in 1 s" in log.read_text()
+    assert "gating_policy_node respawned" in log.read_text()
+    assert _children(proc.pid)["gating_policy_node"] != gate
+    assert proc.poll() is None
+
+
+def test_killing_lexpol_up_takes_its_nodes_down(supervisor):
+    proc, probe, _ = supervisor
+    probe.spin_until(lambda: len(_children(proc.pid)) == 3 and probe.node.count_publishers(
+        TOPIC_ACTION) > 0, 90, "the graph")
+    nodes = _children(proc.pid)
+    assert set(nodes) == {"context_node", "gating_policy_node", "simulator_node"}
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(10)
+    end = time.monotonic() + 20
+    while any(_alive(pid) for pid in nodes.values()) and time.monotonic() < end:
+        time.sleep(0.2)
+    assert not [name for name, pid in nodes.items() if _alive(pid)]
