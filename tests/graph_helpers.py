@@ -26,22 +26,22 @@ from lexpol_nodes.qos import (  # noqa: E402
 )
 
 
-def publish_from_another_process(text: str) -> None:
-    out = subprocess.run([sys.executable, "-m", "lexpol.cli", "task", text], cwd=ROOT,
-                         capture_output=True, text=True, timeout=60)
+def publish_from_another_process(text: str, namespace: str = "") -> None:
+    out = subprocess.run([sys.executable, "-m", "lexpol.cli", "task", text, "--namespace",
+                          namespace], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
 
 
 class Probe:
     """A test-side node that records what the graph publishes."""
 
-    def __init__(self) -> None:
+    def __init__(self, namespace: str = "") -> None:
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.qos import QoSProfile, ReliabilityPolicy
 
         self.ctx = rclpy.Context()
         rclpy.init(context=self.ctx)
-        self.node = rclpy.create_node("probe", context=self.ctx)
+        self.node = rclpy.create_node("probe", context=self.ctx, namespace=f"/{namespace}")
         deep = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE)  # drop nothing
         self.contexts: list[tuple[float, TaskContext]] = []
         self.observations: list[tuple[float, Observation]] = []

@@ -91,3 +91,40 @@ def test_killing_lexpol_up_takes_its_nodes_down(supervisor):
     while any(_alive(pid) for pid in nodes.values()) and time.monotonic() < end:
         time.sleep(0.2)
     assert not [name for name, pid in nodes.items() if _alive(pid)]
+
+
+def test_two_graphs_in_their_namespaces_serve_two_tasks_at_once(tmp_path):
+    """`lexpol up --namespace`: every topic of a graph resolves under its namespace, so two
+    graphs on one domain run two tasks without crosstalk; a third in a taken namespace refuses."""
+    from lexpol_nodes.graph import Graph
+
+    graphs = {ns: Graph("mt10-scripted-gate", "reach-v3", log_dir=tmp_path, namespace=ns)
+              for ns in ("arm1", "arm2")}
+    probes = {ns: Probe(ns) for ns in graphs}
+    try:
+        for ns, probe in probes.items():
+            probe.spin_until(lambda p=probe: p.node.count_publishers(TOPIC_ACTION) > 0
+                             and p.node.count_subscribers("task_description") > 0, 90,
+                             f"the graph in /{ns}")
+        publish_from_another_process("Pull the drawer open.", "arm1")
+        publish_from_another_process("Shut the window.", "arm2")
+        for ns, task in (("arm1", "drawer-open-v3"), ("arm2", "window-close-v3")):
+            probe = probes[ns]
+            probe.spin_until(lambda p=probe, t=task: any(o.task == t and o.step > 5
+                                                         for _, o in p.observations), 60,
+                             f"{task} in /{ns}")
+            contexts = [c.resolved_task for _, c in probe.contexts]
+            assert contexts == [task], (ns, contexts)  # its own instruction only
+        assert {o.task for _, o in probes["arm1"].observations} <= {"reach-v3", "drawer-open-v3"}
+        assert {o.task for _, o in probes["arm2"].observations} <= {"reach-v3", "window-close-v3"}
+        out = subprocess.run([sys.executable, "-m", "lexpol.cli", "up", "--namespace", "arm1"],
+                             cwd=ROOT, capture_output=True, text=True, timeout=60)
+        assert out.returncode != 0
+        assert "another lexpol graph is running in namespace 'arm1'" in out.stderr
+        assert "/arm1/observation" in out.stderr
+        assert all(g.alive() for g in graphs.values())
+    finally:
+        for p in probes.values():
+            p.close()
+        for g in graphs.values():
+            g.stop()

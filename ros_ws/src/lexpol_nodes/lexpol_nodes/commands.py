@@ -24,10 +24,13 @@ def add_subcommands(sub) -> None:
     u.add_argument("--record", metavar="DIR", help="also run the recorder, writing bags to DIR")
     u.add_argument("--split", choices=["session", "episode"], default="session",
                    help="with --record: one bag, or one per episode")
+    u.add_argument("--namespace", default="", metavar="NS",
+                   help="put every node and topic under /NS (two graphs on one domain)")
     u.set_defaults(func=cmd_up)
     t = sub.add_parser("task", help="publish one task description to /task_description")
     t.add_argument("text")
     t.add_argument("--wait", type=float, default=10.0, help="seconds to wait for a subscriber")
+    t.add_argument("--namespace", default="", metavar="NS", help="the graph under /NS")
     t.set_defaults(func=cmd_task)
     tp = sub.add_parser("topic", help="list or echo topics")
     tp.add_argument("action", choices=["list", "echo"])
@@ -52,4 +55,6 @@ def add_subcommands(sub) -> None:
     d.add_argument("--require", type=int, default=9, help="successes needed for exit status 0")
     d.add_argument("--verbose", action="store_true", help="show the nodes' logs")
     d.add_argument("--record", metavar="DIR", help="record the demo into DIR/demo")
+    d.add_argument("--namespace", default="", metavar="NS",
+                   help="run the demo's graph under /NS")
     d.set_defaults(func=cmd_demo)

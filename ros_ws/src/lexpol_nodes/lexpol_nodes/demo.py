@@ -19,8 +19,8 @@ def demo_instructions(bundle: str) -> tuple[str, ...]:
 
 
 def run_demo(bundle: str, instructions: tuple[str, ...] | None = None,
-             episode_timeout: float = 60.0,
-             quiet: bool = True, record: dict | None = None) -> list[dict]:
+             episode_timeout: float = 60.0, quiet: bool = True, record: dict | None = None,
+             namespace: str = "") -> list[dict]:
     """Bring the graph up, run one episode per instruction, shut down; the per-instruction rows."""
     import numpy as np
     import rclpy
@@ -35,11 +35,13 @@ def run_demo(bundle: str, instructions: tuple[str, ...] | None = None,
         TOPIC_EPISODE,
         TOPIC_TASK,
     )
+    from lexpol_nodes.topic_tools import refuse_if_taken
 
     instructions = instructions or demo_instructions(bundle)
-    graph = Graph(bundle, quiet=quiet, record=record)
+    refuse_if_taken("demo", namespace)
+    graph = Graph(bundle, quiet=quiet, record=record, namespace=namespace)
     rclpy.init()
-    node = rclpy.create_node("lexpol_demo")
+    node = rclpy.create_node("lexpol_demo", namespace="/" + namespace.strip("/"))
     contexts: dict[str, TaskContext] = {}
     summaries: list[EpisodeSummary] = []
     weights: dict[int, list] = defaultdict(list)
@@ -70,7 +72,10 @@ def run_demo(bundle: str, instructions: tuple[str, ...] | None = None,
             while time.monotonic() - t0 < episode_timeout:
                 rclpy.spin_once(node, timeout_sec=0.05)
                 ctx = contexts.get(text)
-                done = [s for s in summaries if ctx and s.context_revision == ctx.revision]
+                # only an episode that ran the scene this instruction resolved to, to its end
+                done = [s for s in summaries if ctx and s.context_revision == ctx.revision
+                        and s.task == ctx.resolved_task
+                        and s.end_reason == EpisodeSummary.END_DONE]
                 if done:
                     s = done[0]
                     w = np.mean(weights[s.episode_id], axis=0) if weights[s.episode_id] else None
@@ -93,7 +98,7 @@ def run_demo(bundle: str, instructions: tuple[str, ...] | None = None,
 def cmd_demo(args: argparse.Namespace) -> int:
     t0 = time.monotonic()
     record = {"output_dir": args.record, "bag_name": "demo"} if args.record else None
-    rows = run_demo(args.bundle, quiet=not args.verbose, record=record)
+    rows = run_demo(args.bundle, quiet=not args.verbose, record=record, namespace=args.namespace)
     ok = sum(r["success"] for r in rows)
     print(f"\n{ok}/{len(rows)} instructions succeeded in {time.monotonic() - t0:.0f} s "
           f"(bundle {args.bundle})")

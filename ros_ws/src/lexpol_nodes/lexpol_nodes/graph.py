@@ -44,7 +44,7 @@ class Graph:
 
     def __init__(self, bundle: str, task: str = "reach-v3", sim_params: dict | None = None,
                  quiet: bool = False, log_dir: Path | None = None,
-                 record: dict | None = None) -> None:
+                 record: dict | None = None, namespace: str = "") -> None:
         params = {
             "context_node": {},
             "gating_policy_node": {"bundle": bundle},
@@ -59,6 +59,7 @@ class Graph:
             params["recorder_node"] = record
             nodes.insert(0, "recorder_node")  # first, so it hears the first messages
         self.params, self.quiet, self.log_dir = params, quiet, log_dir
+        self.namespace = namespace.strip("/")
         self.names = nodes
         self.procs = [self._start(node) for node in nodes]
         self.started = [time.monotonic()] * len(nodes)
@@ -71,9 +72,12 @@ class Graph:
         cmd = [sys.executable, "-m", f"lexpol_nodes.{node}", "--ros-args"]
         for k, v in self.params[node].items():
             cmd += ["-p", f"{k}:={v}"]
+        if self.namespace:
+            cmd += ["-r", f"__ns:=/{self.namespace}"]
         out = subprocess.DEVNULL if self.quiet else None
         if self.log_dir is not None:  # appended to: a respawned node keeps the earlier log
-            out = open(Path(self.log_dir) / f"{node}.log", "a")  # lives with the process
+            prefix = f"{self.namespace.replace('/', '_')}_" if self.namespace else ""
+            out = open(Path(self.log_dir) / f"{prefix}{node}.log", "a")  # lives with the process
         return subprocess.Popen(cmd, stdout=out,
                                 stderr=subprocess.STDOUT if out is not None else None,
                                 start_new_session=True,
@@ -115,9 +119,13 @@ class Graph:
 
 
 def cmd_up(args: argparse.Namespace) -> int:
+    from lexpol_nodes.topic_tools import refuse_if_taken
+
+    refuse_if_taken("up", args.namespace)
     record = {"output_dir": args.record, "split": args.split} if args.record else None
-    graph = Graph(args.bundle, args.task, record=record)
-    print(f"lexpol up: {len(graph.procs)} nodes (Ctrl-C stops all); bundle {args.bundle}",
+    graph = Graph(args.bundle, args.task, record=record, namespace=args.namespace)
+    where = f" in /{graph.namespace}" if graph.namespace else ""
+    print(f"lexpol up: {len(graph.procs)} nodes{where} (Ctrl-C stops all); bundle {args.bundle}",
           flush=True)
     stop = threading.Event()
     signal.signal(signal.SIGINT, lambda *_: stop.set())

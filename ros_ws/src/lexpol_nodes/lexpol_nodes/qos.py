@@ -13,15 +13,17 @@ LATCHED = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
 STREAM = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
                     reliability=ReliabilityPolicy.RELIABLE)
 
-TOPIC_TASK = "/task_description"
-TOPIC_CONTEXT = "/task_context"
-TOPIC_OBSERVATION = "/observation"
-TOPIC_ACTION = "/gated_action"
-TOPIC_JOINTS = "/joint_states"
-TOPIC_IMAGE = "/camera/image"
-TOPIC_EPISODE = "/episode_summary"
+# Topic names are relative: they resolve under the node's namespace (`lexpol up --namespace arm1`
+# puts the whole graph under /arm1; without one they are /task_description, ...).
+TOPIC_TASK = "task_description"
+TOPIC_CONTEXT = "task_context"
+TOPIC_OBSERVATION = "observation"
+TOPIC_ACTION = "gated_action"
+TOPIC_JOINTS = "joint_states"
+TOPIC_IMAGE = "camera/image"
+TOPIC_EPISODE = "episode_summary"
 
-# The graph's topics: ROS type name and whether the topic is latched (transient local).
+# The graph's topics (relative names): ROS type name and whether the topic is latched.
 GRAPH_TOPICS = {
     TOPIC_TASK: ("std_msgs/msg/String", False),
     TOPIC_CONTEXT: ("lexpol_msgs/msg/TaskContext", True),
@@ -49,3 +51,17 @@ def deserialize_string(raw: bytes) -> bytes:
     """The payload bytes of a CDR-serialized std_msgs/String (4-byte header, u32 length)."""
     n = int.from_bytes(raw[4:8], "little")
     return raw[8:8 + n].rstrip(b"\0")
+
+
+def in_namespace(topic: str, namespace: str = "") -> str:
+    """The full name of the graph topic ``topic`` (relative) in ``namespace`` ('' or '/': none)."""
+    ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
+    return f"{ns}/{topic}"
+
+
+def graph_topic(full_name: str) -> str | None:
+    """The graph topic (relative name) that the full name ``full_name`` ends with, if any."""
+    for topic in sorted(GRAPH_TOPICS, key=len, reverse=True):
+        if full_name == f"/{topic}" or full_name.endswith(f"/{topic}"):
+            return topic
+    return None

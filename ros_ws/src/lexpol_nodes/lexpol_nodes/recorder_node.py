@@ -32,11 +32,13 @@ class RecorderNode(Node):
             raise SystemExit(f"split must be 'session' or 'episode', not {self.split!r}")
         self.compression = p("compression", "zstd").value
         self.flush_period = p("flush_period_s", 1.0).value
-        topics = p("topics", list(GRAPH_TOPICS)).value
+        topics = [t.lstrip("/") for t in p("topics", list(GRAPH_TOPICS)).value]
         unknown = [t for t in topics if t not in GRAPH_TOPICS]
         if unknown:
             raise SystemExit(f"unknown topics {unknown}; known: {sorted(GRAPH_TOPICS)}")
+        # recorded under their full names, as rosbag2 records them (/arm1/observation, ...)
         self.topics = {t: GRAPH_TOPICS[t] for t in topics}
+        self.full_names = {t: self.resolve_topic_name(t) for t in topics}
         self.part = 0
         self.received = 0
         self.writer = self._open()
@@ -53,11 +55,11 @@ class RecorderNode(Node):
         name = self.bag_name if self.split == "session" else f"{self.bag_name}_ep{self.part:04d}"
         writer = BagWriter(self.output_dir / name, self.compression, self.flush_period)
         for topic, (type_name, latched) in self.topics.items():
-            writer.add_topic(topic, type_name, latched)
+            writer.add_topic(self.full_names[topic], type_name, latched)
         return writer
 
     def on_message(self, topic: str, data: bytes) -> None:
-        self.writer.write(topic, data)
+        self.writer.write(self.full_names[topic], data)
         self.received += 1
         if self.split == "episode" and topic == TOPIC_EPISODE:
             self.writer.close()

@@ -27,7 +27,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
         return 0
     import rclpy
 
-    from lexpol_nodes.qos import GRAPH_TOPICS, LATCHED, STREAM, message_class
+    from lexpol_nodes.qos import GRAPH_TOPICS, LATCHED, STREAM, graph_topic, message_class
 
     topics = set(args.topics) if args.topics else None
     try:
@@ -47,7 +47,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
     pubs = {}
     for m in messages:
         if m.topic not in pubs:
-            latched = GRAPH_TOPICS.get(m.topic, ("", False))[1]
+            latched = GRAPH_TOPICS.get(graph_topic(m.topic), ("", False))[1]
             pubs[m.topic] = node.create_publisher(message_class(m.type_name), m.topic,
                                                   LATCHED if latched else STREAM)
     spin_for(node, 1.0)  # discovery

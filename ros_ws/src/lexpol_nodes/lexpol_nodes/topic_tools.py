@@ -9,12 +9,43 @@ import sys
 import time
 
 
-def make_node(name: str):
-    """An rclpy node on a freshly initialised context (the commands' own short-lived node)."""
+def make_node(name: str, namespace: str = ""):
+    """An rclpy node on a freshly initialised context (the commands' own short-lived node), in
+    ``namespace`` so that the graph's relative topic names resolve to that graph's."""
     import rclpy
 
     rclpy.init()
-    return rclpy.create_node(name)
+    return rclpy.create_node(name, namespace="/" + namespace.strip("/"))
+
+
+def graph_publishers(namespace: str = "", discovery_s: float = 2.0) -> int:
+    """How many simulators already publish observations in ``namespace`` on this domain."""
+    from lexpol_nodes.qos import TOPIC_OBSERVATION
+
+    node = make_node("lexpol_probe", namespace)
+    try:
+        spin_for(node, discovery_s)
+        return node.count_publishers(TOPIC_OBSERVATION)
+    finally:
+        import rclpy
+
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def refuse_if_taken(command: str, namespace: str) -> None:
+    """Exit 2 when another lexpol graph runs in ``namespace`` on this ROS domain: two graphs in
+    one namespace would answer each other's observations and read each other's tasks."""
+    import os
+
+    if graph_publishers(namespace):
+        from lexpol_nodes.qos import TOPIC_OBSERVATION, in_namespace
+
+        where = f"namespace {namespace!r}" if namespace.strip("/") else "the root namespace"
+        raise SystemExit(
+            f"lexpol {command}: another lexpol graph is running in {where} on ROS_DOMAIN_ID="
+            f"{os.environ.get('ROS_DOMAIN_ID', '0')} ({in_namespace(TOPIC_OBSERVATION, namespace)}"
+            " has a publisher); stop it, or give this one its own --namespace (or domain)")
 
 
 def spin_for(node, seconds: float) -> None:
@@ -26,14 +57,15 @@ def spin_for(node, seconds: float) -> None:
         rclpy.spin_once(node, timeout_sec=0.05)
 
 
-def publish_task(text: str | bytes, wait_s: float = 10.0) -> bool:
-    """Publish one task description once a subscriber is matched (``ros2 topic pub --once``)."""
+def publish_task(text: str | bytes, wait_s: float = 10.0, namespace: str = "") -> bool:
+    """Publish one task description once a subscriber is matched (``ros2 topic pub --once``), to
+    the graph in ``namespace``."""
     import rclpy
     from std_msgs.msg import String
 
     from lexpol_nodes.qos import STREAM, TOPIC_TASK, serialize_string
 
-    node = make_node("lexpol_task")
+    node = make_node("lexpol_task", namespace)
     try:
         pub = node.create_publisher(String, TOPIC_TASK, STREAM)
         end = time.monotonic() + wait_s
@@ -53,9 +85,11 @@ def publish_task(text: str | bytes, wait_s: float = 10.0) -> bool:
 
 
 def cmd_task(args: argparse.Namespace) -> int:
-    if not publish_task(args.text, args.wait):
-        print(f"lexpol task: no subscriber on /task_description within {args.wait} s "
-              "(is the graph up?)", file=sys.stderr)
+    from lexpol_nodes.qos import TOPIC_TASK, in_namespace
+
+    if not publish_task(args.text, args.wait, args.namespace):
+        print(f"lexpol task: no subscriber on {in_namespace(TOPIC_TASK, args.namespace)} within "
+              f"{args.wait} s (is the graph up?)", file=sys.stderr)
         return 1
     print(f"published: {args.text!r}")
     return 0
@@ -87,7 +121,7 @@ def cmd_topic(args: argparse.Namespace) -> int:
             print(f"lexpol topic echo: no topic {args.topic!r}; known: {sorted(topics)}",
                   file=sys.stderr)
             return 1
-        from lexpol_nodes.qos import LATCHED, STREAM, message_class
+        from lexpol_nodes.qos import GRAPH_TOPICS, LATCHED, STREAM, graph_topic, message_class
 
         cls = message_class(topics[args.topic][0])
         seen = [0]
@@ -97,7 +131,7 @@ def cmd_topic(args: argparse.Namespace) -> int:
             print(yaml.safe_dump(_to_plain(msg, args.max_array), sort_keys=False).rstrip())
             print("---", flush=True)
 
-        latched = args.topic in ("/task_context", "/episode_summary")
+        latched = GRAPH_TOPICS.get(graph_topic(args.topic), ("", False))[1]
         node.create_subscription(cls, args.topic, show, LATCHED if latched else STREAM)
         import rclpy
 
