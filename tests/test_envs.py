@@ -66,3 +66,23 @@ def test_a_task_list_at_seed_0_draws_the_same_goals_in_every_process():
                            timeout=120) for _ in range(2)]
     assert all(r.returncode == 0 for r in runs), runs[0].stderr
     assert runs[0].stdout == runs[1].stdout
+
+
+def test_every_mt50_task_constructs_and_steps_with_its_controller():
+    """All 50 MT50 scenes build in catalogue order, and each steps under its own scripted
+    controller with finite observations and a success flag."""
+    from lexpol.catalogue import load_catalogue
+
+    tasks = load_catalogue().benchmark("MT50")
+    envs = make_vector_env("MT50", seed=5)
+    try:
+        experts = ScriptedExperts(tasks)
+        obs, _ = envs.reset()
+        assert obs.shape == (50, 39)
+        for _ in range(3):
+            obs, reward, term, trunc, infos = envs.step(
+                experts.actions(obs, which=np.arange(50)))
+            assert np.isfinite(obs).all() and np.isfinite(reward).all()
+            assert len(np.asarray(infos["success"])) == 50
+    finally:
+        envs.close()
