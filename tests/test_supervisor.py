@@ -128,3 +128,49 @@ def test_two_graphs_in_their_namespaces_serve_two_tasks_at_once(tmp_path):
             p.close()
         for g in graphs.values():
             g.stop()
+
+
+def test_your_own_policy_function_drives_the_arm(tmp_path):
+    """The external policy node serves a user's `module:function` under the lockstep contract:
+    the episode is solved, and a bad answer (wrong size) is logged and held, not fatal."""
+    (tmp_path / "my_policy.py").write_text(
+        "import numpy as np\n"
+        "from lexpol_nodes.external_policy_node import scripted_controller\n"
+        "failed = set()\n"
+        "def act(task, state):\n"
+        "    key = round(float(state[0]), 5)\n"
+        "    if len(failed) < 1 and key not in failed:\n"
+        "        failed.add(key)\n"
+        "        return np.zeros(3)  # one bad answer\n"
+        "    return scripted_controller(task, state)\n")
+    env = os.environ | {"PYTHONPATH": f"{tmp_path}:{os.environ.get('PYTHONPATH', '')}"}
+    logs = {name: open(tmp_path / f"{name}.log", "w") for name in ("sim", "policy")}
+    procs = [
+        subprocess.Popen([sys.executable, "-m", "lexpol_nodes.simulator_node", "--ros-args", "-p",
+                          "task:=drawer-open-v3", "-p", "action_timeout_s:=0.3"],
+                         stdout=logs["sim"], stderr=subprocess.STDOUT, env=env),
+        subprocess.Popen([sys.executable, "-m", "lexpol_nodes.external_policy_node", "--ros-args",
+                          "-p", "policy:=my_policy:act"], stdout=logs["policy"],
+                         stderr=subprocess.STDOUT, env=env),
+    ]
+    probe = Probe()
+    try:
+        probe.spin_until(lambda: any(s.success for s in probe.episodes), 90, "a solved episode")
+        solved = next(s for s in probe.episodes if s.success)
+        assert solved.task == "drawer-open-v3" and solved.end_reason == "done"
+        text = (tmp_path / "policy.log").read_text()
+        assert "policy failed on" in text and "expected 4 finite numbers" in text
+        assert all(p.poll() is None for p in procs)
+    finally:
+        probe.close()
+        for p in procs:
+            p.send_signal(signal.SIGINT)
+            p.wait(30)
+
+
+def test_a_policy_that_cannot_be_loaded_is_refused_by_name():
+    out = subprocess.run([sys.executable, "-m", "lexpol_nodes.external_policy_node", "--ros-args",
+                          "-p", "policy:=no_such_module:act"], capture_output=True, text=True,
+                         timeout=60)
+    assert out.returncode != 0
+    assert "policy 'no_such_module:act' cannot be loaded" in out.stdout + out.stderr

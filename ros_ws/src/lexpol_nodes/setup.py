@@ -25,6 +25,7 @@ setup(
             "context_node = lexpol_nodes.context_node:main",
             "gating_policy_node = lexpol_nodes.gating_policy_node:main",
             "recorder_node = lexpol_nodes.recorder_node:main",
+            "external_policy_node = lexpol_nodes.external_policy_node:main",
         ],
         # the ROS subcommands of `lexpol` (up, task, topic, replay, demo): see lexpol.cli
         "lexpol.commands": ["ros = lexpol_nodes.commands:add_subcommands"],
