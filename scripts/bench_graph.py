@@ -2,8 +2,9 @@
 1. lockstep steps/s through ROS 2 (simulator and gating-policy nodes in their own processes,
    Fast DDS on localhost) versus the same loop in one process (EpisodeRunner + GatedPolicy),
    and their ratio (goal >= 0.5);
-2. p50/p99 observation-to-action latency: the gating node's GatedAction stamp minus the stamp of
-   the Observation it answers (DDS delivery of the observation + the gated policy).
+2. p50/p99 observation-to-action latency: when this probe received each GatedAction minus when it
+   received the Observation it answers (the gated policy plus one DDS hop; stamps are sim time,
+   so wall-clock latency is measured here).
 Same scene (drawer-open, committed MT10 bundle), same episode handling. Run with the ROS env
 sourced (`make bench-graph`). The load average is printed: other work skews both sides.
 """
@@ -47,9 +48,9 @@ def in_process(bundle: str, seconds: float) -> float:
 
 def through_ros(bundle: str, seconds: float) -> tuple[float, np.ndarray, int]:
     import rclpy
-    from lexpol_msgs.msg import GatedAction
+    from lexpol_msgs.msg import GatedAction, Observation
     from lexpol_nodes.graph import Graph
-    from lexpol_nodes.qos import TOPIC_ACTION
+    from lexpol_nodes.qos import TOPIC_ACTION, TOPIC_OBSERVATION
     from lexpol_nodes.topic_tools import publish_task
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -62,16 +63,20 @@ def through_ros(bundle: str, seconds: float) -> tuple[float, np.ndarray, int]:
         node = rclpy.create_node("bench", context=ctx)
         obs_keys: list[tuple[int, int]] = []
         latencies: list[float] = []
+        seen_at: dict[tuple[int, int], float] = {}
         recording = threading.Event()
 
-        # only the actions are watched (one per observation), so the probe adds no subscriber
-        # to the simulator's observations
+        def on_observation(m: Observation) -> None:
+            seen_at.setdefault((m.episode_id, m.step), time.perf_counter())
+
         def on_action(m: GatedAction) -> None:
             if recording.is_set() and not m.hold:
-                obs_keys.append((m.episode_id, m.step))
-                a, o = m.header.stamp, m.observation_stamp
-                latencies.append((a.sec - o.sec) + (a.nanosec - o.nanosec) * 1e-9)
+                key = (m.episode_id, m.step)
+                obs_keys.append(key)
+                if key in seen_at:
+                    latencies.append(time.perf_counter() - seen_at[key])
 
+        node.create_subscription(Observation, TOPIC_OBSERVATION, on_observation, deep)
         node.create_subscription(GatedAction, TOPIC_ACTION, on_action, deep)
         ex = SingleThreadedExecutor(context=ctx)
         ex.add_node(node)

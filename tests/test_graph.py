@@ -307,3 +307,33 @@ def test_fixed_rate_never_steps_on_a_stale_action(graph_factory):
     publish_from_another_process("Reach a goal position.")
     probe.spin_until(lambda: any(o.step >= 10 for _, o in probe.observations), 30, "steps")
     assert graph.alive()
+
+
+def test_the_simulator_is_the_clock_and_stamps_are_sim_time(graph_factory):
+    """/clock advances one control period (12.5 ms) per step; observations carry that time, and
+    the gate (use_sim_time, set by the supervisor) stamps its answers with it too."""
+    from rosgraph_msgs.msg import Clock
+
+    graph, probe = graph_factory()
+    ticks: list[int] = []
+    probe.node.create_subscription(
+        Clock, "/clock", lambda m: ticks.append(m.clock.sec * 10**9 + m.clock.nanosec), 100)
+    publish_from_another_process("Open a drawer.")
+    probe.spin_until(lambda: len(ticks) > 30 and len(probe.actions) > 30, 60, "steps")
+
+    def ns(t) -> int:
+        return t.sec * 10**9 + t.nanosec
+
+    assert all(b - a == 12_500_000 for a, b in zip(ticks, ticks[1:]) if b > a)
+    assert sorted(ticks) == ticks  # sim time never goes back
+    by_key = {(o.episode_id, o.step): ns(o.header.stamp) for _, o in probe.observations}
+    steps = sorted(k for k in by_key if k[0] == max(by_key)[0])
+    for a, b in zip(steps, steps[1:]):
+        assert by_key[b] - by_key[a] == 12_500_000 * (b[1] - a[1])
+    answered = [a for a in probe.actions if (a.episode_id, a.step) in by_key and not a.hold]
+    assert answered
+    for a in answered[-20:]:
+        assert ns(a.observation_stamp) == by_key[(a.episode_id, a.step)]
+        assert abs(ns(a.header.stamp) - ns(a.observation_stamp)) <= 12_500_000
+    assert max(ticks) < 10**9 * 60  # sim time, not the host's epoch clock
+    assert graph.alive()

@@ -160,16 +160,22 @@ def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
 
 
 def test_replay_republishes_with_timing():
+    """Every observation at 4x with the timing kept; with --clock, /clock carries the recorded
+    time (so use_sim_time nodes follow the bag)."""
     from graph_helpers import Probe
+    from rosgraph_msgs.msg import Clock
 
     probe = Probe()
+    ticks: list[int] = []
+    probe.node.create_subscription(
+        Clock, "/clock", lambda m: ticks.append(m.clock.sec * 10**9 + m.clock.nanosec), 5000)
     try:
         info = bag_info(SAMPLE)
         expected = info["topics"]["/observation"]["count"]
         duration = (info["end"] - info["start"]) / 1e9
         t0 = time.monotonic()
         out = subprocess.run([sys.executable, "-m", "lexpol.cli", "replay", str(SAMPLE),
-                              "--topics", "/observation", "--rate", "4",
+                              "--topics", "/observation", "--rate", "4", "--clock",
                               "--wait-for-subscribers", "20"], cwd=ROOT,
                              capture_output=True, text=True, timeout=120)
         elapsed = time.monotonic() - t0
@@ -179,6 +185,9 @@ def test_replay_republishes_with_timing():
         stamps = [t for t, _ in probe.observations]
         assert stamps[-1] - stamps[0] == pytest.approx(duration / 4, rel=0.25, abs=0.5)
         assert elapsed > duration / 4
+        recorded = [m.log_time_ns for m in read_messages(SAMPLE, {"/observation"})]
+        probe.spin_until(lambda: len(ticks) >= len(recorded), 10, "every clock tick")
+        assert ticks == recorded
     finally:
         probe.close()
 

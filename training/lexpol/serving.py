@@ -160,6 +160,11 @@ class EpisodeRunner:
         return self._last
 
     @property
+    def control_period(self) -> float:
+        """Simulated seconds per step: MetaWorld's ``frame_skip * timestep`` (12.5 ms)."""
+        return float(self.env.unwrapped.dt)
+
+    @property
     def act_dim(self) -> int:
         return int(self.env.action_space.shape[0])
 

@@ -55,6 +55,8 @@ class TMazeEnv(gym.Env):
     """
 
     metadata = {"render_modes": []}
+    dt = 0.05
+    """Simulated seconds per step (the scene has no physics clock; this sets its sim time)."""
 
     def __init__(self, task: str = "red-then-blue", max_steps: int = 150) -> None:
         if task not in TASK_TEXTS:

@@ -45,6 +45,8 @@ def add_subcommands(sub) -> None:
     r.add_argument("--rate", type=float, default=1.0, help="playback speed factor")
     r.add_argument("--loop", action="store_true", help="play again and again")
     r.add_argument("--topics", nargs="+", help="only these topics")
+    r.add_argument("--clock", action="store_true",
+                   help="also publish /clock with the recorded time (like ros2 bag play --clock)")
     r.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="SECONDS",
                    help="first wait up to this long for a subscriber on every topic")
     r.add_argument("--policy", help="instead: re-run this bundle on the recorded observations "

@@ -45,9 +45,9 @@ class Graph:
     def __init__(self, bundle: str, task: str = "reach-v3", sim_params: dict | None = None,
                  quiet: bool = False, log_dir: Path | None = None,
                  record: dict | None = None, namespace: str = "") -> None:
-        params = {
-            "context_node": {},
-            "gating_policy_node": {"bundle": bundle},
+        params = {  # every node but the clock's source runs on sim time
+            "context_node": {"use_sim_time": True},
+            "gating_policy_node": {"bundle": bundle, "use_sim_time": True},
             "simulator_node": {"task": task} | (sim_params or {}),
         }
         if task.startswith("tmaze-"):  # the 2-D T-maze scene: its own sizes and task texts
@@ -56,7 +56,7 @@ class Graph:
                                              "act_dim": tmaze_env.ACT_DIM}
         nodes = list(NODES)
         if record is not None:  # recorder parameters, e.g. {"output_dir": "bags"}
-            params["recorder_node"] = record
+            params["recorder_node"] = record  # log time: wall-clock receive time, as rosbag2
             nodes.insert(0, "recorder_node")  # first, so it hears the first messages
         self.params, self.quiet, self.log_dir = params, quiet, log_dir
         self.namespace = namespace.strip("/")
@@ -72,8 +72,8 @@ class Graph:
         cmd = [sys.executable, "-m", f"lexpol_nodes.{node}", "--ros-args"]
         for k, v in self.params[node].items():
             cmd += ["-p", f"{k}:={v}"]
-        if self.namespace:
-            cmd += ["-r", f"__ns:=/{self.namespace}"]
+        if self.namespace:  # the graph's own clock too: /clock is global by convention
+            cmd += ["-r", f"__ns:=/{self.namespace}", "-r", f"/clock:=/{self.namespace}/clock"]
         out = subprocess.DEVNULL if self.quiet else None
         if self.log_dir is not None:  # appended to: a respawned node keeps the earlier log
             prefix = f"{self.namespace.replace('/', '_')}_" if self.namespace else ""

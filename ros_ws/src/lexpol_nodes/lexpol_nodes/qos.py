@@ -22,6 +22,12 @@ TOPIC_ACTION = "gated_action"
 TOPIC_JOINTS = "joint_states"
 TOPIC_IMAGE = "camera/image"
 TOPIC_EPISODE = "episode_summary"
+TOPIC_CLOCK = "clock"
+"""The simulator's sim time (rosgraph_msgs/Clock): ``/clock`` in the root namespace; a graph
+under a namespace remaps its nodes' ``/clock`` to ``/NS/clock``."""
+# /clock as the ROS time source subscribes to it (best effort would lose ticks: keep reliable).
+CLOCK_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
+                       reliability=ReliabilityPolicy.RELIABLE)
 
 # The graph's topics (relative names): ROS type name and whether the topic is latched.
 GRAPH_TOPICS = {

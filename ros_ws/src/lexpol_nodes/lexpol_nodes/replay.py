@@ -50,6 +50,14 @@ def cmd_replay(args: argparse.Namespace) -> int:
             latched = GRAPH_TOPICS.get(graph_topic(m.topic), ("", False))[1]
             pubs[m.topic] = node.create_publisher(message_class(m.type_name), m.topic,
                                                   LATCHED if latched else STREAM)
+    clock = None
+    if args.clock:  # like ros2 bag play --clock: the recorded time, for use_sim_time nodes
+        from builtin_interfaces.msg import Time
+        from rosgraph_msgs.msg import Clock
+
+        from lexpol_nodes.qos import CLOCK_QOS
+
+        clock = node.create_publisher(Clock, "/clock", CLOCK_QOS)
     spin_for(node, 1.0)  # discovery
     if args.wait_for_subscribers:
         end = time.monotonic() + args.wait_for_subscribers
@@ -67,6 +75,9 @@ def cmd_replay(args: argparse.Namespace) -> int:
                 delay = due - time.monotonic()
                 if delay > 0:
                     time.sleep(delay)
+                if clock is not None:
+                    clock.publish(Clock(clock=Time(sec=m.log_time_ns // 10**9,
+                                                   nanosec=m.log_time_ns % 10**9)))
                 pubs[m.topic].publish(m.data)  # serialized CDR, republished as recorded
             print(f"replayed {len(messages)} messages on {len(pubs)} topics", flush=True)
             if not args.loop:

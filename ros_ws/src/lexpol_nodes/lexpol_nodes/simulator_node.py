@@ -14,19 +14,23 @@ Parameters: see their descriptors (`ros2 param describe /simulator <name>`); tho
 import time
 
 import numpy as np
+from builtin_interfaces.msg import Time
 from lexpol_msgs.msg import EpisodeSummary, GatedAction, Observation, TaskContext
 from lexpol_msgs.srv import ResetEpisode, SetScene
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Image, JointState
 
 from lexpol.catalogue import UnknownTaskError, load_catalogue
 from lexpol.serving import EpisodeRunner, StepRecord
 from lexpol_nodes.params import declare
 from lexpol_nodes.qos import (
+    CLOCK_QOS,
     LATCHED,
     STREAM,
     TOPIC_ACTION,
+    TOPIC_CLOCK,
     TOPIC_CONTEXT,
     TOPIC_EPISODE,
     TOPIC_IMAGE,
@@ -82,6 +86,11 @@ class SimulatorNode(Node):
         self.last_action_time = -float("inf")
         self.last_image = 0.0
 
+        # Sim time: the simulator is the graph's clock. It advances one control period per step
+        # (12.5 ms in MetaWorld) and stands still while the arm holds; every stamp it writes is
+        # this time, and the other nodes follow it on `clock` with use_sim_time (lexpol up).
+        self.sim_time_ns = 0
+        self.clock_pub = self.create_publisher(Clock, TOPIC_CLOCK, CLOCK_QOS)
         self.obs_pub = self.create_publisher(Observation, TOPIC_OBSERVATION, STREAM)
         self.joint_pub = self.create_publisher(JointState, TOPIC_JOINTS, STREAM)
         self.image_pub = self.create_publisher(Image, TOPIC_IMAGE, STREAM)
@@ -146,8 +155,11 @@ class SimulatorNode(Node):
         self.publish(rec)
         return rec
 
+    def sim_stamp(self) -> Time:
+        return Time(sec=self.sim_time_ns // 10**9, nanosec=self.sim_time_ns % 10**9)
+
     def publish(self, rec: StepRecord) -> None:
-        now = self.get_clock().now().to_msg()
+        now = self.sim_stamp()
         msg = Observation(task=rec.task, episode_id=rec.episode_id, step=rec.step,
                           state=rec.state, reward=rec.reward, success=rec.success,
                           done=rec.done)
@@ -171,6 +183,8 @@ class SimulatorNode(Node):
 
     def advance(self, action: np.ndarray) -> None:
         rec = self.runner.step(action)
+        self.sim_time_ns += round(self.runner.control_period * 1e9)
+        self.clock_pub.publish(Clock(clock=self.sim_stamp()))
         self.publish(rec)
         if rec.done:
             self.summarise(rec, EpisodeSummary.END_DONE)
@@ -182,7 +196,7 @@ class SimulatorNode(Node):
                                  success=rec.episode_success, total_reward=rec.total_reward,
                                  instruction=instruction, context_revision=revision,
                                  end_reason=reason)
-        summary.header.stamp = self.get_clock().now().to_msg()
+        summary.header.stamp = self.sim_stamp()
         self.episode_pub.publish(summary)
         self.get_logger().info(f"episode {rec.episode_id} ({rec.task}) ended after {rec.step} "
                                f"steps ({reason}): success={rec.episode_success}")
