@@ -324,11 +324,11 @@ def test_the_simulator_is_the_clock_and_stamps_are_sim_time(graph_factory):
     def ns(t) -> int:
         return t.sec * 10**9 + t.nanosec
 
-    assert all(b - a == 12_500_000 for a, b in zip(ticks, ticks[1:]) if b > a)
+    assert all(b - a == 12_500_000 for a, b in zip(ticks, ticks[1:], strict=False) if b > a)
     assert sorted(ticks) == ticks  # sim time never goes back
     by_key = {(o.episode_id, o.step): ns(o.header.stamp) for _, o in probe.observations}
     steps = sorted(k for k in by_key if k[0] == max(by_key)[0])
-    for a, b in zip(steps, steps[1:]):
+    for a, b in zip(steps, steps[1:], strict=False):
         assert by_key[b] - by_key[a] == 12_500_000 * (b[1] - a[1])
     answered = [a for a in probe.actions if (a.episode_id, a.step) in by_key and not a.hold]
     assert answered

@@ -174,3 +174,31 @@ def test_a_policy_that_cannot_be_loaded_is_refused_by_name():
                          timeout=60)
     assert out.returncode != 0
     assert "policy 'no_such_module:act' cannot be loaded" in out.stdout + out.stderr
+
+
+def test_lexpol_up_takes_a_ros_parameters_file(tmp_path):
+    params = tmp_path / "params.yaml"
+    params.write_text("simulator:\n  ros__parameters:\n    episode_steps: 20\n"
+                      "    terminate_on_success: false\n    task: window-close-v3\n")
+    log = open(tmp_path / "up.log", "w")
+    proc = subprocess.Popen([sys.executable, "-m", "lexpol.cli", "up", "--params", str(params)],
+                            cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
+    probe = Probe()
+    try:
+        probe.spin_until(lambda: probe.node.count_publishers(TOPIC_ACTION) > 0
+                         and probe.node.count_subscribers("task_description") > 0
+                         and probe.observations, 90, "the graph")
+        # the file's initial scene wins over lexpol up's default (reach-v3)
+        assert probe.observations[0][1].task == "window-close-v3"
+        publish_from_another_process("Reach a goal position.")
+        probe.spin_until(lambda: any(s.end_reason == "done" for s in probe.episodes), 90,
+                         "an episode run to its end")
+        done = [s for s in probe.episodes if s.end_reason == "done"]
+        assert {s.steps for s in done} == {20}
+    finally:
+        probe.close()
+        proc.send_signal(signal.SIGINT)
+        proc.wait(30)
+    out = subprocess.run([sys.executable, "-m", "lexpol.cli", "up", "--params", "nope.yaml"],
+                         cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert out.returncode != 0 and "no parameters file nope.yaml" in out.stderr

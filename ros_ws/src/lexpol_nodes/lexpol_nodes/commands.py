@@ -26,6 +26,9 @@ def add_subcommands(sub) -> None:
                    help="with --record: one bag, or one per episode")
     u.add_argument("--namespace", default="", metavar="NS",
                    help="put every node and topic under /NS (two graphs on one domain)")
+    u.add_argument("--params", metavar="FILE.yaml",
+                   help="a ROS parameters file (simulator: ros__parameters: ..., or /**: for "
+                        "every node); its values win over this command's own")
     u.set_defaults(func=cmd_up)
     t = sub.add_parser("task", help="publish one task description to /task_description")
     t.add_argument("text")

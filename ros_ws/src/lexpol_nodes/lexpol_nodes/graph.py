@@ -44,7 +44,8 @@ class Graph:
 
     def __init__(self, bundle: str, task: str = "reach-v3", sim_params: dict | None = None,
                  quiet: bool = False, log_dir: Path | None = None,
-                 record: dict | None = None, namespace: str = "") -> None:
+                 record: dict | None = None, namespace: str = "",
+                 params_file: str | None = None) -> None:
         params = {  # every node but the clock's source runs on sim time
             "context_node": {"use_sim_time": True},
             "gating_policy_node": {"bundle": bundle, "use_sim_time": True},
@@ -60,6 +61,7 @@ class Graph:
             nodes.insert(0, "recorder_node")  # first, so it hears the first messages
         self.params, self.quiet, self.log_dir = params, quiet, log_dir
         self.namespace = namespace.strip("/")
+        self.params_file = params_file
         self.names = nodes
         self.procs = [self._start(node) for node in nodes]
         self.started = [time.monotonic()] * len(nodes)
@@ -72,6 +74,8 @@ class Graph:
         cmd = [sys.executable, "-m", f"lexpol_nodes.{node}", "--ros-args"]
         for k, v in self.params[node].items():
             cmd += ["-p", f"{k}:={v}"]
+        if self.params_file:  # after the -p above: the file's values win
+            cmd += ["--params-file", str(self.params_file)]
         if self.namespace:  # the graph's own clock too: /clock is global by convention
             cmd += ["-r", f"__ns:=/{self.namespace}", "-r", f"/clock:=/{self.namespace}/clock"]
         out = subprocess.DEVNULL if self.quiet else None
@@ -121,9 +125,12 @@ class Graph:
 def cmd_up(args: argparse.Namespace) -> int:
     from lexpol_nodes.topic_tools import refuse_if_taken
 
+    if args.params and not Path(args.params).is_file():
+        raise SystemExit(f"lexpol up: no parameters file {args.params}")
     refuse_if_taken("up", args.namespace)
     record = {"output_dir": args.record, "split": args.split} if args.record else None
-    graph = Graph(args.bundle, args.task, record=record, namespace=args.namespace)
+    graph = Graph(args.bundle, args.task, record=record, namespace=args.namespace,
+                  params_file=args.params)
     where = f" in /{graph.namespace}" if graph.namespace else ""
     print(f"lexpol up: {len(graph.procs)} nodes{where} (Ctrl-C stops all); bundle {args.bundle}",
           flush=True)

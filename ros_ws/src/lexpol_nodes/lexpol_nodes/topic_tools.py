@@ -19,13 +19,16 @@ def make_node(name: str, namespace: str = ""):
 
 
 def graph_publishers(namespace: str = "", discovery_s: float = 2.0) -> int:
-    """How many simulators already publish observations in ``namespace`` on this domain."""
+    """How many lexpol simulators already publish observations in ``namespace`` on this
+    domain."""
     from lexpol_nodes.qos import TOPIC_OBSERVATION
 
     node = make_node("lexpol_probe", namespace)
     try:
         spin_for(node, discovery_s)
-        return node.count_publishers(TOPIC_OBSERVATION)
+        return sum(info.node_name == "simulator"  # a probe or a replay is not a graph
+                   for info in node.get_publishers_info_by_topic(
+                       node.resolve_topic_name(TOPIC_OBSERVATION)))
     finally:
         import rclpy
 
