@@ -213,7 +213,8 @@ def train_distill(cfg: DistillConfig, progress: bool = True) -> dict:
     opt = torch.optim.Adam(actor.parameters(), lr=cfg.lr)
     data = DaggerData(len(tasks))
     curve = LearningCurve()
-    state = {"round": 0, "best": -1.0, "best_round": None, "minutes": 0.0, "loss": []}
+    state = {"round": 0, "best": -1.0, "best_round": None, "minutes": 0.0, "loss": [],
+             "round_minutes": []}
     ckpt = out / "checkpoint.pt"
     if ckpt.is_file():
         saved = torch.load(ckpt, weights_only=False)
@@ -247,6 +248,7 @@ def train_distill(cfg: DistillConfig, progress: bool = True) -> dict:
         result = evaluate(lambda o, p=served: p.act(o, canonical).action, eval_envs,
                           cfg.eval_episodes)
         state["minutes"] = (time.monotonic() - t0) / 60
+        state.setdefault("round_minutes", []).append(round(state["minutes"], 2))
         curve.add(state["round"], result)
         if result.mean > state["best"]:
             state["best"], state["best_round"] = result.mean, state["round"]
@@ -267,6 +269,8 @@ def train_distill(cfg: DistillConfig, progress: bool = True) -> dict:
                "final_mean_success": curve.results[-1].mean, "rounds": state["round"],
                "states": len(data), "minutes": round(state["minutes"], 2),
                "fit_loss": state["loss"], "per_task_at_best": best.per_task,
-               "curve": [[r, res.mean] for r, res in zip(curve.steps, curve.results, strict=True)]}
+               "curve": [[r, res.mean] for r, res in zip(curve.steps, curve.results, strict=True)],
+               # minutes since the start at the end of each round, its evaluation included
+               "round_minutes": state.get("round_minutes", [])}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
