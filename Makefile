@@ -37,11 +37,11 @@ mt50-gate: setup
 ## The scripted controllers distilled by DAgger into a LEXPOL network (experts + gate), bundled.
 mt10-distilled: setup
 	.venv/bin/lexpol distill training/lexpol/configs/mt10-distilled.yaml --bundle training/bundles/mt10-distilled
-	.venv/bin/lexpol eval training/bundles/mt10-distilled --seeds 100 101 102 --heldout --gate-plot training/bundles/mt10-distilled/gate.png --report training/bundles/mt10-distilled/report.json
+	.venv/bin/lexpol eval training/bundles/mt10-distilled --seeds 100 101 102 --heldout --gate-plot training/results/mt10-distilled/gate.png --report training/results/mt10-distilled/report.json
 
 mt50-distilled: setup
 	.venv/bin/lexpol distill training/lexpol/configs/mt50-distilled.yaml --bundle training/bundles/mt50-distilled
-	.venv/bin/lexpol eval training/bundles/mt50-distilled --seeds 100 --heldout --gate-plot training/bundles/mt50-distilled/gate.png --report training/bundles/mt50-distilled/report.json
+	.venv/bin/lexpol eval training/bundles/mt50-distilled --seeds 100 101 102 --gate-plot training/results/mt50-distilled/gate.png --report training/results/mt50-distilled/report.json
 
 ## The paper's MT10 100k comparison: every method and seed, resumable (days of CPU). Runs live in
 ## $$LEXPOL_RUNS (else runs/); each completed run's small files go to training/results/mt10-100k.

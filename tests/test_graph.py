@@ -173,10 +173,15 @@ def test_simulator_refuses_a_rate_or_timeout_out_of_its_range(param):
     assert "ZeroDivisionError" not in out.stderr
 
 
-@pytest.mark.parametrize("bundle", ["mt10-lexpol-sac", "mt10-distilled"])
-def test_a_network_bundle_serves_by_name(tmp_path, bundle):
+@pytest.mark.parametrize("bundle, text, task", [
+    ("mt10-lexpol-sac", "Reach the goal position.", "reach-v3"),
+    ("mt10-distilled", "Reach the goal position.", "reach-v3"),
+    ("mt50-distilled", "Unplug the peg sideways.", "peg-unplug-side-v3"),  # not in MT10
+])
+def test_a_network_bundle_serves_by_name(tmp_path, bundle, text, task):
     """A committed bundle of network experts (SAC-trained, or distilled by DAgger), named, drives
-    the arm: every served action is the bundle's own action for that observation and context."""
+    the arm: texts resolve to the bundle's own tasks, and every served action is the bundle's own
+    action for that observation and context."""
     from lexpol.bundle import load_bundle
 
     graph = Graph(bundle, "reach-v3", log_dir=tmp_path)
@@ -185,9 +190,10 @@ def test_a_network_bundle_serves_by_name(tmp_path, bundle):
         probe.spin_until(lambda: probe.node.count_publishers(TOPIC_ACTION) > 0
                          and probe.node.count_subscribers("/task_description") > 0, 90,
                          "the graph")
-        publish_from_another_process("Reach the goal position.")
+        publish_from_another_process(text)
         probe.spin_until(lambda: probe.contexts, 30, "the task context")
         ctx = probe.contexts[-1][1]
+        assert ctx.resolved_task == task
         probe.spin_until(lambda: sum(a.context_revision == ctx.revision and not a.hold
                                      for a in probe.actions) >= 20, 60, "20 served actions")
         policy = load_bundle(bundle)
@@ -254,6 +260,8 @@ def test_simulator_parameters_are_described_and_change_live(graph_factory):
 
     graph, probe = graph_factory({"mode": "fixed_rate", "rate_hz": 50.0,
                                   "terminate_on_success": False, "episode_steps": 10_000})
+    publish_from_another_process("Reach a goal position.")  # actions flow: the arm steps
+    probe.spin_until(lambda: any(not a.hold for a in probe.actions), 30, "gated actions")
 
     def call(srv, name, request):
         client = probe.node.create_client(srv, f"/simulator/{name}")

@@ -30,7 +30,7 @@ from lexpol.spaces import ACT_DIM, OBS_DIM, check_observation
 
 __all__ = [
     "BUNDLE_FORMAT", "COMMITTED_BUNDLES", "BundleError", "GatedAction", "GatedPolicy",
-    "committed_bundles", "load_bundle", "resolve_bundle", "save_bundle",
+    "bundle_tasks", "committed_bundles", "load_bundle", "resolve_bundle", "save_bundle",
 ]
 
 BUNDLE_FORMAT = "lexpol-bundle/1"
@@ -168,6 +168,16 @@ def resolve_bundle(path_or_name: str | Path) -> Path:
         return committed
     raise BundleError(f"no bundle {str(path_or_name)!r}: not a directory, nor a committed bundle "
                       f"({', '.join(committed_bundles()) or 'none'})")
+
+
+def bundle_tasks(path: str | Path) -> tuple[str, ...]:
+    """The tasks a bundle was trained on, read from its manifest alone (no weights, no torch
+    modules): what a server needs to know before loading it."""
+    path = resolve_bundle(path)
+    try:
+        return tuple(json.loads((path / MANIFEST).read_text()).get("tasks", ()))
+    except (OSError, json.JSONDecodeError) as e:
+        raise BundleError(f"bundle {path}: {MANIFEST} is unreadable ({e})") from None
 
 
 def load_bundle(

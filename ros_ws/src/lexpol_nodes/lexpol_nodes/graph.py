@@ -38,6 +38,21 @@ STABLE_AFTER_S = 60.0
 """A node that ran this long before dying is respawned after the first back-off again."""
 
 
+def _bundle_benchmark(bundle: str) -> str | None:
+    """The benchmark name of the bundle's tasks (MT10, MT50, or the task names), if readable; a
+    bundle that cannot be read is left to the gating node to refuse, by name."""
+    from lexpol.bundle import BundleError, bundle_tasks
+    from lexpol.catalogue import load_catalogue
+
+    try:
+        tasks = bundle_tasks(bundle)
+    except BundleError:
+        return None
+    if not tasks or any(t.startswith("tmaze-") for t in tasks):
+        return None
+    return load_catalogue().benchmark_of(tasks)
+
+
 class Graph:
     """The lexpol nodes, each in its own process; stop() ends them all cleanly, respawn() starts
     the dead ones again."""
@@ -51,6 +66,9 @@ class Graph:
             "gating_policy_node": {"bundle": bundle, "use_sim_time": True},
             "simulator_node": {"task": task} | (sim_params or {}),
         }
+        tasks = _bundle_benchmark(bundle)
+        if tasks and tasks != "MT10":  # texts resolve to the tasks the bundle knows (MT50, ...)
+            params["context_node"]["tasks"] = tasks
         if task.startswith("tmaze-"):  # the 2-D T-maze scene: its own sizes and task texts
             params["context_node"]["tasks"] = "TMAZE"
             params["gating_policy_node"] |= {"obs_dim": tmaze_env.OBS_DIM,
