@@ -298,6 +298,16 @@ def _summarise(file: Path) -> dict:
             "count": stats.message_count if stats else 0}
 
 
+def _combine(parts: list[dict]) -> dict:
+    """One summary (:func:`_summarise`'s shape) for several files of one bag."""
+    topics: dict[str, dict] = {}
+    for part in parts:
+        for name, t in part["topics"].items():
+            topics.setdefault(name, {**t, "count": 0})["count"] += t["count"]
+    return {"topics": topics, "start": min(p["start"] for p in parts),
+            "end": max(p["end"] for p in parts), "count": sum(p["count"] for p in parts)}
+
+
 def write_metadata(bag_dir: str | Path) -> Path:
     """Write rosbag2's ``metadata.yaml`` for the bag's .mcap files (all of them, in split
     order: ``bag_0.mcap``, ``bag_1.mcap``, ..., ``bag_10.mcap``)."""
@@ -306,18 +316,14 @@ def write_metadata(bag_dir: str | Path) -> Path:
     if not files:
         raise BagError(f"{bag_dir} is not a bag: no .mcap file in it")
     parts = [_summarise(_check_mcap(f)) for f in files]
-    topics: dict[str, dict] = {}
-    for part in parts:
-        for name, t in part["topics"].items():
-            topics.setdefault(name, {**t, "count": 0})["count"] += t["count"]
-    start = min(p["start"] for p in parts)
-    end = max(p["end"] for p in parts)
+    whole = _combine(parts)
+    topics, start, end = whole["topics"], whole["start"], whole["end"]
     info = {"rosbag2_bagfile_information": {
         "version": 9,
         "storage_identifier": "mcap",
         "duration": {"nanoseconds": max(0, end - start)},
         "starting_time": {"nanoseconds_since_epoch": start},
-        "message_count": sum(p["count"] for p in parts),
+        "message_count": whole["count"],
         "topics_with_message_count": [
             {"topic_metadata": {"name": name, "type": t["type"], "serialization_format": "cdr",
                                 "offered_qos_profiles": t["qos"], "type_description_hash": ""},
@@ -359,17 +365,8 @@ def bag_info(path: str | Path) -> dict:
                 "count": int(meta.get("message_count", 0)), "files": [f.name for f in files],
                 "source": "metadata.yaml"}
     files = mcap_files(path)
-    parts = [_summarise(f) for f in files]
-    topics: dict[str, dict] = {}
-    for part in parts:
-        for name, t in part["topics"].items():
-            if name in topics:
-                topics[name]["count"] += t["count"]
-            else:
-                topics[name] = dict(t)
-    return {"topics": topics, "start": min(p["start"] for p in parts),
-            "end": max(p["end"] for p in parts), "count": sum(p["count"] for p in parts),
-            "files": [f.name for f in files], "source": "mcap summaries"}
+    return _combine([_summarise(f) for f in files]) | {"files": [f.name for f in files],
+                                                        "source": "mcap summaries"}
 
 
 @dataclass(frozen=True)
