@@ -43,8 +43,7 @@ from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor
 from lexpol.run_folder import save_checkpoint, start_run
 from lexpol.spaces import ACT_DIM, OBS_DIM
 
-__all__ = ["DaggerData", "DistillConfig", "collect_round", "fit_student", "student_action",
-           "train_distill"]
+__all__ = ["DaggerData", "DistillConfig", "collect_round", "fit_student", "train_distill"]
 
 
 @dataclass
@@ -128,11 +127,6 @@ class DaggerData:
             [rows[rng.integers(len(rows), size=(count, per_task))] for rows in by_task], axis=1)
 
 
-def student_action(actor: LexpolActor, obs: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
-    """The served action ``tanh(sum_i w_i mu_i)`` (what the bundle's network experts blend)."""
-    return actor.deterministic(obs, ctx)
-
-
 def fit_student(actor: LexpolActor, opt: torch.optim.Optimizer, data: DaggerData,
                 embeddings: list[torch.Tensor], cfg: DistillConfig, rng: np.random.Generator
                 ) -> float:
@@ -147,7 +141,7 @@ def fit_student(actor: LexpolActor, opt: torch.optim.Optimizer, data: DaggerData
     for rows in rng.permutation(data.balanced_batches(cfg.batch, cfg.updates_per_round, rng)):
         rows = torch.from_numpy(rows)
         with autocast:
-            action = student_action(actor, obs[rows], ctx_table[ctx_row[rows]])
+            action = actor.deterministic(obs[rows], ctx_table[ctx_row[rows]])  # the served action
         loss = F.mse_loss(action.float(), target[rows])
         opt.zero_grad(set_to_none=True)
         loss.backward()
@@ -181,7 +175,7 @@ def collect_round(actor: LexpolActor, teacher: ScriptedExperts, envs,
         data.add(obs[collecting], tasks[collecting], texts[collecting], label[collecting])
         added += int(collecting.sum())
         ctx = torch.stack([embeddings[i][texts[i]] for i in tasks])
-        action = student_action(actor, torch.as_tensor(obs, dtype=torch.float32), ctx).numpy()
+        action = actor.deterministic(torch.as_tensor(obs, dtype=torch.float32), ctx).numpy()
         use_teacher = rng.random(n) < beta
         noisy = label + cfg.teacher_noise * rng.standard_normal(label.shape)
         action = np.where(use_teacher[:, None], noisy, action).clip(-1.0, 1.0)
