@@ -85,8 +85,16 @@ def test_gate_switches_mid_episode_within_steps_of_a_new_context(graph_factory):
     publish_from_another_process("Reach a goal position.")
     probe.spin_until(lambda: any(a.context_revision == 1 for a in probe.actions), 30,
                      "actions under the first context")
-    time.sleep(0.5)
-    publish_from_another_process("Insert a peg sideways.")
+    # published from the probe early in an episode, so that the switch cannot coincide with an
+    # episode boundary (150 steps, 3 s at 50 Hz) even when delivery lags by a second
+    from lexpol_nodes.qos import STREAM, TOPIC_TASK
+    from std_msgs.msg import String
+
+    task_pub = probe.node.create_publisher(String, TOPIC_TASK, STREAM)
+    probe.spin_until(lambda: task_pub.get_subscription_count() > 0, 30, "the context node")
+    probe.spin_until(lambda: probe.observations and 5 <= probe.observations[-1][1].step <= 20,
+                     30, "an early step of an episode")
+    task_pub.publish(String(data="Insert a peg sideways."))
     probe.spin_until(lambda: any(c.revision == 2 for _, c in probe.contexts), 30, "context 2")
     t_ctx = next(t for t, c in probe.contexts if c.revision == 2)
     probe.spin_until(lambda: any(a.context_revision == 2 for a in probe.actions), 10,

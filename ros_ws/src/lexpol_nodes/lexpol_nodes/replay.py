@@ -85,7 +85,10 @@ def cmd_replay(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         pass
     finally:
-        spin_for(node, 0.3)
+        from rclpy.duration import Duration
+
+        for pub in pubs.values():  # reliable readers get the last messages before the node goes
+            pub.wait_for_all_acked(Duration(seconds=5))
         node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -18,17 +18,22 @@ def make_node(name: str, namespace: str = ""):
     return rclpy.create_node(name, namespace="/" + namespace.strip("/"))
 
 
-def graph_publishers(namespace: str = "", discovery_s: float = 2.0) -> int:
+def graph_publishers(namespace: str = "", discovery_s: float = 5.0) -> int:
     """How many lexpol simulators already publish observations in ``namespace`` on this
-    domain."""
+    domain. Discovery has no end marker, so this looks until one is seen or ``discovery_s``
+    passes (on a loaded machine, discovering a running graph has taken over 2 s)."""
     from lexpol_nodes.qos import TOPIC_OBSERVATION
 
     node = make_node("lexpol_probe", namespace)
+    topic = node.resolve_topic_name(TOPIC_OBSERVATION)
     try:
-        spin_for(node, discovery_s)
-        return sum(info.node_name == "simulator"  # a probe or a replay is not a graph
-                   for info in node.get_publishers_info_by_topic(
-                       node.resolve_topic_name(TOPIC_OBSERVATION)))
+        end = time.monotonic() + discovery_s
+        while True:
+            found = sum(info.node_name == "simulator"  # a probe or a replay is not a graph
+                        for info in node.get_publishers_info_by_topic(topic))
+            if found or time.monotonic() > end:
+                return found
+            spin_for(node, 0.1)
     finally:
         import rclpy
 
@@ -80,8 +85,11 @@ def publish_task(text: str | bytes, wait_s: float = 10.0, namespace: str = "") -
             pub.publish(serialize_string(text))
         else:
             pub.publish(String(data=text))
-        spin_for(node, 0.3)  # let reliable delivery finish before the node goes away
-        return True
+        # A matched subscriber may not yet have matched this writer, and then drops the sample
+        # (seen under load): wait until every reader has acknowledged it, so that it is resent.
+        from rclpy.duration import Duration
+
+        return pub.wait_for_all_acked(Duration(seconds=max(wait_s, 1.0)))
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
@@ -91,8 +99,8 @@ def cmd_task(args: argparse.Namespace) -> int:
     from lexpol_nodes.qos import TOPIC_TASK, in_namespace
 
     if not publish_task(args.text, args.wait, args.namespace):
-        print(f"lexpol task: no subscriber on {in_namespace(TOPIC_TASK, args.namespace)} within "
-              f"{args.wait} s (is the graph up?)", file=sys.stderr)
+        print(f"lexpol task: no subscriber on {in_namespace(TOPIC_TASK, args.namespace)} "
+              f"received it within {args.wait} s (is the graph up?)", file=sys.stderr)
         return 1
     print(f"published: {args.text!r}")
     return 0
