@@ -353,3 +353,58 @@ def test_the_simulator_is_the_clock_and_stamps_are_sim_time(graph_factory):
         assert abs(ns(a.header.stamp) - ns(a.observation_stamp)) <= 12_500_000
     assert max(ticks) < 10**9 * 60  # sim time, not the host's epoch clock
     assert graph.alive()
+
+
+def test_tf_frames_match_the_observation_and_the_camera_is_described(graph_factory):
+    """/tf carries world -> hand, object, goal at each observation's stamp, read from it (ROS
+    quaternion order, unit); /tf_static the camera and its optical frame; every image comes with
+    a CameraInfo of its size in the optical frame."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import CameraInfo, Image
+    from tf2_msgs.msg import TFMessage
+
+    from lexpol.frames import object_quaternion
+
+    graph, probe = graph_factory({"camera_enabled": True, "camera_rate_hz": 50.0})
+    tf, static, infos, images = [], [], [], []
+    node = probe.node
+    node.create_subscription(TFMessage, "/tf", tf.append, 1000)
+    node.create_subscription(TFMessage, "/tf_static", static.append, QoSProfile(
+        depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        reliability=ReliabilityPolicy.RELIABLE))
+    node.create_subscription(CameraInfo, "/camera/camera_info", infos.append, 100)
+    node.create_subscription(Image, "/camera/image", images.append, 100)
+    publish_from_another_process("Push the puck to a goal.")
+    probe.spin_until(lambda: sum(o.task == "push-v3" and o.step > 10
+                                 for _, o in probe.observations) > 20 and infos and images
+                     and static, 60, "push-v3 steps, camera info and static frames")
+
+    def ns(t) -> int:
+        return t.sec * 10**9 + t.nanosec
+
+    by_stamp = {ns(t.transforms[0].header.stamp): {x.child_frame_id: x for x in t.transforms}
+                for t in tf}
+    checked = 0
+    for _, o in probe.observations:
+        if o.task != "push-v3" or o.step == 0 or o.done or ns(o.header.stamp) not in by_stamp:
+            continue  # a reset shares its stamp with the episode's last step (time stands)
+        frames = by_stamp[ns(o.header.stamp)]
+        assert set(frames) == {"hand", "object", "goal"}  # push has one object
+        assert all(f.header.frame_id == "world" for f in frames.values())
+        s = np.asarray(o.state)
+        for name, pos in (("hand", s[0:3]), ("object", s[4:7]), ("goal", s[36:39])):
+            t = frames[name].transform.translation
+            assert np.allclose([t.x, t.y, t.z], pos, atol=1e-6), name
+        q = frames["object"].transform.rotation
+        assert np.allclose([q.x, q.y, q.z, q.w], object_quaternion("push-v3", s[7:11]), atol=1e-6)
+        assert abs(np.linalg.norm([q.x, q.y, q.z, q.w]) - 1) < 1e-6
+        checked += 1
+    assert checked > 20
+    static_frames = {(x.header.frame_id, x.child_frame_id) for x in static[-1].transforms}
+    assert static_frames == {("world", "camera"), ("camera", "camera_optical")}
+    info, image = infos[-1], images[-1]
+    assert image.header.frame_id == info.header.frame_id == "camera_optical"
+    assert (info.width, info.height) == (image.width, image.height) == (128, 128)
+    fx, _, cx, _, fy, cy = info.k[:6]
+    assert fx == fy > 0 and (cx, cy) == (64.0, 64.0)
+    assert graph.alive()

@@ -65,6 +65,8 @@ def test_view_writes_a_verified_recording(tmp_path):
     chunks = list(rr.chunk.RrdReader(str(tmp_path / "demo.rrd")).stream().to_chunks())
     paths = {str(c.entity_path) for c in chunks}
     assert any(p.startswith("/gate/") for p in paths) and "/task" in paths
+    # the 3-D scene, from the observations: hand, its path, the object and the goal
+    assert {"/world/hand", "/world/hand_path", "/world/object", "/world/goal"} <= paths
 
 
 def test_policy_replay_matches_the_recording():
@@ -157,6 +159,11 @@ def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
     from lexpol.review import write_rerun
 
     assert write_rerun(bag, tmp_path / "killed.rrd")["/camera/image"] > 0
+    import rerun as rr
+
+    paths = {str(c.entity_path)
+             for c in rr.chunk.RrdReader(str(tmp_path / "killed.rrd")).stream().to_chunks()}
+    assert {"/world/camera", "/world/camera/optical", "/world/hand"} <= paths  # pose, frustum
 
 
 def test_replay_republishes_with_timing():

@@ -215,3 +215,26 @@ def test_lexpol_up_takes_a_ros_parameters_file(tmp_path):
     out = subprocess.run([sys.executable, "-m", "lexpol.cli", "up", "--params", "nope.yaml"],
                          cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert out.returncode != 0 and "no parameters file nope.yaml" in out.stderr
+
+
+def test_lexpol_up_keeps_discovery_on_localhost_by_default():
+    """Started from an environment that says nothing about discovery, every node of `lexpol up`
+    runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; a user's own setting is kept."""
+    for given, expected in ((None, b"LOCALHOST"), ("SUBNET", b"SUBNET")):
+        env = {k: v for k, v in os.environ.items() if k != "ROS_AUTOMATIC_DISCOVERY_RANGE"}
+        if given:
+            env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = given
+        up = subprocess.Popen([sys.executable, "-m", "lexpol.cli", "up", "--namespace",
+                               f"discovery{len(given or '')}"], cwd=ROOT, env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            end = time.monotonic() + 60
+            while len(_children(up.pid)) < 3:
+                assert time.monotonic() < end and up.poll() is None, "lexpol up did not start"
+                time.sleep(0.2)
+            for name, pid in _children(up.pid).items():
+                environ = open(f"/proc/{pid}/environ", "rb").read().split(b"\0")
+                assert b"ROS_AUTOMATIC_DISCOVERY_RANGE=" + expected in environ, name
+        finally:
+            up.send_signal(signal.SIGINT)
+            up.wait(timeout=30)

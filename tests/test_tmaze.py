@@ -93,6 +93,9 @@ def test_both_settings_run_on_a_tiny_budget(tmp_path):
     assert "| 0 |" in table and "| 1 |" in table and "+-" in table
     seed0 = tmp_path / "seed0"
     summary = json.loads((seed0 / "summary.json").read_text())
+    finished = (seed0 / "summary.json").stat().st_mtime_ns
+    assert run_seeds(cfg, [0, 1])["seeds"] == seeds["seeds"]  # resumed: nothing ran again
+    assert (seed0 / "summary.json").stat().st_mtime_ns == finished
     for name in ("experts.pt", "gate.pt", "summary.json", "gate_map.png", "curves.png"):
         assert (seed0 / name).is_file(), name
     assert set(summary["expert_success"]) == {"blue", "red"}

@@ -13,13 +13,14 @@ from pathlib import Path
 import numpy as np
 
 from lexpol.bags import BagError, read_messages
+from lexpol.frames import CAMERA_OPTICAL, scene_frames
 
 __all__ = ["PolicyReplayReport", "decode_bag", "replay_policy", "write_rerun"]
 
 KNOWN = {
     "lexpol_msgs/msg/Observation", "lexpol_msgs/msg/GatedAction", "lexpol_msgs/msg/TaskContext",
     "lexpol_msgs/msg/EpisodeSummary", "sensor_msgs/msg/JointState", "sensor_msgs/msg/Image",
-    "std_msgs/msg/String",
+    "std_msgs/msg/String", "tf2_msgs/msg/TFMessage", "sensor_msgs/msg/CameraInfo",
 }
 
 
@@ -55,8 +56,10 @@ def decode_bag(path: str | Path, topics: set[str] | None = None,
 
 def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False,
                 skipped: dict[str, int] | None = None) -> dict[str, int]:
-    """Write a Rerun recording of a bag: camera, joints, gate weights per expert, actions,
-    reward, success markers and the task text, with a saved layout. Messages of other types
+    """Write a Rerun recording of a bag: a 3-D scene (hand path, hand, objects and goal from each
+    observation, the camera's pose and frustum from /tf_static and CameraInfo), camera images,
+    joints, gate weights per expert, actions, reward, success markers and the task text, with a
+    saved layout. Messages of other types
     (``/rosout``, a user's own topics) are left out and counted in ``skipped``; returns the
     logged messages per topic."""
     import rerun as rr
@@ -67,12 +70,22 @@ def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False,
     rec.save(str(rrd))
     t0 = None
     skipped = {} if skipped is None else skipped
+    hand_path: list = []
+    episode = None
     for topic, type_name, t_ns, msg in decode_bag(bag, skipped=skipped):
         t0 = t_ns if t0 is None else t0
         rec.set_time("time", duration=(t_ns - t0) * 1e-9)
         counts[topic] += 1
         if type_name.endswith("Observation"):
             rec.set_time("step", sequence=int(msg.step))
+            if episode != (msg.task, msg.episode_id):
+                episode, hand_path = (msg.task, msg.episode_id), []
+            for f in scene_frames(msg.task, np.asarray(msg.state, np.float64)):
+                rec.log(f"world/{f.child}", rr.Points3D([f.translation], labels=[f.child],
+                                                         radii=0.01))
+                if f.child in ("hand", "agent"):
+                    hand_path.append(f.translation)
+            rec.log("world/hand_path", rr.LineStrips3D([np.asarray(hand_path)], radii=0.003))
             rec.log("reward", rr.Scalars(float(msg.reward)))
             rec.log("success", rr.Scalars(float(msg.success)))
             if msg.done:
@@ -93,6 +106,21 @@ def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False,
         elif type_name.endswith("JointState"):
             for name, q in zip(msg.name, msg.position, strict=True):
                 rec.log(f"joints/{name}", rr.Scalars(float(q)))
+        elif type_name.endswith("TFMessage") and topic.endswith("tf_static"):
+            for x in msg.transforms:  # the camera: world -> camera -> camera_optical
+                path = {"camera": "world/camera",
+                        CAMERA_OPTICAL: "world/camera/optical"}.get(x.child_frame_id)
+                if path:
+                    t, q = x.transform.translation, x.transform.rotation
+                    rec.log(path, rr.Transform3D(translation=[t.x, t.y, t.z],
+                                                 quaternion=rr.Quaternion(xyzw=[q.x, q.y, q.z,
+                                                                                q.w])),
+                            static=True)
+        elif type_name.endswith("CameraInfo"):
+            if counts[topic] == 1:  # its frustum in the 3-D view (optical frame: x right, y down)
+                rec.log("world/camera/optical", rr.Pinhole(
+                    focal_length=[msg.k[0], msg.k[4]], principal_point=[msg.k[2], msg.k[5]],
+                    width=msg.width, height=msg.height, image_plane_distance=0.1), static=True)
         elif type_name.endswith("Image"):
             img = np.frombuffer(bytes(msg.data), np.uint8).reshape(msg.height, msg.width, -1)
             rec.log("camera", rr.Image(img))
@@ -102,8 +130,9 @@ def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False,
                 f"success={msg.success} ({msg.instruction!r}), ended: "
                 f"{getattr(msg, 'end_reason', '') or 'done'}"))  # bags before end_reason
     rec.send_blueprint(rrb.Blueprint(rrb.Horizontal(
-        rrb.Vertical(rrb.Spatial2DView(origin="camera", name="camera"),
-                     rrb.TextDocumentView(origin="task", name="task"),
+        rrb.Vertical(rrb.Spatial3DView(origin="world", name="scene"),
+                     rrb.Spatial2DView(origin="camera", name="camera")),
+        rrb.Vertical(rrb.TextDocumentView(origin="task", name="task"),
                      rrb.TextLogView(origin="events", name="events")),
         rrb.Vertical(rrb.TimeSeriesView(origin="gate", name="gate weight per expert"),
                      rrb.TimeSeriesView(origin="action", name="action"),

@@ -13,6 +13,7 @@ import numpy as np
 from lexpol.catalogue import load_catalogue
 from lexpol.encoder import TextEncoder, check_task_text
 from lexpol.envs import EPISODE_STEPS, make_single_env
+from lexpol.frames import Frame, camera_frames, camera_intrinsics
 
 __all__ = ["ContextResolver", "EpisodeRunner", "ResolvedContext", "StepRecord"]
 
@@ -187,6 +188,25 @@ class EpisodeRunner:
         if not self.render_opts:
             raise RuntimeError("rendering is off for this scene")
         return self.env.render()
+
+    def _camera_id(self) -> int:
+        if not self.render_opts:
+            raise RuntimeError("rendering is off for this scene")
+        return int(self.env.unwrapped.model.camera(self._camera["camera_name"]).id)
+
+    def camera_frames(self) -> list[Frame]:
+        """``world -> camera -> camera_optical`` of the configured camera, as it is now."""
+        import mujoco
+
+        cam, data = self._camera_id(), self.env.unwrapped.data
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, data.cam_xmat[cam])
+        return camera_frames(data.cam_xpos[cam].copy(), quat)
+
+    def camera_intrinsics(self) -> tuple[float, float, float, float]:
+        """``fx, fy, cx, cy`` (pixels) of the configured camera at the configured image size."""
+        fovy = float(self.env.unwrapped.model.cam_fovy[self._camera_id()])
+        return camera_intrinsics(fovy, self._camera["width"], self._camera["height"])
 
     def close(self) -> None:
         for env in self._scenes.values():

@@ -332,6 +332,7 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
                    + TASK_TEXTS["red-then-blue"])
     zero = np.zeros(1, dtype=int)
     summary = {
+        "config": asdict(cfg),
         "simple_task_success_final": {"blue": curve[-1][1], "red": curve[-1][2]},
         "simple_task_success": dict(zip(("blue", "red"), dict((c[0], c[1:]) for c in curve)[
             e2e_step], strict=True)),
@@ -352,7 +353,8 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
 
 
 def run_seeds(cfg: TMazeConfig, seeds: list[int], end_to_end: bool = False) -> dict:
-    """Setting 1 (or 2) once per seed, each in ``out_dir/seed{N}``; writes ``seeds.md`` and
+    """Setting 1 (or 2) once per seed, each in ``out_dir/seed{N}`` (a seed already finished there
+    with the same config is not run again, so an interrupted run resumes); writes ``seeds.md`` and
     ``seeds.json`` (``e2e_seeds.*`` for setting 2) in ``out_dir`` with the per-seed figures and
     the composite's mean +- stderr. The seed whose figures stand for the experiment is the median
     one by composite success (the lower of the two middle seeds for an even count)."""
@@ -361,7 +363,13 @@ def run_seeds(cfg: TMazeConfig, seeds: list[int], end_to_end: bool = False) -> d
     run, simple = ((run_end_to_end, "simple_task_success") if end_to_end
                    else (run_experiment, "expert_success"))
     for seed in seeds:
-        s = run(replace(cfg, seed=seed, out_dir=str(out / f"seed{seed}")))
+        seed_cfg = replace(cfg, seed=seed, out_dir=str(out / f"seed{seed}"))
+        done = Path(seed_cfg.out_dir) / ("e2e_summary.json" if end_to_end else "summary.json")
+        s = json.loads(done.read_text()) if done.is_file() else {}
+        if s.get("config") == json.loads(json.dumps(asdict(seed_cfg))):
+            print(f"seed {seed}: done before with this config ({done})", flush=True)
+        else:  # a seed that has not finished with this config runs (again) from its start
+            s = run(seed_cfg)
         rows.append({"seed": seed, "simple": s[simple], "composite": s["composite_success_100"],
                      "kept_step": s["kept_step"]})
     composite = [r["composite"] for r in rows]

@@ -22,12 +22,25 @@ TOPIC_ACTION = "gated_action"
 TOPIC_JOINTS = "joint_states"
 TOPIC_IMAGE = "camera/image"
 TOPIC_EPISODE = "episode_summary"
+TOPIC_TF = "tf"
+"""world -> hand, object(s), goal per observation (tf2_msgs/TFMessage); ``/tf`` in the root
+namespace, like every graph topic ``/NS/tf`` under one (remap a tf2 listener's /tf to it)."""
+TOPIC_TF_STATIC = "tf_static"
+"""world -> camera -> camera_optical, latched, sent again when the scene changes."""
+TOPIC_CAMERA_INFO = "camera/camera_info"
 TOPIC_CLOCK = "clock"
 """The simulator's sim time (rosgraph_msgs/Clock): ``/clock`` in the root namespace; a graph
 under a namespace remaps its nodes' ``/clock`` to ``/NS/clock``."""
 # /clock as the ROS time source subscribes to it (best effort would lose ticks: keep reliable).
 CLOCK_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
                        reliability=ReliabilityPolicy.RELIABLE)
+
+# tf2's own profiles: /tf reliable with a deep queue, /tf_static latched.
+TF_QOS = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
+                    reliability=ReliabilityPolicy.RELIABLE)
+TF_STATIC_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
+                           durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                           reliability=ReliabilityPolicy.RELIABLE)
 
 # The graph's topics (relative names): ROS type name and whether the topic is latched.
 GRAPH_TOPICS = {
@@ -37,6 +50,9 @@ GRAPH_TOPICS = {
     TOPIC_ACTION: ("lexpol_msgs/msg/GatedAction", False),
     TOPIC_JOINTS: ("sensor_msgs/msg/JointState", False),
     TOPIC_IMAGE: ("sensor_msgs/msg/Image", False),
+    TOPIC_CAMERA_INFO: ("sensor_msgs/msg/CameraInfo", False),
+    TOPIC_TF: ("tf2_msgs/msg/TFMessage", False),
+    TOPIC_TF_STATIC: ("tf2_msgs/msg/TFMessage", True),
     TOPIC_EPISODE: ("lexpol_msgs/msg/EpisodeSummary", True),
 }
 

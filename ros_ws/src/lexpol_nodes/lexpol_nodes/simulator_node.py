@@ -1,7 +1,10 @@
 """Simulator node: a MetaWorld scene in MuJoCo, stepped by the gated actions it receives.
 
 Publishes:  /observation (lexpol_msgs/Observation), /joint_states (sensor_msgs/JointState),
-            /camera/image (sensor_msgs/Image, when camera_enabled), /episode_summary
+            /tf (world -> hand, object, object_2, goal; agent and goals in a T-maze, with every
+            observation), /tf_static (world -> camera -> camera_optical, latched),
+            /camera/image and /camera/camera_info (sensor_msgs, when camera_enabled; frame
+            camera_optical), /clock (rosgraph_msgs/Clock, sim time), /episode_summary
             (lexpol_msgs/EpisodeSummary: one per episode, also when a new context, a reset or
             a scene switch cuts it short; end_reason says which)
 Subscribes: /gated_action (lexpol_msgs/GatedAction), /task_context (lexpol_msgs/TaskContext)
@@ -15,31 +18,48 @@ import time
 
 import numpy as np
 from builtin_interfaces.msg import Time
+from geometry_msgs.msg import TransformStamped
 from lexpol_msgs.msg import EpisodeSummary, GatedAction, Observation, TaskContext
 from lexpol_msgs.srv import ResetEpisode, SetScene
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Image, JointState
+from sensor_msgs.msg import CameraInfo, Image, JointState
+from tf2_msgs.msg import TFMessage
 
 from lexpol.catalogue import UnknownTaskError, load_catalogue
+from lexpol.frames import CAMERA_OPTICAL, Frame, scene_frames
 from lexpol.serving import EpisodeRunner, StepRecord
 from lexpol_nodes.params import declare
 from lexpol_nodes.qos import (
     CLOCK_QOS,
     LATCHED,
     STREAM,
+    TF_QOS,
+    TF_STATIC_QOS,
     TOPIC_ACTION,
+    TOPIC_CAMERA_INFO,
     TOPIC_CLOCK,
     TOPIC_CONTEXT,
     TOPIC_EPISODE,
     TOPIC_IMAGE,
     TOPIC_JOINTS,
     TOPIC_OBSERVATION,
+    TOPIC_TF,
+    TOPIC_TF_STATIC,
 )
 from lexpol_nodes.runtime import run_node
 
 MODES = ("lockstep", "fixed_rate")
+
+
+def transform(frame: Frame, stamp: Time) -> TransformStamped:
+    msg = TransformStamped()
+    msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp, frame.parent, frame.child
+    t, q = msg.transform.translation, msg.transform.rotation
+    t.x, t.y, t.z = (float(v) for v in frame.translation)
+    q.x, q.y, q.z, q.w = (float(v) for v in frame.rotation)
+    return msg
 
 
 class SimulatorNode(Node):
@@ -94,6 +114,10 @@ class SimulatorNode(Node):
         self.obs_pub = self.create_publisher(Observation, TOPIC_OBSERVATION, STREAM)
         self.joint_pub = self.create_publisher(JointState, TOPIC_JOINTS, STREAM)
         self.image_pub = self.create_publisher(Image, TOPIC_IMAGE, STREAM)
+        self.camera_info_pub = self.create_publisher(CameraInfo, TOPIC_CAMERA_INFO, STREAM)
+        self.tf_pub = self.create_publisher(TFMessage, TOPIC_TF, TF_QOS)
+        self.tf_static_pub = self.create_publisher(TFMessage, TOPIC_TF_STATIC, TF_STATIC_QOS)
+        self.static_scene = ""  # the scene whose static frames were last sent
         self.episode_pub = self.create_publisher(EpisodeSummary, TOPIC_EPISODE, LATCHED)
         self.create_subscription(GatedAction, TOPIC_ACTION, self.on_action, STREAM)
         self.create_subscription(TaskContext, TOPIC_CONTEXT, self.on_context, LATCHED)
@@ -152,6 +176,10 @@ class SimulatorNode(Node):
         if len(self.latest_action) != self.runner.act_dim:  # a scene of another kind
             self.latest_action = np.zeros(self.runner.act_dim)
         self.get_logger().info(f"episode {rec.episode_id}: {rec.task}")
+        if rec.task != self.static_scene and self.runner.render_opts:
+            self.static_scene = rec.task
+            self.tf_static_pub.publish(TFMessage(transforms=[
+                transform(f, self.sim_stamp()) for f in self.runner.camera_frames()]))
         self.publish(rec)
         return rec
 
@@ -165,6 +193,8 @@ class SimulatorNode(Node):
                           done=rec.done)
         msg.header.stamp, msg.header.frame_id = now, "world"
         self.obs_pub.publish(msg)
+        self.tf_pub.publish(TFMessage(transforms=[transform(f, now)
+                                                  for f in scene_frames(rec.task, rec.state)]))
         wall = time.monotonic()
         self.last_publish = wall
         if wall - self.last_joints >= self.joint_period:
@@ -178,8 +208,15 @@ class SimulatorNode(Node):
             rgb = self.runner.render()
             img = Image(height=rgb.shape[0], width=rgb.shape[1], encoding="rgb8",
                         step=rgb.shape[1] * 3, data=rgb.tobytes())
-            img.header.stamp, img.header.frame_id = now, "camera"
+            img.header.stamp, img.header.frame_id = now, CAMERA_OPTICAL
             self.image_pub.publish(img)
+            fx, fy, cx, cy = self.runner.camera_intrinsics()
+            info = CameraInfo(height=img.height, width=img.width, distortion_model="plumb_bob",
+                              d=[0.0] * 5, k=[fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0],
+                              r=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+                              p=[fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0])
+            info.header = img.header
+            self.camera_info_pub.publish(info)
 
     def advance(self, action: np.ndarray) -> None:
         rec = self.runner.step(action)
