@@ -280,3 +280,113 @@ def test_view_leaves_out_types_it_does_not_review_and_says_so(tmp_path):
     assert out.returncode == 0, out.stderr
     assert "left out (types lexpol does not review): /rosout (rcl_interfaces/msg/Log) 4" \
         in out.stdout
+
+
+def _mcap_topics(file: Path) -> dict[str, int]:
+    """Messages per topic of one .mcap file, read on its own with the mcap library."""
+    from mcap.reader import make_reader
+
+    counts: dict[str, int] = {}
+    with open(file, "rb") as f:
+        for _, channel, _ in make_reader(f).iter_messages():
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    return counts
+
+
+def test_record_takes_topics_by_pattern_with_their_qos_and_splits_keep_latched(tmp_path):
+    """`lexpol record -e` records the discovered topics it finds (/tf, /tf_static and a user's
+    best-effort topic), each with its publishers' QoS and type hash, and nothing else; the
+    graph's recorder with split:=episode writes one file per episode into one bag, each file
+    holding the latched context and static frames on its own."""
+    import yaml
+    from graph_helpers import Probe, publish_from_another_process
+    from lexpol_nodes.graph import Graph
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import String
+
+    from lexpol.bags import installed_type_hash
+
+    graph = Graph(str(COMMITTED_BUNDLE), sim_params={"camera_enabled": True}, log_dir=tmp_path,
+                  record={"output_dir": str(tmp_path), "bag_name": "episodes",
+                          "split": "episode"})
+    probe = Probe()
+    chatter = probe.node.create_publisher(String, "/chatter", QoSProfile(
+        depth=5, reliability=ReliabilityPolicy.BEST_EFFORT))
+    record = subprocess.Popen([sys.executable, "-m", "lexpol.cli", "record", "-e",
+                               "^/(tf|tf_static|chatter)$", "-x", "static", "-o",
+                               str(tmp_path / "pattern")], cwd=ROOT,
+                              stdout=subprocess.DEVNULL, stderr=open(tmp_path / "record.log", "w"))
+    try:
+        probe.spin_until(lambda: probe.node.count_subscribers("/task_description") >= 2
+                         and probe.node.count_subscribers("/tf") >= 1
+                         and chatter.get_subscription_count() >= 1, 90,
+                         "the graph and both recorders")
+        for i in range(20):
+            chatter.publish(String(data=f"hello {i}"))
+            time.sleep(0.05)
+        publish_from_another_process("Reach a goal position.")
+        probe.spin_until(lambda: len({o.episode_id for _, o in probe.observations}) >= 4, 90,
+                         "four episodes")
+    finally:
+        record.send_signal(signal.SIGINT)
+        record.wait(timeout=30)
+        probe.close()
+        graph.stop()
+    # -e/-x: /tf and /chatter, not /tf_static (excluded) and no graph topic
+    pattern = tmp_path / "pattern"
+    info = bag_info(pattern)
+    assert set(info["topics"]) == {"/tf", "/chatter"}, info["topics"]
+    assert info["topics"]["/chatter"]["count"] >= 10
+    meta = yaml.safe_load((pattern / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    by_name = {t["topic_metadata"]["name"]: t["topic_metadata"]
+               for t in meta["topics_with_message_count"]}
+    assert by_name["/chatter"]["offered_qos_profiles"][0]["reliability"] == "best_effort"
+    assert by_name["/tf"]["offered_qos_profiles"][0]["reliability"] == "reliable"
+    assert by_name["/tf"]["type_description_hash"] == installed_type_hash("tf2_msgs/msg/TFMessage")
+    tf = [m for topic, _, m in anyreader_messages(pattern) if topic == "/tf"]
+    assert {x.child_frame_id for x in tf[-1].transforms} >= {"hand", "object", "goal"}
+    # split:=episode: one bag, a file per episode, each with the latched topics
+    bag = tmp_path / "episodes"
+    files = bag_info(bag)["files"]
+    assert len(files) >= 3 and files[:3] == [f"episodes_{i}.mcap" for i in range(3)]
+    for name in files[1:-1]:
+        counts = _mcap_topics(bag / name)
+        for latched in ("/task_context", "/tf_static", "/episode_summary"):
+            assert counts.get(latched, 0) >= 1, (name, latched, counts)
+        assert counts["/observation"] > 0
+    whole = anyreader_messages(bag)  # the independent reader takes the files as one bag
+    assert sum(t == "/observation" for t, _, _ in whole) == bag_info(bag)["topics"][
+        "/observation"]["count"]
+
+
+def test_a_bag_is_never_overwritten(tmp_path):
+    w = BagWriter(tmp_path / "b")
+    w.add_topic("/x", "std_msgs/msg/String")
+    w.close()
+    with pytest.raises(BagError, match="already holds a bag"):
+        BagWriter(tmp_path / "b")
+    with pytest.raises(BagError, match="compression 'gzip'"):
+        BagWriter(tmp_path / "c", compression="gzip")
+
+
+def test_a_size_limit_splits_files_and_each_file_keeps_the_latched_topics(tmp_path):
+    """max_file_bytes starts the next file of the same bag; the latched topic's last message is
+    written again at the start of each; the whole bag reads back in order, every file counted."""
+    from lexpol_nodes.qos import serialize_string
+
+    w = BagWriter(tmp_path / "sized", compression="none", max_file_bytes=4000)
+    w.add_topic("/latched", "std_msgs/msg/String", latched=True)
+    w.add_topic("/data", "std_msgs/msg/String")
+    w.write("/latched", serialize_string(b"context 1"), 1)
+    for i in range(200):
+        w.write("/data", serialize_string(f"message {i:03d} ".encode() * 4), 10 + i)
+    w.close()
+    info = bag_info(tmp_path / "sized")
+    files = info["files"]
+    assert len(files) >= 3
+    for name in files:
+        assert _mcap_topics(tmp_path / "sized" / name).get("/latched") == 1, name
+    data = [m for m in read_messages(tmp_path / "sized") if m.topic == "/data"]
+    assert len(data) == info["topics"]["/data"]["count"] == 200
+    assert [m.log_time_ns for m in data] == list(range(10, 210))
+    assert info["topics"]["/latched"]["count"] == len(files)

@@ -24,10 +24,12 @@ __all__ = [
     "BagError",
     "BagMessage",
     "BagWriter",
+    "TopicFilter",
     "bag_info",
     "mcap_files",
     "msg_definition",
     "read_messages",
+    "installed_type_hash",
     "repair",
 ]
 
@@ -38,19 +40,36 @@ BUILTIN_TYPES = {
 }
 
 
+COMPRESSION = {"zstd": "ZSTD", "lz4": "LZ4", "none": "NONE", "": "NONE"}
+"""Chunk compression names (rosbag2's ``--compression-format zstd``; MCAP also has lz4)."""
+
+
 class BagError(ValueError):
     """A file or directory that is not a readable bag, or a message type that is unknown."""
 
 
-def _msg_file(type_name: str) -> Path:
+def _msg_file(type_name: str, suffix: str = ".msg") -> Path:
     pkg, _, name = type_name.replace("/msg/", "/").partition("/")
     prefixes = [p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
     for prefix in prefixes:
-        path = Path(prefix) / "share" / pkg / "msg" / f"{name}.msg"
+        path = Path(prefix) / "share" / pkg / "msg" / f"{name}{suffix}"
         if path.is_file():
             return path
-    raise BagError(f"unknown message type {type_name!r}: no {pkg}/msg/{name}.msg under "
+    raise BagError(f"unknown message type {type_name!r}: no {pkg}/msg/{name}{suffix} under "
                    f"AMENT_PREFIX_PATH ({len(prefixes)} prefixes)")
+
+
+def installed_type_hash(type_name: str) -> str:
+    """The installed type's RIHS01 hash (from rosidl's ``.json`` beside its ``.msg``), as
+    publishers announce it and rosbag2 writes it into ``metadata.yaml``; '' when not found."""
+    import json
+
+    try:
+        hashes = json.loads(_msg_file(type_name, ".json").read_text())["type_hashes"]
+    except (BagError, KeyError, ValueError):
+        return ""
+    full = type_name if "/msg/" in type_name else type_name.replace("/", "/msg/", 1)
+    return next((h["hash_string"] for h in hashes if h["type_name"] == full), "")
 
 
 def _field_types(text: str, pkg: str) -> list[str]:
@@ -98,56 +117,114 @@ def qos_profiles(latched: bool) -> list[dict]:
 
 
 class BagWriter:
-    """Writes one rosbag2-compatible MCAP bag directory.
+    """Writes one rosbag2-compatible MCAP bag directory, in one file or split into several.
 
-    :param path: the bag directory (created; must not hold a bag already).
+    :param path: the bag directory (created; must not hold a bag already: nothing recorded is
+        overwritten).
     :param compression: ``zstd`` (default), ``lz4`` or ``none``.
     :param flush_period: longest time in seconds between chunk flushes to disk.
+    :param max_file_bytes: start the next file (``NAME_1.mcap``, ...) once the open one holds
+        this many bytes of messages before compression (0: no size limit), as rosbag2's
+        ``--max-bag-size``.
+    :param max_file_seconds: start the next file once the open one spans this long (0: none).
+
+    Every file carries every topic, and a latched topic's last message is written again at the
+    start of each new file (with its original log time), so a file read on its own still has
+    the current context.
     """
 
-    def __init__(self, path: str | Path, compression: str = "zstd",
-                 flush_period: float = 1.0) -> None:
-        from mcap.writer import CompressionType, Writer
+    def __init__(self, path: str | Path, compression: str = "zstd", flush_period: float = 1.0,
+                 max_file_bytes: int = 0, max_file_seconds: float = 0.0) -> None:
+        from mcap.writer import CompressionType
 
         self.path = Path(path)
-        if (self.path / "metadata.yaml").exists():
-            raise BagError(f"{self.path} already holds a bag")
+        if (self.path / "metadata.yaml").exists() or any(self.path.glob("*.mcap")):
+            raise BagError(f"{self.path} already holds a bag; choose another name")
+        if compression not in COMPRESSION:
+            raise BagError(f"compression {compression!r}: use one of {sorted(COMPRESSION)}")
         self.path.mkdir(parents=True, exist_ok=True)
-        self.file_path = self.path / f"{self.path.name}_0.mcap"
-        self._file = open(self.file_path, "wb")  # closed in close()
-        kinds = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
-                 "none": CompressionType.NONE}
-        self._writer = Writer(self._file, compression=kinds[compression])
-        self._writer.start(profile="ros2", library="lexpol")
+        self._compression = getattr(CompressionType, COMPRESSION[compression])
         self.flush_period = flush_period
+        self.max_file_bytes, self.max_file_seconds = max_file_bytes, max_file_seconds
+        self._topics: dict[str, tuple[str, bool, dict]] = {}  # type, latched, channel metadata
+        self._latest_latched: dict[str, tuple[int, bytes]] = {}
+        self._counts: dict[str, int] = {}
+        self.file_index = -1
+        self.closed = False
+        self._open_file()
+
+    def _open_file(self) -> None:
+        from mcap.writer import Writer
+
+        self.file_index += 1
+        self.file_path = self.path / f"{self.path.name}_{self.file_index}.mcap"
+        self._file = open(self.file_path, "wb")  # closed in split() or close()
+        self._writer = Writer(self._file, compression=self._compression)
+        self._writer.start(profile="ros2", library="lexpol")
+        self._file_start = time.monotonic()
+        self._file_bytes = 0
         self._last_flush = time.monotonic()
         self._channels: dict[str, int] = {}
-        self._types: dict[str, str] = {}
-        self._counts: dict[str, int] = {}
-        self.closed = False
+        self._schemas: dict[str, int] = {}
+        for topic in self._topics:
+            self._register(topic)
+        for topic, (log_time, data) in self._latest_latched.items():
+            self._add(topic, data, log_time)
 
-    def add_topic(self, topic: str, type_name: str, latched: bool = False) -> None:
+    def _register(self, topic: str) -> None:
+        type_name, _, meta = self._topics[topic]
+        if type_name not in self._schemas:
+            self._schemas[type_name] = self._writer.register_schema(
+                type_name, "ros2msg", msg_definition(type_name).encode())
+        self._channels[topic] = self._writer.register_channel(topic, "cdr",
+                                                              self._schemas[type_name], meta)
+
+    def add_topic(self, topic: str, type_name: str, latched: bool = False,
+                  qos: list[dict] | None = None, type_hash: str = "") -> None:
         """Declare ``topic`` carrying ``type_name`` (``pkg/msg/Type``) before writing to it.
 
         :param latched: the topic is transient local (players should re-offer it that way).
+        :param qos: the QoS profiles its publishers offer (rosbag2's dicts); by default a
+            reliable one, transient local when ``latched``.
+        :param type_hash: the type's RIHS01 hash as the publishers announce it (default: the
+            installed type's).
         """
-        if topic in self._channels:
+        if topic in self._topics:
             return
-        schema = self._writer.register_schema(type_name, "ros2msg",
-                                              msg_definition(type_name).encode())
-        meta = {"offered_qos_profiles": yaml.safe_dump(qos_profiles(latched))}
-        self._channels[topic] = self._writer.register_channel(topic, "cdr", schema, meta)
-        self._types[topic] = type_name
+        meta = {"offered_qos_profiles": yaml.safe_dump(qos or qos_profiles(latched))}
+        type_hash = type_hash or installed_type_hash(type_name)
+        if type_hash:
+            meta["topic_type_hash"] = type_hash
+        self._topics[topic] = (type_name, latched, meta)
+        self._register(topic)
         self._counts[topic] = 0
 
-    def write(self, topic: str, data: bytes, log_time_ns: int | None = None) -> None:
-        """Append one serialized CDR message."""
-        now = time.time_ns() if log_time_ns is None else log_time_ns
-        channel = self._channels[topic]
-        self._writer.add_message(channel, log_time=now, data=data, publish_time=now,
-                                 sequence=self._counts[topic])
+    def _add(self, topic: str, data: bytes, log_time: int) -> None:
+        self._writer.add_message(self._channels[topic], log_time=log_time, data=data,
+                                 publish_time=log_time, sequence=self._counts[topic])
         self._counts[topic] += 1
-        self.maybe_flush()
+        self._file_bytes += len(data) + 31  # the record's own fields
+
+    def write(self, topic: str, data: bytes, log_time_ns: int | None = None) -> None:
+        """Append one serialized CDR message (in the next file when the open one is full)."""
+        now = time.time_ns() if log_time_ns is None else log_time_ns
+        if self._topics[topic][1]:
+            self._latest_latched[topic] = (now, data)
+        self._add(topic, data, now)
+        if ((self.max_file_bytes and self._file_bytes >= self.max_file_bytes)
+                or (self.max_file_seconds
+                    and time.monotonic() - self._file_start >= self.max_file_seconds)):
+            self.split()
+        else:
+            self.maybe_flush()
+
+    def split(self) -> Path:
+        """Finish the open file and continue in the next one; returns the finished file."""
+        done = self.file_path
+        self._writer.finish()
+        self._file.close()
+        self._open_file()
+        return done
 
     def maybe_flush(self) -> None:
         """Flush the open chunk to disk when ``flush_period`` has passed since the last flush."""
@@ -172,6 +249,33 @@ class BagWriter:
             self.closed = True
             write_metadata(self.path)
         return self.path
+
+
+@dataclass(frozen=True)
+class TopicFilter:
+    """Which discovered topics a recorder takes, as ``ros2 bag record`` chooses them: every
+    topic (``-a``), the ones named, and the ones a regular expression finds (``-e``, searched
+    anywhere in the full name), less those the exclude expression finds (``-x``)."""
+
+    topics: frozenset[str] = frozenset()
+    """Full topic names."""
+    regex: str = ""
+    exclude_regex: str = ""
+    all_topics: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("regex", "exclude_regex"):
+            try:
+                re.compile(getattr(self, name))
+            except re.error as e:
+                raise BagError(f"{name} {getattr(self, name)!r} is not a regular expression: "
+                               f"{e}") from None
+
+    def takes(self, topic: str) -> bool:
+        if self.exclude_regex and re.search(self.exclude_regex, topic):
+            return False
+        return (self.all_topics or topic in self.topics
+                or bool(self.regex and re.search(self.regex, topic)))
 
 
 @dataclass(frozen=True)
@@ -241,14 +345,6 @@ def _by_split_index(files) -> list[Path]:
     return sorted(files, key=key)
 
 
-def _mcap_file(path: str | Path) -> Path:
-    """The bag's one ``.mcap`` file; a bag split into several is refused by name."""
-    files = mcap_files(path)
-    if len(files) > 1:
-        raise BagError(f"{path} has {len(files)} files; this operation takes one at a time")
-    return files[0]
-
-
 def _file_messages(file: Path, topics: set[str] | None, bag: Path) -> Iterator[BagMessage]:
     from mcap.reader import make_reader
 
@@ -291,7 +387,7 @@ def _summarise(file: Path) -> dict:
         schema = summary.schemas.get(ch.schema_id)
         qos = yaml.safe_load(ch.metadata.get("offered_qos_profiles", "") or "[]") or []
         topics[ch.topic] = {"type": schema.name if schema else "", "count": counts.get(cid, 0),
-                            "qos": qos}
+                            "qos": qos, "type_hash": ch.metadata.get("topic_type_hash", "")}
     stats = summary.statistics
     return {"topics": topics, "start": stats.message_start_time if stats else 0,
             "end": stats.message_end_time if stats else 0,
@@ -326,7 +422,8 @@ def write_metadata(bag_dir: str | Path) -> Path:
         "message_count": whole["count"],
         "topics_with_message_count": [
             {"topic_metadata": {"name": name, "type": t["type"], "serialization_format": "cdr",
-                                "offered_qos_profiles": t["qos"], "type_description_hash": ""},
+                                "offered_qos_profiles": t["qos"],
+                                "type_description_hash": t.get("type_hash", "")},
              "message_count": t["count"]}
             for name, t in sorted(topics.items())],
         "compression_format": "",
@@ -378,14 +475,36 @@ class RepairReport:
 
 
 def repair(bag_dir: str | Path) -> RepairReport:
-    """Rebuild a bag whose recorder died: keep every readable record, rewrite index, summary
-    and ``metadata.yaml``. The original file is kept as ``*.mcap.orig``."""
+    """Rebuild a bag whose recorder died: every file without a summary (the one open at the
+    crash) keeps each readable record and gets its index and summary again (the original is
+    kept as ``*.mcap.orig``); then ``metadata.yaml`` is rewritten for all files."""
+    bag_dir = Path(bag_dir)
+    files = _by_split_index(bag_dir.glob("*.mcap"))
+    if not files:
+        raise BagError(f"{bag_dir} is not a bag: no .mcap file in it")
+    counts: dict[str, int] = {}
+    lost = 0
+    for file in files:
+        try:
+            topics = _summarise(_check_mcap(file))["topics"]
+            part = {name: t["count"] for name, t in topics.items()}
+        except Exception:  # no summary: the file the recorder was writing
+            part, torn = _rebuild(file)
+            lost += torn
+        for topic, n in part.items():
+            counts[topic] = counts.get(topic, 0) + n
+    if not sum(counts.values()):
+        raise BagError(f"{bag_dir}: no readable message to recover")
+    write_metadata(bag_dir)
+    return RepairReport(sum(counts.values()), counts, lost)
+
+
+def _rebuild(file: Path) -> tuple[dict[str, int], int]:
+    """Rewrite ``file`` from its readable records; per-topic counts and the bytes lost."""
     from mcap.records import Channel, Message, Schema
     from mcap.stream_reader import StreamReader
     from mcap.writer import CompressionType, Writer
 
-    bag_dir = Path(bag_dir)
-    file = _mcap_file(bag_dir)
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
     messages: list[Message] = []
@@ -404,8 +523,6 @@ def repair(bag_dir: str | Path) -> RepairReport:
                 read_upto = f.tell()
         except Exception:  # the torn tail (mcap, zstd or lz4 error)
             pass
-    if not messages:
-        raise BagError(f"{file}: no readable message to recover")
     tmp = file.with_suffix(".mcap.tmp")
     counts: dict[str, int] = {}
     with open(tmp, "wb") as out:
@@ -426,5 +543,4 @@ def repair(bag_dir: str | Path) -> RepairReport:
         w.finish()
     file.rename(file.with_suffix(".mcap.orig"))
     tmp.rename(file)
-    write_metadata(bag_dir)
-    return RepairReport(sum(counts.values()), counts, max(0, size - read_upto))
+    return counts, max(0, size - read_upto)

@@ -1,4 +1,5 @@
-"""The ROS side of the ``lexpol`` command: ``up``, ``task``, ``topic``, ``replay`` and ``demo``.
+"""The ROS side of the ``lexpol`` command: ``up``, ``task``, ``topic``, ``record``, ``replay``
+and ``demo``.
 
 ``lexpol`` finds these through the ``lexpol.commands`` entry point that this package declares,
 so the library never imports ROS; they are there when the built workspace is sourced
@@ -11,6 +12,7 @@ import os
 
 from lexpol_nodes.demo import cmd_demo
 from lexpol_nodes.graph import BUNDLE_HELP, cmd_up, default_bundle
+from lexpol_nodes.record import add_parser as add_record_parser
 from lexpol_nodes.replay import cmd_replay
 from lexpol_nodes.topic_tools import cmd_task, cmd_topic
 
@@ -23,7 +25,8 @@ def add_subcommands(sub) -> None:
     u.add_argument("--task", default="reach-v3", help="initial scene")
     u.add_argument("--record", metavar="DIR", help="also run the recorder, writing bags to DIR")
     u.add_argument("--split", choices=["session", "episode"], default="session",
-                   help="with --record: one bag, or one per episode")
+                   help="with --record: one file, or the next file of the bag after each "
+                        "episode (the latched context is written again into each)")
     u.add_argument("--namespace", default="", metavar="NS",
                    help="put every node and topic under /NS (two graphs on one domain)")
     u.add_argument("--params", metavar="FILE.yaml",
@@ -43,6 +46,7 @@ def add_subcommands(sub) -> None:
     tp.add_argument("--max-array", type=int, default=8, help="echo: array items shown")
     tp.add_argument("--discovery", type=float, default=1.5, help="seconds of DDS discovery")
     tp.set_defaults(func=cmd_topic)
+    add_record_parser(sub)
     r = sub.add_parser("replay", help="republish a bag with its timing (like ros2 bag play)")
     r.add_argument("bag")
     r.add_argument("--rate", type=float, default=1.0, help="playback speed factor")

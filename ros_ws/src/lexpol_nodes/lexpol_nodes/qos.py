@@ -57,6 +57,19 @@ GRAPH_TOPICS = {
 }
 
 
+def rosbag2_qos(profile: QoSProfile) -> dict:
+    """A QoS profile as rosbag2 writes it into ``offered_qos_profiles``."""
+    def duration(d) -> dict:
+        return {"sec": d.nanoseconds // 10**9, "nsec": d.nanoseconds % 10**9}
+
+    return {"history": profile.history.name.lower(), "depth": profile.depth,
+            "reliability": profile.reliability.name.lower(),
+            "durability": profile.durability.name.lower(), "deadline": duration(profile.deadline),
+            "lifespan": duration(profile.lifespan), "liveliness": profile.liveliness.name.lower(),
+            "liveliness_lease_duration": duration(profile.liveliness_lease_duration),
+            "avoid_ros_namespace_conventions": profile.avoid_ros_namespace_conventions}
+
+
 def message_class(type_name: str):
     """The Python class of a ROS message type ``pkg/msg/Type``."""
     pkg, kind, name = type_name.split("/")
