@@ -390,3 +390,30 @@ def test_a_size_limit_splits_files_and_each_file_keeps_the_latched_topics(tmp_pa
     assert len(data) == info["topics"]["/data"]["count"] == 200
     assert [m.log_time_ns for m in data] == list(range(10, 210))
     assert info["topics"]["/latched"]["count"] == len(files)
+
+
+def test_replay_from_an_offset_sends_the_latched_context_first():
+    """--start-offset skips what came before, except each latched topic's last message."""
+    from graph_helpers import Probe
+
+    info = bag_info(SAMPLE)
+    offset = (info["end"] - info["start"]) / 2e9
+    cut = info["start"] + round(offset * 1e9)
+    later = sum(m.log_time_ns >= cut for m in read_messages(SAMPLE, {"/observation"}))
+    earlier_context = [m for m in read_messages(SAMPLE, {"/task_context"})
+                       if m.log_time_ns < cut]
+    assert earlier_context and 0 < later < info["topics"]["/observation"]["count"]
+    probe = Probe()
+    try:
+        out = subprocess.run([sys.executable, "-m", "lexpol.cli", "replay", str(SAMPLE),
+                              "--topics", "/observation", "/task_context", "--rate", "4",
+                              "--start-offset", str(offset), "--wait-for-subscribers", "20"],
+                             cwd=ROOT, capture_output=True, text=True, timeout=120)
+        assert out.returncode == 0, out.stderr
+        probe.spin_until(lambda: len(probe.observations) >= later and probe.contexts, 30,
+                         "the observations after the offset")
+        time.sleep(0.5)
+        assert len(probe.observations) == later
+        assert probe.contexts[0][0] <= probe.observations[0][0]  # the context came first
+    finally:
+        probe.close()

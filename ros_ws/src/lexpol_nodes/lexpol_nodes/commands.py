@@ -51,6 +51,9 @@ def add_subcommands(sub) -> None:
     r.add_argument("bag")
     r.add_argument("--rate", type=float, default=1.0, help="playback speed factor")
     r.add_argument("--loop", action="store_true", help="play again and again")
+    r.add_argument("--start-offset", type=float, default=0.0, metavar="SECONDS",
+                   help="start this far into the bag (latched topics' last earlier message "
+                        "is played first)")
     r.add_argument("--topics", nargs="+", help="only these topics")
     r.add_argument("--clock", action="store_true",
                    help="also publish /clock with the recorded time (like ros2 bag play --clock)")

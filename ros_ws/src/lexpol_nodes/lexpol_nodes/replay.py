@@ -43,13 +43,44 @@ def cmd_replay(args: argparse.Namespace) -> int:
         print(f"lexpol replay: error: {args.bag} has no messages {wanted}; its topics: {known}",
               file=sys.stderr)
         return 2
+    from lexpol.bags import bag_info
+
+    recorded = bag_info(args.bag)["topics"]
+
+    def latched(topic: str) -> bool:  # as recorded (offered QoS), else as the graph has it
+        qos = recorded.get(topic, {}).get("qos") or []
+        if qos:
+            return any(q.get("durability") == "transient_local" for q in qos)
+        return GRAPH_TOPICS.get(graph_topic(topic), ("", False))[1]
+
     node = make_node("lexpol_replay")
     pubs = {}
     for m in messages:
-        if m.topic not in pubs:
-            latched = GRAPH_TOPICS.get(graph_topic(m.topic), ("", False))[1]
+        if m.topic in pubs:
+            continue
+        try:
             pubs[m.topic] = node.create_publisher(message_class(m.type_name), m.topic,
-                                                  LATCHED if latched else STREAM)
+                                                  LATCHED if latched(m.topic) else STREAM)
+        except (ImportError, AttributeError, ValueError):
+            pubs[m.topic] = None
+            print(f"lexpol replay: {m.topic} ({m.type_name}) is not replayed: the type is not "
+                  "installed here", file=sys.stderr)
+    skipped = {t for t, p in pubs.items() if p is None}
+    messages = [m for m in messages if m.topic not in skipped]
+    if messages and args.start_offset > 0:  # each latched topic's last earlier message first
+        from dataclasses import replace
+
+        start = messages[0].log_time_ns + round(args.start_offset * 1e9)
+        before = {m.topic: replace(m, log_time_ns=start) for m in messages
+                  if m.log_time_ns < start and latched(m.topic)}
+        messages = list(before.values()) + [m for m in messages if m.log_time_ns >= start]
+    if not messages:
+        print(f"lexpol replay: error: nothing to replay (types not installed: {sorted(skipped)}"
+              f", --start-offset {args.start_offset} s)", file=sys.stderr)
+        node.destroy_node()
+        rclpy.try_shutdown()
+        return 2
+    pubs = {t: p for t, p in pubs.items() if p is not None}
     clock = None
     if args.clock:  # like ros2 bag play --clock: the recorded time, for use_sim_time nodes
         from builtin_interfaces.msg import Time
