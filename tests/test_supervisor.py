@@ -238,3 +238,44 @@ def test_lexpol_up_keeps_discovery_on_localhost_by_default():
         finally:
             up.send_signal(signal.SIGINT)
             up.wait(timeout=30)
+
+
+def test_the_launch_file_starts_what_lexpol_up_starts():
+    """No `ros2 launch` here (launch is not on PyPI), so the launch file is read: its arguments
+    are `lexpol up`'s options with the same defaults, and its only nodes are the ones
+    `node_parameters` gives, the function `lexpol up`'s Graph starts from, with the same
+    namespace remaps and respawn."""
+    import ast
+
+    from lexpol.cli import build_parser
+    from lexpol_nodes.graph import Graph, default_bundle, namespace_remaps, node_parameters
+
+    tree = ast.parse((ROOT / "ros_ws/src/lexpol_nodes/launch/lexpol.launch.py").read_text())
+    table = next(n.value for n in tree.body if isinstance(n, ast.Assign)
+                 and getattr(n.targets[0], "id", "") == "ARGUMENTS")
+    launch_defaults = {k.value: v.elts[0] for k, v in zip(table.keys, table.values, strict=True)}
+    sub = next(a for a in build_parser()._actions if a.dest == "command" or a.choices)
+    up = sub.choices["up"]
+    up_options = {a.dest: a.default for a in up._actions if a.dest not in ("help", "func")}
+    renamed = {"params_file": "params"}
+    assert {renamed.get(k, k) for k in launch_defaults} == set(up_options)
+    for name, default in launch_defaults.items():
+        expected = up_options[renamed.get(name, name)]
+        if isinstance(default, ast.Constant):
+            assert default.value == (expected or ""), name
+        else:
+            assert ast.unparse(default) == "default_bundle()" and expected == default_bundle()
+    nodes = [n for n in ast.walk(tree) if isinstance(n, ast.Call)
+             and getattr(n.func, "id", "") == "Node"]
+    loop = next(n for n in ast.walk(tree) if isinstance(n, ast.For))
+    assert len(nodes) == 1 and nodes[0] in list(ast.walk(loop))
+    assert "node_parameters(" in ast.unparse(loop.iter)
+    keywords = {k.arg: ast.unparse(k.value) for k in nodes[0].keywords}
+    assert keywords["remappings"] == "namespace_remaps(arg['namespace'])"
+    assert keywords["respawn"] == "True"
+    # and Graph starts exactly those nodes with those parameters and remaps
+    record = {"output_dir": "bags", "split": "episode"}
+    assert list(node_parameters("b", "reach-v3", record=record)) == [
+        "recorder_node", "context_node", "gating_policy_node", "simulator_node"]
+    assert namespace_remaps("arm1") == [("/clock", "/arm1/clock")] and namespace_remaps("") == []
+    assert Graph.__init__.__code__.co_names.count("node_parameters") == 1

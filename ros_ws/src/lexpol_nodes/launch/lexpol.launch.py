@@ -1,20 +1,39 @@
-"""ros2 launch lexpol_nodes lexpol.launch.py bundle:=/path/to/bundle (full ROS installs)."""
+"""``ros2 launch lexpol_nodes lexpol.launch.py [bundle:=DIR] [task:=reach-v3] [record:=DIR]
+[split:=episode] [namespace:=NS] [params_file:=FILE.yaml]`` (full ROS installs): the graph that
+``lexpol up`` starts, from the same :func:`lexpol_nodes.graph.node_parameters`, with the same
+namespace remaps and respawn."""
 
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument
-from launch.substitutions import LaunchConfiguration
+from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch_ros.actions import Node
+
+from lexpol_nodes.graph import RESPAWN_BACKOFF_S, default_bundle, namespace_remaps, node_parameters
+
+ARGUMENTS = {
+    "bundle": (default_bundle(), "policy bundle directory or committed bundle name"),
+    "task": ("reach-v3", "initial scene"),
+    "record": ("", "also run the recorder, writing bags to this directory"),
+    "split": ("session", "with record: session (one file) or episode"),
+    "namespace": ("", "put every node and topic under /NAMESPACE"),
+    "params_file": ("", "a ROS parameters file; its values win"),
+}
+
+
+def launch_nodes(context):
+    arg = {name: context.launch_configurations[name] for name in ARGUMENTS}
+    record = {"output_dir": arg["record"], "split": arg["split"]} if arg["record"] else None
+    nodes = []
+    for module, params in node_parameters(arg["bundle"], arg["task"], record=record).items():
+        nodes.append(Node(package="lexpol_nodes", executable=module,
+                          namespace=arg["namespace"].strip("/") or None,
+                          parameters=[params] + ([arg["params_file"]] if arg["params_file"]
+                                                 else []),
+                          remappings=namespace_remaps(arg["namespace"]),
+                          respawn=True, respawn_delay=RESPAWN_BACKOFF_S[0], output="screen"))
+    return nodes
 
 
 def generate_launch_description():
-    bundle = LaunchConfiguration("bundle")
-    task = LaunchConfiguration("task")
-    return LaunchDescription([
-        DeclareLaunchArgument("bundle", description="policy bundle directory"),
-        DeclareLaunchArgument("task", default_value="reach-v3", description="initial scene"),
-        Node(package="lexpol_nodes", executable="context_node", name="context"),
-        Node(package="lexpol_nodes", executable="gating_policy_node", name="gating_policy",
-             parameters=[{"bundle": bundle}]),
-        Node(package="lexpol_nodes", executable="simulator_node", name="simulator",
-             parameters=[{"task": task}]),
-    ])
+    return LaunchDescription(
+        [DeclareLaunchArgument(name, default_value=default, description=doc)
+         for name, (default, doc) in ARGUMENTS.items()] + [OpaqueFunction(function=launch_nodes)])

@@ -21,7 +21,6 @@ from pathlib import Path
 from lexpol import tmaze_env
 from lexpol_nodes.runtime import SUPERVISED_ENV
 
-NODES = ("context_node", "gating_policy_node", "simulator_node")
 BUNDLE_HELP = ("policy bundle: a directory, or a committed bundle's name (mt10-scripted-gate, "
                "the default; mt10-lexpol-sac: end-to-end LEXPOL trained by SAC)")
 
@@ -53,6 +52,34 @@ def _bundle_benchmark(bundle: str) -> str | None:
     return load_catalogue().benchmark_of(tasks)
 
 
+def node_parameters(bundle: str, task: str = "reach-v3", sim_params: dict | None = None,
+                    record: dict | None = None) -> dict[str, dict]:
+    """The graph's nodes (their ``lexpol_nodes`` module names, in start order) and the
+    parameters each gets: what ``lexpol up`` starts and what ``lexpol.launch.py`` launches."""
+    params = {  # every node but the clock's source runs on sim time
+        "context_node": {"use_sim_time": True},
+        "gating_policy_node": {"bundle": bundle, "use_sim_time": True},
+        "simulator_node": {"task": task} | (sim_params or {}),
+    }
+    tasks = _bundle_benchmark(bundle)
+    if tasks and tasks != "MT10":  # texts resolve to the tasks the bundle knows (MT50, ...)
+        params["context_node"]["tasks"] = tasks
+    if task.startswith("tmaze-"):  # the 2-D T-maze scene: its own sizes and task texts
+        params["context_node"]["tasks"] = "TMAZE"
+        params["gating_policy_node"] |= {"obs_dim": tmaze_env.OBS_DIM,
+                                         "act_dim": tmaze_env.ACT_DIM}
+    if record is not None:  # recorder parameters, e.g. {"output_dir": "bags"}; log time is
+        # the wall-clock receive time, as rosbag2's; first, so it hears the first messages
+        params = {"recorder_node": dict(record)} | params
+    return params
+
+
+def namespace_remaps(namespace: str) -> list[tuple[str, str]]:
+    """A graph under ``namespace`` keeps its own clock: /clock is global by convention."""
+    ns = namespace.strip("/")
+    return [("/clock", f"/{ns}/clock")] if ns else []
+
+
 class Graph:
     """The lexpol nodes, each in its own process; stop() ends them all cleanly, respawn() starts
     the dead ones again."""
@@ -61,30 +88,15 @@ class Graph:
                  quiet: bool = False, log_dir: Path | None = None,
                  record: dict | None = None, namespace: str = "",
                  params_file: str | None = None) -> None:
-        params = {  # every node but the clock's source runs on sim time
-            "context_node": {"use_sim_time": True},
-            "gating_policy_node": {"bundle": bundle, "use_sim_time": True},
-            "simulator_node": {"task": task} | (sim_params or {}),
-        }
-        tasks = _bundle_benchmark(bundle)
-        if tasks and tasks != "MT10":  # texts resolve to the tasks the bundle knows (MT50, ...)
-            params["context_node"]["tasks"] = tasks
-        if task.startswith("tmaze-"):  # the 2-D T-maze scene: its own sizes and task texts
-            params["context_node"]["tasks"] = "TMAZE"
-            params["gating_policy_node"] |= {"obs_dim": tmaze_env.OBS_DIM,
-                                             "act_dim": tmaze_env.ACT_DIM}
-        nodes = list(NODES)
-        if record is not None:  # recorder parameters, e.g. {"output_dir": "bags"}
-            params["recorder_node"] = record  # log time: wall-clock receive time, as rosbag2
-            nodes.insert(0, "recorder_node")  # first, so it hears the first messages
-        self.params, self.quiet, self.log_dir = params, quiet, log_dir
+        self.params = node_parameters(bundle, task, sim_params, record)
+        self.quiet, self.log_dir = quiet, log_dir
         self.namespace = namespace.strip("/")
         self.params_file = params_file
-        self.names = nodes
-        self.procs = [self._start(node) for node in nodes]
-        self.started = [time.monotonic()] * len(nodes)
-        self.backoff = [RESPAWN_BACKOFF_S[0]] * len(nodes)
-        self.due: list[float | None] = [None] * len(nodes)
+        self.names = list(self.params)
+        self.procs = [self._start(node) for node in self.names]
+        self.started = [time.monotonic()] * len(self.names)
+        self.backoff = [RESPAWN_BACKOFF_S[0]] * len(self.names)
+        self.due: list[float | None] = [None] * len(self.names)
         self.deaths: list[tuple[str, int]] = []
         """Every death seen by :meth:`respawn`: (node, exit code)."""
 
@@ -94,8 +106,10 @@ class Graph:
             cmd += ["-p", f"{k}:={v}"]
         if self.params_file:  # after the -p above: the file's values win
             cmd += ["--params-file", str(self.params_file)]
-        if self.namespace:  # the graph's own clock too: /clock is global by convention
-            cmd += ["-r", f"__ns:=/{self.namespace}", "-r", f"/clock:=/{self.namespace}/clock"]
+        if self.namespace:
+            cmd += ["-r", f"__ns:=/{self.namespace}"]
+        for old, new in namespace_remaps(self.namespace):
+            cmd += ["-r", f"{old}:={new}"]
         out = subprocess.DEVNULL if self.quiet else None
         if self.log_dir is not None:  # appended to: a respawned node keeps the earlier log
             prefix = f"{self.namespace.replace('/', '_')}_" if self.namespace else ""
