@@ -247,8 +247,9 @@ def test_the_launch_file_starts_what_lexpol_up_starts():
     namespace remaps and respawn."""
     import ast
 
-    from lexpol.cli import build_parser
     from lexpol_nodes.graph import Graph, default_bundle, namespace_remaps, node_parameters
+
+    from lexpol.cli import build_parser
 
     tree = ast.parse((ROOT / "ros_ws/src/lexpol_nodes/launch/lexpol.launch.py").read_text())
     table = next(n.value for n in tree.body if isinstance(n, ast.Assign)

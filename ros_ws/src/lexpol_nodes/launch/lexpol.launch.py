@@ -6,7 +6,6 @@ namespace remaps and respawn."""
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch_ros.actions import Node
-
 from lexpol_nodes.graph import RESPAWN_BACKOFF_S, default_bundle, namespace_remaps, node_parameters
 
 ARGUMENTS = {
