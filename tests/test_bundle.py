@@ -119,3 +119,63 @@ def test_copy_of_bundle_dir_loads(network_bundle, tmp_path):
     _, path = network_bundle
     dst = shutil.copytree(path, tmp_path / "copy")
     assert load_bundle(dst).expert_names == ("a", "b", "c")
+
+
+class _TwoLinearExperts(torch.nn.Module):
+    """A user's experts as TorchScript: k=2 linear maps of the observation, squashed."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.a, self.b = torch.nn.Linear(39, 4), torch.nn.Linear(39, 4)
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        return torch.stack([torch.tanh(self.a(obs)), torch.tanh(self.b(obs))])
+
+
+def python_experts(obs: np.ndarray) -> np.ndarray:
+    """A user's experts as a Python function: push along +x, or along -y."""
+    push = np.zeros((len(obs), 4), np.float32)
+    return np.stack([push + [1, 0, 0, 0], push + [0, -1, 0, 0]])
+
+
+def wrong_size_experts(obs: np.ndarray) -> np.ndarray:
+    return np.zeros((2, len(obs), 3), np.float32)
+
+
+@pytest.mark.parametrize("kind", ["torchscript", "python"])
+def test_code_experts_round_trip_only_when_allowed(tmp_path, kind):
+    from lexpol.experts import CodeExperts
+
+    torch.manual_seed(0)
+    fn = torch.jit.script(_TwoLinearExperts()) if kind == "torchscript" else python_experts
+    policy = GatedPolicy(CodeExperts(fn, ["first", "second"], 39, 4), GatingNetwork(384, 2),
+                         "all-MiniLM-L6-v2")
+    path = save_bundle(policy, tmp_path / kind)
+    assert json.loads((path / "manifest.json").read_text())["experts"]["kind"] == kind
+    with pytest.raises(BundleError, match=f"its experts are code \\({kind}\\).*allow_code"):
+        load_bundle(path)
+    loaded = load_bundle(path, allow_code=True)
+    obs = np.random.default_rng(0).normal(size=(3, 39)).astype(np.float32)
+    ctx = np.ones((3, 384), np.float32)
+    np.testing.assert_allclose(loaded.act(obs, ctx).action, policy.act(obs, ctx).action,
+                               atol=1e-6)
+    with torch.no_grad():
+        own = fn(torch.from_numpy(obs)).numpy() if kind == "torchscript" else fn(obs)
+    one_hot = np.tile([0.0, 1.0], (3, 1))  # the second expert alone: its own action
+    np.testing.assert_allclose(loaded.act(obs, ctx, one_hot).action, own[1], atol=1e-6)
+
+
+def test_code_experts_of_the_wrong_size_are_refused_at_load(tmp_path):
+    from lexpol.experts import CodeExperts
+
+    with pytest.raises(ValueError, match=r"shape \(2, 1, 3\).*expected \(2, 1, 4\)"):
+        CodeExperts(wrong_size_experts, ["a", "b"], 39, 4)
+    policy = GatedPolicy(CodeExperts(python_experts, ["a", "b"], 39, 4), GatingNetwork(384, 2),
+                         "all-MiniLM-L6-v2")
+    path = save_bundle(policy, tmp_path / "p")
+    edit_manifest(path, lambda m: m["experts"].update(entry="test_bundle:wrong_size_experts"))
+    with pytest.raises(BundleError, match=r"python experts do not load or do not fit.*\(2, 1, 3\)"):
+        load_bundle(path, allow_code=True)
+    edit_manifest(path, lambda m: m["experts"].update(entry="no_such_module:f"))
+    with pytest.raises(BundleError, match="ModuleNotFoundError"):
+        load_bundle(path, allow_code=True)

@@ -6,14 +6,16 @@ Each test module run uses its own ROS_DOMAIN_ID and localhost-only discovery.
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
 
 import numpy as np
 import pytest
-from conftest import COMMITTED_BUNDLE
+from conftest import COMMITTED_BUNDLE, ROOT
 
 # `make test` sources the ROS env; without it these imports fail (the tests must not skip)
 from graph_helpers import Probe, publish_from_another_process  # noqa: E402
@@ -408,3 +410,36 @@ def test_tf_frames_match_the_observation_and_the_camera_is_described(graph_facto
     fx, _, cx, _, fy, cy = info.k[:6]
     assert fx == fy > 0 and (cx, cy) == (64.0, 64.0)
     assert graph.alive()
+
+
+def test_gating_node_refuses_code_experts_unless_allowed(tmp_path):
+    """A bundle whose experts are code does not load in a gating node unless
+    allow_code_experts is set; with it, the node starts and serves."""
+    from test_bundle import python_experts
+
+    from lexpol.bundle import GatedPolicy, save_bundle
+    from lexpol.experts import CodeExperts
+    from lexpol.models import GatingNetwork
+
+    bundle = save_bundle(GatedPolicy(CodeExperts(python_experts, ["x", "y"], 39, 4),
+                                     GatingNetwork(384, 2), "all-MiniLM-L6-v2"), tmp_path / "code")
+    out = subprocess.run([sys.executable, "-m", "lexpol_nodes.gating_policy_node", "--ros-args",
+                          "-p", f"bundle:={bundle}"], capture_output=True, text=True, timeout=60,
+                         cwd=ROOT / "tests")
+    assert out.returncode != 0 and "allow_code_experts" in out.stdout + out.stderr
+    node = subprocess.Popen([sys.executable, "-m", "lexpol_nodes.gating_policy_node",
+                             "--ros-args", "-p", f"bundle:={bundle}", "-p",
+                             "allow_code_experts:=true"], cwd=ROOT / "tests",
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            env=os.environ | {"PYTHONPATH": os.pathsep.join(
+                                [str(ROOT / "tests"), os.environ.get("PYTHONPATH", "")])})
+    probe = Probe()
+    try:
+        probe.spin_until(lambda: probe.node.count_publishers(TOPIC_ACTION) > 0, 60,
+                         "the gating node with code experts")
+        assert node.poll() is None
+    finally:
+        probe.close()
+        node.send_signal(signal.SIGINT)
+        log = node.communicate(timeout=30)[0]
+    assert "loaded" in log and "2 experts (x, y)" in log

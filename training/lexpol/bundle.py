@@ -5,6 +5,14 @@ Layout::
     BUNDLE/
       manifest.json         # format, sizes, encoder, expert specs, gate spec, catalogue version
       weights.safetensors   # gate.* (and experts.* for network experts)
+      experts.pt            # only for the torchscript kind
+
+Expert kinds: ``scripted`` (MetaWorld's controllers, by task name), ``network`` (Gaussian
+experts, weights in the safetensors file) and two that run a user's code, so that they load only
+with ``allow_code=True`` (the gating node's ``allow_code_experts``): ``torchscript``
+(``experts.pt``, a TorchScript module) and ``python`` (``"entry": "module:function"``, imported
+from the Python path). Code experts map observations ``(B, obs_dim)`` to actions ``(k, B,
+act_dim)`` and are checked for those sizes at load.
 
 ``save_bundle`` writes it, ``load_bundle`` validates it (a path, or the name of a bundle committed
 under ``training/bundles/``, see :data:`COMMITTED_BUNDLES`) and returns a :class:`GatedPolicy`,
@@ -24,7 +32,13 @@ import torch
 from safetensors.torch import load_file, save_file
 
 from lexpol.catalogue import load_catalogue
-from lexpol.experts import FrozenExperts, NetworkExperts, ScriptedExperts
+from lexpol.experts import (
+    CodeExperts,
+    FrozenExperts,
+    NetworkExperts,
+    ScriptedExperts,
+    import_function,
+)
 from lexpol.models import GatingNetwork, GaussianExperts
 from lexpol.spaces import ACT_DIM, OBS_DIM, check_observation
 
@@ -36,6 +50,8 @@ __all__ = [
 BUNDLE_FORMAT = "lexpol-bundle/1"
 MANIFEST = "manifest.json"
 WEIGHTS = "weights.safetensors"
+TORCHSCRIPT = "experts.pt"
+CODE_KINDS = ("torchscript", "python")
 COMMITTED_BUNDLES = Path(__file__).resolve().parent.parent / "bundles"
 """The bundles that ship with lexpol (``training/bundles``), loadable by name."""
 
@@ -127,6 +143,15 @@ def save_bundle(policy: GatedPolicy, path: str | Path) -> Path:
         tensors |= {f"experts.{k}": v.detach().contiguous() for k, v in net.state_dict().items()}
     elif isinstance(policy.experts, ScriptedExperts):
         expert_spec = {"kind": "scripted", "names": list(policy.expert_names)}
+    elif isinstance(policy.experts, CodeExperts):
+        fn = policy.experts.fn
+        if isinstance(fn, torch.jit.ScriptModule):
+            fn.save(str(path / TORCHSCRIPT))
+            expert_spec = {"kind": "torchscript", "names": list(policy.expert_names),
+                           "file": TORCHSCRIPT}
+        else:
+            entry = f"{fn.__module__}:{fn.__qualname__}"
+            expert_spec = {"kind": "python", "names": list(policy.expert_names), "entry": entry}
     else:
         raise BundleError(f"cannot save experts of type {type(policy.experts).__name__}")
     manifest = {
@@ -187,6 +212,7 @@ def load_bundle(
     embedding_dim: int | None = None,
     obs_dim: int = OBS_DIM,
     act_dim: int = ACT_DIM,
+    allow_code: bool = False,
 ) -> GatedPolicy:
     """Load and validate a bundle.
 
@@ -195,6 +221,8 @@ def load_bundle(
     :param embedding_dim: refuse a bundle whose embedding size differs (``None``: accept any).
     :param obs_dim: observation size of the scene it will drive (MetaWorld's by default).
     :param act_dim: action size of the scene it will drive.
+    :param allow_code: load experts that are code (``torchscript``, ``python``); refused
+        otherwise, as a bundle from elsewhere should not run code unasked.
     """
     path = resolve_bundle(path)
     _require(path.is_dir(), f"bundle {path} is not a directory")
@@ -240,6 +268,16 @@ def load_bundle(
         net = GaussianExperts(len(names), b_obs, b_act, exp["hidden"])
         _load_state(net, tensors, "experts.", path)
         experts = NetworkExperts(net, names)
+    elif exp["kind"] in CODE_KINDS:
+        _require(allow_code, f"bundle {path}: its experts are code ({exp['kind']}); load it "
+                 "with allow_code (the gating node's allow_code_experts:=true) if you trust it")
+        try:
+            fn = (torch.jit.load(str(path / exp.get("file", TORCHSCRIPT)), map_location="cpu")
+                  if exp["kind"] == "torchscript" else import_function(exp["entry"]))
+            experts = CodeExperts(fn, names, b_obs, b_act)
+        except Exception as e:  # import, TorchScript or size errors: all named
+            raise BundleError(f"bundle {path}: its {exp['kind']} experts do not load or do not "
+                              f"fit ({type(e).__name__}: {e})") from None
     else:
         raise BundleError(f"bundle {path}: unknown expert kind {exp['kind']!r}")
     return GatedPolicy(experts, gate, enc["id"], tuple(manifest.get("tasks", ())),

@@ -21,7 +21,7 @@ import torch
 from lexpol.catalogue import load_catalogue
 from lexpol.models import GaussianExperts, blend
 
-__all__ = ["FrozenExperts", "NetworkExperts", "ScriptedExperts"]
+__all__ = ["CodeExperts", "FrozenExperts", "NetworkExperts", "ScriptedExperts", "import_function"]
 
 # MetaWorld warns that some controllers' gains exceed the action range; actions are clipped.
 warnings.filterwarnings("ignore", message="Constant\\(s\\) may be too high")
@@ -119,3 +119,58 @@ class NetworkExperts:
         means = self._means(obs)
         final = torch.tanh(blend(torch.as_tensor(weights, dtype=torch.float32), means))
         return final.numpy(), torch.tanh(means).numpy()
+
+
+def import_function(entry: str):
+    """The callable named by ``module:function`` (or ``module:object.attribute``)."""
+    import importlib
+
+    module, sep, attr = entry.partition(":")
+    if not sep or not module or not attr:
+        raise ValueError(f"{entry!r} is not module:function")
+    obj = importlib.import_module(module)
+    for part in attr.split("."):
+        obj = getattr(obj, part)
+    if not callable(obj):
+        raise ValueError(f"{entry} is not callable")
+    return obj
+
+
+class CodeExperts:
+    """Experts that are a user's code: a function ``obs (B, obs_dim) -> actions (k, B,
+    act_dim)`` (a TorchScript module or a Python callable), blended in action space like the
+    scripted ones. Checked at construction on one zero observation: the answer must have that
+    shape and be finite; actions are clipped to [-1, 1].
+
+    :param fn: the experts' function (numpy or torch in; numpy or torch out).
+    :param names: one name per expert.
+    :param obs_dim: observation size it is given.
+    :param act_dim: action size each expert must answer.
+    """
+
+    def __init__(self, fn, names: Sequence[str], obs_dim: int, act_dim: int) -> None:
+        self.fn, self.names = fn, tuple(names)
+        self.torch_in = isinstance(fn, torch.nn.Module)
+        out = self.actions(np.zeros((1, obs_dim), np.float32))
+        if out.shape != (self.k, 1, act_dim) or not np.isfinite(out).all():
+            raise ValueError(f"the experts answer one observation of size {obs_dim} with shape "
+                             f"{out.shape} (finite: {bool(np.isfinite(out).all())}); expected "
+                             f"{(self.k, 1, act_dim)}, finite")
+
+    @property
+    def k(self) -> int:
+        return len(self.names)
+
+    @torch.no_grad()
+    def actions(self, obs: np.ndarray, which: np.ndarray | None = None) -> np.ndarray:
+        obs = np.asarray(obs, np.float32)
+        out = self.fn(torch.from_numpy(obs) if self.torch_in else obs)
+        out = np.asarray(out.numpy() if isinstance(out, torch.Tensor) else out, np.float32)
+        out = out.clip(-1.0, 1.0)
+        if which is not None:
+            return out[np.asarray(which), np.arange(len(obs))]
+        return out
+
+    def blend(self, weights: np.ndarray, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        per_expert = self.actions(obs)
+        return np.einsum("bk,kbd->bd", weights, per_expert), per_expert

@@ -4,10 +4,12 @@ Subscribes: /observation (lexpol_msgs/Observation), /task_context (lexpol_msgs/T
 Publishes:  /gated_action (lexpol_msgs/GatedAction)
 Services:   ~/load_bundle (lexpol_msgs/LoadBundle)
 Parameters: bundle (str, required: policy bundle directory),
-            obs_dim (int, 39) and act_dim (int, 4): the scene's sizes (the T-maze: 3 and 2)
+            obs_dim (int, 39) and act_dim (int, 4): the scene's sizes (the T-maze: 3 and 2),
+            allow_code_experts (bool, false: bundles whose experts are code are refused);
+            see their descriptors (``ros2 param describe /gating_policy <name>``)
 A new context takes effect at the next observation. No context yet, a context from another
-encoder, or a NaN observation: the answer is a hold (zero action, hold=true), with an error
-logged for the bad inputs. A bundle that does not fit refuses to load, naming the mismatch.
+encoder, a NaN observation, or code experts that raise: the answer is a hold (zero action,
+hold=true), with an error logged. A bundle that does not fit refuses to load, naming the mismatch.
 """
 
 import numpy as np
@@ -17,6 +19,7 @@ from rclpy.node import Node
 
 from lexpol.bundle import BundleError, GatedPolicy, load_bundle
 from lexpol.spaces import ACT_DIM, OBS_DIM, InvalidObservationError
+from lexpol_nodes.params import declare
 from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_ACTION, TOPIC_CONTEXT, TOPIC_OBSERVATION
 from lexpol_nodes.runtime import run_node
 
@@ -24,9 +27,16 @@ from lexpol_nodes.runtime import run_node
 class GatingPolicyNode(Node):
     def __init__(self) -> None:
         super().__init__("gating_policy")
-        path = self.declare_parameter("bundle", "").value
-        self.obs_dim = self.declare_parameter("obs_dim", OBS_DIM).value
-        self.act_dim = self.declare_parameter("act_dim", ACT_DIM).value
+        fixed = dict(read_only=True)
+        path = declare(self, "bundle", "", "policy bundle: a directory or a committed bundle's "
+                       "name (~/load_bundle replaces it)", **fixed)
+        self.obs_dim = declare(self, "obs_dim", OBS_DIM, "observation size of the scene",
+                               minimum=1, maximum=100_000, **fixed)
+        self.act_dim = declare(self, "act_dim", ACT_DIM, "action size of the scene", minimum=1,
+                               maximum=10_000, **fixed)
+        self.allow_code = declare(self, "allow_code_experts", False, "load bundles whose "
+                                  "experts are code (torchscript, python): only bundles you "
+                                  "trust", **fixed)
         self.policy: GatedPolicy | None = None
         self.task_context: TaskContext | None = None
         self.embedding: np.ndarray | None = None
@@ -45,7 +55,8 @@ class GatingPolicyNode(Node):
 
     def _load(self, path: str) -> tuple[bool, str]:
         try:
-            policy = load_bundle(path, obs_dim=self.obs_dim, act_dim=self.act_dim)
+            policy = load_bundle(path, obs_dim=self.obs_dim, act_dim=self.act_dim,
+                                 allow_code=self.allow_code)
         except BundleError as e:
             self.get_logger().error(f"refused bundle: {e}")
             return False, str(e)
@@ -86,6 +97,9 @@ class GatingPolicyNode(Node):
                                          self.embedding, self.weights)
             except InvalidObservationError as e:
                 self.get_logger().error(f"observation {obs.episode_id}/{obs.step}: {e}; holding")
+            except Exception as e:  # code experts are a user's: their failure is a hold
+                self.get_logger().error(f"observation {obs.episode_id}/{obs.step}: the policy "
+                                        f"raised {type(e).__name__}: {e}; holding")
             else:
                 out.hold = False
                 out.action = answer.action[0].astype(np.float32)
