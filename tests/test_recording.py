@@ -417,3 +417,63 @@ def test_replay_from_an_offset_sends_the_latched_context_first():
         assert probe.contexts[0][0] <= probe.observations[0][0]  # the context came first
     finally:
         probe.close()
+
+
+def test_a_respawned_recorder_continues_its_bag_and_loses_nothing_flushed(tmp_path):
+    """SIGKILL the recorder mid-episode; `lexpol up`'s respawn starts it again on the same bag:
+    it rebuilds the torn file, goes on in the next file (with the latched context), and the
+    closed bag holds every observation older than the flush period before the kill."""
+    from graph_helpers import Probe, publish_from_another_process
+    from lexpol_nodes.graph import Graph
+
+    graph = Graph(str(COMMITTED_BUNDLE), sim_params={"terminate_on_success": False,
+                                                     "mode": "fixed_rate", "rate_hz": 100.0},
+                  log_dir=tmp_path, record={"output_dir": str(tmp_path), "bag_name": "crash",
+                                            "flush_period_s": 0.5})
+    probe = Probe()
+    try:
+        probe.spin_until(lambda: probe.node.count_subscribers("/task_description") >= 2
+                         and probe.node.count_subscribers("/observation") >= 3, 90,
+                         "the graph and the recorder")
+        time.sleep(1.0)
+        t_ready = time.monotonic()
+        publish_from_another_process("Open a drawer.")
+        probe.spin_until(lambda: len(probe.observations) > 200, 30, "observations")
+        recorder = graph.procs[graph.names.index("recorder_node")]
+        t_kill = time.monotonic()
+        os.kill(recorder.pid, signal.SIGKILL)
+        recorder.wait()
+
+        def respawned() -> bool:
+            graph.respawn(log=lambda line: None)
+            return graph.procs[graph.names.index("recorder_node")] is not recorder
+
+        probe.spin_until(respawned, 10, "the recorder's respawn")
+        probe.spin_until(lambda: probe.node.count_subscribers("/observation") >= 3, 60,
+                         "the respawned recorder")
+        time.sleep(1.0)  # this probe sees the recorder's reader before the simulator matches it
+        n = len(probe.observations)
+        probe.spin_until(lambda: len(probe.observations) > n + 200, 30, "more observations")
+        time.sleep(1.0)
+        old = {(o.episode_id, o.step) for t, o in probe.observations
+               if t_ready < t < t_kill - 1.0}
+        seen = {(o.episode_id, o.step) for _, o in probe.observations}
+    finally:
+        probe.close()
+        graph.stop()
+    bag = tmp_path / "crash"
+    info = bag_info(bag)  # from the metadata.yaml the respawned recorder wrote at its stop
+    assert info["source"] == "metadata.yaml" and info["files"] == ["crash_0.mcap", "crash_1.mcap"]
+    recorded = {(m.episode_id, m.step) for topic, _, m in anyreader_messages(bag)
+                if topic == "/observation"}
+    assert len(old) > 100 and old <= recorded, sorted(old - recorded)[:5]
+    # once the respawned recorder runs, it misses nothing: every observation between the first
+    # and the last of its file
+    from lexpol.review import decode_bag
+
+    second = [(m.episode_id, m.step) for _, _, _, m in decode_bag(bag / "crash_1.mcap",
+                                                                  {"/observation"})]
+    between = {k for k in seen if second[0] <= k <= second[-1]}
+    assert len(second) > 100 and between <= set(second), sorted(between - set(second))[:5]
+    assert _mcap_topics(bag / "crash_1.mcap").get("/task_context") == 1  # latched, again
+    assert "continuing" in (tmp_path / "recorder_node.log").read_text()

@@ -127,6 +127,9 @@ class BagWriter:
         this many bytes of messages before compression (0: no size limit), as rosbag2's
         ``--max-bag-size``.
     :param max_file_seconds: start the next file once the open one spans this long (0: none).
+    :param resume: continue a bag whose writer died (``.mcap`` files, no ``metadata.yaml``): the
+        torn file is rebuilt from its readable records (see :func:`repair`) and writing goes on
+        in the next file. A finished bag is still refused.
 
     Every file carries every topic, and a latched topic's last message is written again at the
     start of each new file (with its original log time), so a file read on its own still has
@@ -134,12 +137,20 @@ class BagWriter:
     """
 
     def __init__(self, path: str | Path, compression: str = "zstd", flush_period: float = 1.0,
-                 max_file_bytes: int = 0, max_file_seconds: float = 0.0) -> None:
+                 max_file_bytes: int = 0, max_file_seconds: float = 0.0,
+                 resume: bool = False) -> None:
         from mcap.writer import CompressionType
 
         self.path = Path(path)
-        if (self.path / "metadata.yaml").exists() or any(self.path.glob("*.mcap")):
+        earlier = _by_split_index(self.path.glob("*.mcap"))
+        if (self.path / "metadata.yaml").exists() or (earlier and not resume):
             raise BagError(f"{self.path} already holds a bag; choose another name")
+        self.resumed_files = len(earlier)
+        for file in earlier:  # the one the dead writer had open has no summary yet
+            try:
+                _summarise(_check_mcap(file))
+            except Exception:
+                _rebuild(file)
         if compression not in COMPRESSION:
             raise BagError(f"compression {compression!r}: use one of {sorted(COMPRESSION)}")
         self.path.mkdir(parents=True, exist_ok=True)
@@ -150,6 +161,9 @@ class BagWriter:
         self._latest_latched: dict[str, tuple[int, bytes]] = {}
         self._counts: dict[str, int] = {}
         self.file_index = -1
+        if earlier:
+            m = re.search(r"_(\d+)$", earlier[-1].stem)
+            self.file_index = int(m.group(1)) if m else len(earlier) - 1
         self.closed = False
         self._open_file()
 

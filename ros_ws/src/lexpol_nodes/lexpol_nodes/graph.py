@@ -69,8 +69,10 @@ def node_parameters(bundle: str, task: str = "reach-v3", sim_params: dict | None
         params["gating_policy_node"] |= {"obs_dim": tmaze_env.OBS_DIM,
                                          "act_dim": tmaze_env.ACT_DIM}
     if record is not None:  # recorder parameters, e.g. {"output_dir": "bags"}; log time is
-        # the wall-clock receive time, as rosbag2's; first, so it hears the first messages
-        params = {"recorder_node": dict(record)} | params
+        # the wall-clock receive time, as rosbag2's; first, so it hears the first messages.
+        # The bag is named now, so that a respawned recorder continues it (a new file in it).
+        record = {"bag_name": time.strftime("lexpol_%Y%m%d_%H%M%S"), "resume": True} | record
+        params = {"recorder_node": record} | params
     return params
 
 

@@ -8,7 +8,7 @@ Parameters: see their descriptors (``ros2 param describe /recorder <name>``); al
 Files: ``output_dir/bag_name/bag_name_N.mcap`` and ``metadata.yaml``; the next file starts
 after each episode (``split:=episode``) or at ``max_bag_size`` / ``max_bag_duration_s``, and a
 latched topic's last message is written again into each new file. An existing bag is never
-overwritten. A clean stop (Ctrl-C, SIGTERM) writes the index and metadata.yaml; after a SIGKILL
+overwritten; with ``resume`` a bag whose recorder died is continued in its next file. A clean stop (Ctrl-C, SIGTERM) writes the index and metadata.yaml; after a SIGKILL
 the files are readable up to the last flush and ``lexpol bag repair BAG`` rebuilds the rest.
 """
 
@@ -56,6 +56,10 @@ class RecorderNode(Node):
                           "finds (-x)", **fixed)
         all_topics = declare(self, "all_topics", False, "record every discovered topic (-a)",
                              **fixed)
+        resume = declare(self, "resume", False, "continue the bag bag_name if its recorder "
+                         "died (files but no metadata.yaml): the torn file is rebuilt and "
+                         "recording goes on in the next file (lexpol up's respawn sets it)",
+                         **fixed)
         if named is None:
             named = [] if regex or all_topics else list(GRAPH_TOPICS)
         try:
@@ -63,7 +67,7 @@ class RecorderNode(Node):
                                       regex, exclude, all_topics)
             name = bag_name or time.strftime("lexpol_%Y%m%d_%H%M%S")
             self.writer = BagWriter(output_dir / name, compression, flush, max_size,
-                                    max_duration)
+                                    max_duration, resume=resume)
         except BagError as e:
             raise SystemExit(f"recorder: {e}") from None
         self.received = 0
@@ -76,6 +80,9 @@ class RecorderNode(Node):
                 self._record(self.resolve_topic_name(topic), type_name, latched)
         self.create_timer(DISCOVERY_PERIOD_S, self.discover)
         self.create_timer(flush / 2, lambda: self.writer.maybe_flush())
+        if self.writer.resumed_files:
+            self.get_logger().warning(f"continuing {self.writer.path} after its "
+                                      f"{self.writer.resumed_files} earlier file(s)")
         self.get_logger().info(f"recording to {self.writer.path}: {len(self.subscribed)} topics"
                                + (f", and those matching {regex!r}" if regex else "")
                                + (", and every topic" if all_topics else ""))

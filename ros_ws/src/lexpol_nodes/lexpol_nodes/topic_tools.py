@@ -66,8 +66,10 @@ def spin_for(node, seconds: float) -> None:
 
 
 def publish_task(text: str | bytes, wait_s: float = 10.0, namespace: str = "") -> bool:
-    """Publish one task description once a subscriber is matched (``ros2 topic pub --once``), to
-    the graph in ``namespace``."""
+    """Publish one task description to the graph in ``namespace`` (``ros2 topic pub --once``),
+    once this writer has matched the graph's context node and every other reader discovered so
+    far (a recorder often matches first: publishing then would miss the context node, since the
+    topic is not latched); True when every matched reader has acknowledged it."""
     import rclpy
     from std_msgs.msg import String
 
@@ -76,17 +78,27 @@ def publish_task(text: str | bytes, wait_s: float = 10.0, namespace: str = "") -
     node = make_node("lexpol_task", namespace)
     try:
         pub = node.create_publisher(String, TOPIC_TASK, STREAM)
+        topic = node.resolve_topic_name(TOPIC_TASK)
+
+        def ready() -> bool:
+            readers = node.get_subscriptions_info_by_topic(topic)
+            return (any(r.node_name == "context" for r in readers)
+                    and pub.get_subscription_count() >= len(readers))
+
         end = time.monotonic() + wait_s
-        while pub.get_subscription_count() == 0 and time.monotonic() < end:
+        while not ready() and time.monotonic() < end:
             spin_for(node, 0.05)
         if pub.get_subscription_count() == 0:
             return False
+        if not ready():
+            print(f"lexpol task: no lexpol context node on {topic}; publishing to the "
+                  f"{pub.get_subscription_count()} subscriber(s) there", file=sys.stderr)
         if isinstance(text, bytes):  # raw bytes: published serialized, as given
             pub.publish(serialize_string(text))
         else:
             pub.publish(String(data=text))
-        # A matched subscriber may not yet have matched this writer, and then drops the sample
-        # (seen under load): wait until every reader has acknowledged it, so that it is resent.
+        # A matched reader may not yet have matched this writer, and then drops the sample (seen
+        # under load): wait until every reader has acknowledged it, so that it is resent.
         from rclpy.duration import Duration
 
         return pub.wait_for_all_acked(Duration(seconds=max(wait_s, 1.0)))
