@@ -8,8 +8,9 @@ Parameters: see their descriptors (``ros2 param describe /recorder <name>``); al
 Files: ``output_dir/bag_name/bag_name_N.mcap`` and ``metadata.yaml``; the next file starts
 after each episode (``split:=episode``) or at ``max_bag_size`` / ``max_bag_duration_s``, and a
 latched topic's last message is written again into each new file. An existing bag is never
-overwritten; with ``resume`` a bag whose recorder died is continued in its next file. A clean stop (Ctrl-C, SIGTERM) writes the index and metadata.yaml; after a SIGKILL
-the files are readable up to the last flush and ``lexpol bag repair BAG`` rebuilds the rest.
+overwritten; with ``resume`` a bag whose recorder died is continued in its next file. A clean
+stop (Ctrl-C, SIGTERM) writes the index and metadata.yaml; after a SIGKILL the files are
+readable up to the last flush and ``lexpol bag repair BAG`` rebuilds the rest.
 """
 
 import signal
