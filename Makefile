@@ -6,7 +6,7 @@ ROS := source scripts/ros_env.sh &&
 export MUJOCO_GL ?= egl
 export LEXPOL_CACHE ?= $(CURDIR)/.cache/lexpol
 
-.PHONY: setup demo test lint mt10-gate mt50-gate mt10-distilled mt50-distilled mt10-100k bf16-check repro bench bench-graph bench-recorder clean
+.PHONY: setup demo test lint mt10-gate mt50-gate mt10-distilled mt50-distilled mt10-100k bf16-check repro bench bench-graph bench-recorder bench-storm clean
 
 setup:
 	bash scripts/setup.sh
@@ -60,6 +60,10 @@ bench: setup
 
 bench-graph: setup
 	$(ROS) python scripts/bench_graph.py
+
+## Task strings at 20 Hz (half of them bad) for 45 s through the graph: actions/s before and during.
+bench-storm: setup
+	$(ROS) python scripts/bench_storm.py
 
 clean:
 	rm -rf runs .pytest_cache .ruff_cache

@@ -5,12 +5,12 @@ one for ``--red-steps`` steps with each variant's options.
 
 Prints each variant's red success curve (20 evaluation episodes every ``eval_every`` steps) and
 the lowest success after the first 1.0. The variants:
-- ``default``: the committed TMazeConfig;
-- ``alpha_lr=3e-5``: the temperature adapts 10x slower;
-- ``target_entropy=-4``: the temperature aims at a lower entropy (2x the default's magnitude);
-- ``critic_lr=1e-4``: the critics learn 3x slower;
-- ``reward_scale=0.1``: rewards 10x smaller;
-- ``tau=0.002``: slower target critics.
+- ``alpha_lr=3e-4``: SAC's usual temperature learning rate (the T-maze's before it was 3e-5);
+- ``default``: the committed TMazeConfig (``alpha_lr`` 3e-5: the temperature adapts 10x slower);
+- with ``alpha_lr`` 3e-4, as measured before 3e-5 became the default:
+  ``target_entropy=-4`` (the temperature aims at a lower entropy), ``critic_lr=1e-4`` (the
+  critics learn 3x slower), ``reward_scale=0.1`` (rewards 10x smaller), ``tau=0.002`` (slower
+  target critics).
 """
 
 from __future__ import annotations
@@ -27,12 +27,12 @@ from lexpol.tmaze import TMazeConfig, _sac_config, _train
 from lexpol.tmaze_env import ACT_DIM, OBS_DIM, TASK_TEXTS
 
 VARIANTS = {
+    "alpha_lr=3e-4": {"alpha_lr": 3e-4},
     "default": {},
-    "alpha_lr=3e-5": {"sac": {"alpha_lr": 3e-5}},
-    "target_entropy=-4": {"sac": {"target_entropy": -4.0}},
-    "critic_lr=1e-4": {"sac": {"critic_lr": 1e-4}},
-    "reward_scale=0.1": {"reward_scale": 0.1},
-    "tau=0.002": {"sac": {"tau": 0.002}},
+    "target_entropy=-4": {"alpha_lr": 3e-4, "sac": {"target_entropy": -4.0}},
+    "critic_lr=1e-4": {"alpha_lr": 3e-4, "sac": {"critic_lr": 1e-4}},
+    "reward_scale=0.1": {"alpha_lr": 3e-4, "reward_scale": 0.1},
+    "tau=0.002": {"alpha_lr": 3e-4, "sac": {"tau": 0.002}},
 }
 
 

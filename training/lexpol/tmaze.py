@@ -57,6 +57,9 @@ class TMazeConfig:
     init_temperature: float = 0.05
     """Initial SAC temperature: rewards here are ~0.6 per step, and SAC's usual 1.0 drowned them
     (measured: experts reached success 1.0, then fell to 0 as the entropy term took over)."""
+    alpha_lr: float = 3.0e-5
+    """Learning rate of every T-maze SAC's temperature: 10x below SAC's usual 3e-4, with which
+    the red expert fell after it had learned in 3 of 5 seeds (measured, docs/results/tmaze.md)."""
     eval_every: int = 2000
     """Evaluate (20 episodes) every this many steps."""
     reward_scale: float = 1.0
@@ -122,7 +125,7 @@ def _train(agent: SAC, task: str, steps: int, cfg: TMazeConfig, label: str,
 def _sac_config(cfg: TMazeConfig, **kw) -> SACConfig:
     options = dict(expert_hidden=cfg.hidden, critic_hidden=cfg.hidden, batch_per_task=cfg.batch,
                    init_steps=cfg.init_steps, init_temperature=cfg.init_temperature,
-                   device="cpu", per_task_alpha=False)
+                   alpha_lr=cfg.alpha_lr, device="cpu", per_task_alpha=False)
     return SACConfig(**{**options, **cfg.sac, **kw})
 
 

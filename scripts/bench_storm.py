@@ -1,0 +1,134 @@
+"""Task-switch storm benchmark (`make bench-storm`), through the real graph (`lexpol up`'s nodes,
+lockstep, the committed MT10 bundle). Prints, in one run:
+1. gated actions per second before the storm (one valid task) and during it (task strings at
+   20 Hz for 45 s, half valid phrasings of different tasks, half empty, whitespace, 50 kB and
+   non-UTF-8 payloads), and their ratio (goal >= 0.5);
+2. p50/p99 observation-to-action latency during the storm (when this probe received each action
+   minus when it received the observation it answers);
+3. whether every node is still alive, and whether the last valid string is the context in force.
+Run with the ROS env sourced. The load average is printed: other work skews the figures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import threading
+import time
+
+import numpy as np
+
+os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+VALID = ["Open a drawer.", "Push the puck to a goal.", "Reach a goal position.",
+         "Close the window.", "Press the button from the top.", "Insert a peg sideways."]
+BAD = [b"", b"   \t  ", b"x" * 50_000, b"\xff\xfeopen the drawer"]
+
+
+def main() -> int:
+    import rclpy
+    from lexpol_msgs.msg import GatedAction, Observation, TaskContext
+    from lexpol_nodes.graph import Graph, default_bundle
+    from lexpol_nodes.qos import (
+        LATCHED,
+        STREAM,
+        TOPIC_ACTION,
+        TOPIC_CONTEXT,
+        TOPIC_OBSERVATION,
+        TOPIC_TASK,
+        serialize_string,
+    )
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import String
+
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--seconds", type=float, default=45.0, help="length of the storm")
+    p.add_argument("--before", type=float, default=15.0, help="measuring window before it")
+    p.add_argument("--rate", type=float, default=20.0, help="task strings per second")
+    p.add_argument("--bundle", default=default_bundle())
+    args = p.parse_args()
+    print(f"load average {os.getloadavg()[0]:.2f}; storm {args.seconds} s at {args.rate} Hz, "
+          f"{args.before} s before it", flush=True)
+
+    graph = Graph(args.bundle, quiet=True)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node("bench_storm", context=ctx)
+    lock = threading.Lock()
+    seen_at: dict[tuple[int, int], float] = {}
+    answers: list[tuple[float, float | None]] = []  # (time, latency) of each non-hold action
+    contexts: list[TaskContext] = []
+
+    def on_observation(m: Observation) -> None:
+        seen_at.setdefault((m.episode_id, m.step), time.perf_counter())
+
+    def on_action(m: GatedAction) -> None:
+        if not m.hold:
+            now = time.perf_counter()
+            seen = seen_at.get((m.episode_id, m.step))
+            with lock:
+                answers.append((now, None if seen is None else now - seen))
+
+    deep = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
+    node.create_subscription(Observation, TOPIC_OBSERVATION, on_observation, deep)
+    node.create_subscription(GatedAction, TOPIC_ACTION, on_action, deep)
+    node.create_subscription(TaskContext, TOPIC_CONTEXT, contexts.append, LATCHED)
+    pub = node.create_publisher(String, TOPIC_TASK, STREAM)
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    threading.Thread(target=ex.spin, daemon=True).start()
+
+    def rate(t0: float, t1: float) -> float:
+        with lock:
+            return sum(t0 <= t < t1 for t, _ in answers) / (t1 - t0)
+
+    try:
+        end = time.monotonic() + 90
+        while node.count_publishers(TOPIC_ACTION) == 0 or not any(
+                i.node_name == "context" for i in node.get_subscriptions_info_by_topic(
+                    node.resolve_topic_name(TOPIC_TASK))) or pub.get_subscription_count() == 0:
+            if time.monotonic() > end or not graph.alive():
+                raise SystemExit("bench_storm: the graph did not come up")
+            time.sleep(0.1)
+        pub.publish(String(data=VALID[0]))
+        time.sleep(3.0)  # the first scene switch and episodes
+        t0 = time.perf_counter()
+        time.sleep(args.before)
+        t1 = time.perf_counter()
+        last_valid, sent = VALID[0], 0
+        while time.perf_counter() - t1 < args.seconds:
+            if sent % 2 == 0:
+                last_valid = VALID[(sent // 2 + 1) % len(VALID)]
+                pub.publish(String(data=last_valid))
+            else:
+                pub.publish(serialize_string(BAD[(sent // 2) % len(BAD)]))
+            sent += 1
+            time.sleep(max(0.0, t1 + sent / args.rate - time.perf_counter()))
+        t2 = time.perf_counter()
+        time.sleep(2.0)  # the last strings reach the context node
+        before, during = rate(t0, t1), rate(t1, t2)
+        with lock:
+            lat = np.array([d for t, d in answers if t1 <= t < t2 and d is not None]) * 1e3
+        alive = graph.alive()
+        last = contexts[-1].text if contexts else None
+    finally:
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+        graph.stop()
+    print(f"gated actions/s: before {before:7.1f}   during the storm {during:7.1f}   ratio "
+          f"during/before = {during / before:.2f} (goal >= 0.5); {sent} strings sent")
+    if len(lat):
+        p50, p99 = np.percentile(lat, [50, 99])
+        print(f"observation-to-action latency during the storm over {len(lat)} actions: p50 "
+              f"{p50:.2f} ms, p99 {p99:.2f} ms (goal p99 <= 2 ms)")
+    print(f"nodes alive: {alive}")
+    print(f"last context: {last!r}; the last valid string sent: {last_valid!r}; "
+          f"in force: {last == last_valid}")
+    return 0 if alive and last == last_valid and during > 0 else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,22 @@
+"""A task-switch storm through the real graph (scripts/bench_storm.py on a short budget): every
+node survives, the last valid string is the context in force, and actions keep flowing."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+
+import graph_helpers  # noqa: F401  (the isolated DDS domain)
+from conftest import ROOT
+
+
+def test_a_storm_of_good_and_bad_task_strings_keeps_the_graph_serving():
+    out = subprocess.run([sys.executable, str(ROOT / "scripts" / "bench_storm.py"), "--seconds",
+                          "6", "--before", "3"], cwd=ROOT, capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "nodes alive: True" in out.stdout and "in force: True" in out.stdout
+    during = float(re.search(r"during the storm\s+([\d.]+)", out.stdout).group(1))
+    sent = int(re.search(r"(\d+) strings sent", out.stdout).group(1))
+    assert during > 10 and sent >= 100  # 6 s at 20 Hz, actions all the while
