@@ -1,9 +1,9 @@
-"""Recorder benchmark: the graph at its top lockstep rate with the recorder for 60 s.
-
-Prints messages published versus recorded per topic (drops must be 0) and the recorder's
-messages/s. "Published" for /observation and /gated_action is exact: the simulator publishes
-steps 0..N of every episode and each /episode_summary says N; the gate answers each observation
-once. Only complete episodes (started and summarised while recording) are counted.
+"""Recorder benchmark: the graph at its top lockstep rate for 60 s without the recorder, then
+60 s with it. Prints both lockstep rates (steps of the episodes summarised in the window, seen by
+a listener on /episode_summary in both runs) and their ratio (goal >= 0.9), then messages
+published versus recorded per topic (drops must be 0) and the recorder's messages/s.
+"Published" for /observation and /gated_action is exact: the simulator publishes steps 0..N of
+every episode and each /episode_summary says N; the gate answers each observation once. Only complete episodes (started and summarised while recording) are counted.
 """
 
 from __future__ import annotations
@@ -19,10 +19,46 @@ os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 
-def main() -> None:
+def steps_per_second(graph, seconds: float, listeners: int) -> float:
+    """Bring the graph to the drawer task, then the lockstep rate over ``seconds``."""
+    import threading
+
     import rclpy
-    from lexpol_nodes.graph import Graph, default_bundle
+    from lexpol_msgs.msg import EpisodeSummary
+    from lexpol_nodes.qos import LATCHED
     from lexpol_nodes.topic_tools import publish_task
+    from rclpy.executors import SingleThreadedExecutor
+
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node("bench_rec_rate", context=ctx)
+    ended: list[tuple[float, int]] = []
+    node.create_subscription(EpisodeSummary, "/episode_summary",
+                             lambda m: ended.append((time.monotonic(), m.steps + 1)), LATCHED)
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    threading.Thread(target=ex.spin, daemon=True).start()
+    try:
+        end = time.monotonic() + 90
+        while node.count_subscribers("/task_description") < listeners or \
+                node.count_publishers("/gated_action") == 0:
+            if time.monotonic() > end:
+                raise RuntimeError("graph did not come up")
+            time.sleep(0.1)
+        assert publish_task("Open a drawer.")
+        time.sleep(3.0)
+        t0 = time.monotonic()
+        time.sleep(seconds)
+        t1 = time.monotonic()
+        return sum(n for t, n in ended if t0 <= t < t1) / (t1 - t0)
+    finally:
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+
+
+def main() -> None:
+    from lexpol_nodes.graph import Graph, default_bundle
 
     from lexpol.bags import bag_info
     from lexpol.review import decode_bag
@@ -31,23 +67,17 @@ def main() -> None:
     p.add_argument("--seconds", type=float, default=60.0)
     args = p.parse_args()
     out = Path(tempfile.mkdtemp(prefix="lexpol-bench-rec-"))
-    print(f"load average {os.getloadavg()[0]:.2f}; recording to {out} for {args.seconds} s")
+    print(f"load average {os.getloadavg()[0]:.2f}; {args.seconds} s without the recorder, then "
+          f"{args.seconds} s recording to {out}", flush=True)
+    plain = Graph(default_bundle(), quiet=True)
+    try:
+        without = steps_per_second(plain, args.seconds, listeners=1)
+    finally:
+        plain.stop()
     graph = Graph(default_bundle(), quiet=True, record={"output_dir": str(out),
                                                         "bag_name": "bench"})
     try:
-        ctx = rclpy.Context()
-        rclpy.init(context=ctx)
-        node = rclpy.create_node("bench_rec", context=ctx)
-        end = time.monotonic() + 90
-        while node.count_subscribers("/task_description") < 2 or \
-                node.count_publishers("/gated_action") == 0:
-            if time.monotonic() > end:
-                raise RuntimeError("graph did not come up")
-            time.sleep(0.1)
-        node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
-        assert publish_task("Open a drawer.")
-        time.sleep(args.seconds)
+        with_recorder = steps_per_second(graph, args.seconds, listeners=2)
     finally:
         # stop the publishers first, then the recorder (clean close), so nothing is in flight
         rec = graph.procs[graph.names.index("recorder_node")]
@@ -78,6 +108,8 @@ def main() -> None:
     got_obs = sum(len(obs[e]) for e in complete)
     got_act = sum(len(acts[e]) for e in complete)
     duration = (last_time - first_time) / 1e9
+    print(f"lockstep steps/s: without the recorder {without:6.1f}   with it {with_recorder:6.1f}"
+          f"   ratio with/without = {with_recorder / without:.2f} (goal >= 0.9)")
     print(f"complete episodes: {len(complete)}, bag duration {duration:.1f} s")
     for topic, got in (("/observation", got_obs), ("/gated_action", got_act)):
         print(f"{topic:14s} published {expected:7d}  recorded {got:7d}  drops {expected - got}")
