@@ -3,7 +3,8 @@
 a listener on /episode_summary in both runs) and their ratio (goal >= 0.9), then messages
 published versus recorded per topic (drops must be 0) and the recorder's messages/s.
 "Published" for /observation and /gated_action is exact: the simulator publishes steps 0..N of
-every episode and each /episode_summary says N; the gate answers each observation once. Only complete episodes (started and summarised while recording) are counted.
+every episode and each /episode_summary says N; the gate answers each observation once. Only
+complete episodes (started and summarised while recording) are counted.
 """
 
 from __future__ import annotations
