@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import pytest
 from scipy.spatial.transform import Rotation
 
 from lexpol.catalogue import load_catalogue
@@ -24,12 +25,26 @@ def _quat(xmat) -> np.ndarray:
     return q  # w, x, y, z
 
 
+# Each of the three kinds and the two-object tasks; the slow test takes all 50.
+SAMPLE = ["reach-v3", "push-v3", "drawer-open-v3", "window-open-v3", "peg-insert-side-v3",
+          "hammer-v3", "stick-pull-v3", "coffee-button-v3", "basketball-v3", "handle-pull-v3"]
+
+
+def test_sampled_tasks_report_their_object_quaternion_in_the_order_the_table_says():
+    _check_quaternion_order(SAMPLE)
+
+
+@pytest.mark.slow
 def test_each_mt50_task_reports_its_object_quaternion_in_the_order_the_table_says():
+    tasks = load_catalogue().benchmark("MT50")
+    assert len(tasks) == 50 and set(tasks) >= XYZW_TASKS | WXYZ_TASKS
+    _check_quaternion_order(tasks)
+
+
+def _check_quaternion_order(tasks) -> None:
     """For a task said to be x, y, z, w, some body, geom or site of the scene has that
     orientation in that order; for w, x, y, z, some body's MuJoCo quaternion is it; the rest
     report zeros (or MuJoCo's identity, coffee-button)."""
-    tasks = load_catalogue().benchmark("MT50")
-    assert len(tasks) == 50 and set(tasks) >= XYZW_TASKS | WXYZ_TASKS
     for task in tasks:
         env = make_single_env(task, seed=0)
         obs, _ = env.reset(seed=0)

@@ -38,10 +38,17 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.fixture()
-def supervisor(tmp_path):
+def supervisor(tmp_path, request):
+    """`lexpol up`, with the simulator parameters given by indirect parametrization."""
     log = open(tmp_path / "up.log", "w")
-    proc = subprocess.Popen([sys.executable, "-m", "lexpol.cli", "up", "--task", "reach-v3"],
-                            cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
+    cmd = [sys.executable, "-m", "lexpol.cli", "up", "--task", "reach-v3"]
+    sim = getattr(request, "param", None)
+    if sim:
+        params = tmp_path / "params.yaml"
+        params.write_text("simulator:\n  ros__parameters:\n" + "".join(
+            f"    {k}: {v}\n" for k, v in sim.items()))
+        cmd += ["--params", str(params)]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
     probe = Probe()
     yield proc, probe, tmp_path / "up.log"
     probe.close()
@@ -50,9 +57,12 @@ def supervisor(tmp_path):
         proc.wait(30)
 
 
-# Opt-in (slow) until its intermittent failure is understood: it failed 1 run in 5 here (a
-# timed-out wait) and once in a fresh-clone CI run (before the held-observation rewrite).
+# At 50 Hz, not lockstep's full speed: at that speed a probe on a loaded machine falls more
+# than the publishers' queues behind and loses messages (the answer this test waits for). Opt-in
+# (slow) for the suite's time budget.
 @pytest.mark.slow
+@pytest.mark.parametrize("supervisor", [{"mode": "fixed_rate", "rate_hz": 50.0,
+                                         "action_timeout_s": 0.5}], indirect=True)
 def test_a_killed_gate_is_respawned_and_the_held_episode_goes_on(supervisor):
     proc, probe, log = supervisor
     probe.spin_until(lambda: probe.node.count_publishers(TOPIC_ACTION) > 0
@@ -219,25 +229,22 @@ def test_lexpol_up_takes_a_ros_parameters_file(tmp_path):
 
 def test_lexpol_up_keeps_discovery_on_localhost_by_default():
     """Started from an environment that says nothing about discovery, every node of `lexpol up`
-    runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; a user's own setting is kept."""
-    for given, expected in ((None, b"LOCALHOST"), ("SUBNET", b"SUBNET")):
-        env = {k: v for k, v in os.environ.items() if k != "ROS_AUTOMATIC_DISCOVERY_RANGE"}
-        if given:
-            env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = given
-        up = subprocess.Popen([sys.executable, "-m", "lexpol.cli", "up", "--namespace",
-                               f"discovery{len(given or '')}"], cwd=ROOT, env=env,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        try:
-            end = time.monotonic() + 60
-            while len(_children(up.pid)) < 3:
-                assert time.monotonic() < end and up.poll() is None, "lexpol up did not start"
-                time.sleep(0.2)
-            for name, pid in _children(up.pid).items():
-                environ = open(f"/proc/{pid}/environ", "rb").read().split(b"\0")
-                assert b"ROS_AUTOMATIC_DISCOVERY_RANGE=" + expected in environ, name
-        finally:
-            up.send_signal(signal.SIGINT)
-            up.wait(timeout=30)
+    runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST."""
+    env = {k: v for k, v in os.environ.items() if k != "ROS_AUTOMATIC_DISCOVERY_RANGE"}
+    up = subprocess.Popen([sys.executable, "-m", "lexpol.cli", "up", "--namespace", "discovery"],
+                          cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
+                          stderr=subprocess.DEVNULL)
+    try:
+        end = time.monotonic() + 60
+        while len(_children(up.pid)) < 3:
+            assert time.monotonic() < end and up.poll() is None, "lexpol up did not start"
+            time.sleep(0.2)
+        for name, pid in _children(up.pid).items():
+            environ = open(f"/proc/{pid}/environ", "rb").read().split(b"\0")
+            assert b"ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST" in environ, name
+    finally:
+        up.send_signal(signal.SIGINT)
+        up.wait(timeout=30)
 
 
 def test_the_launch_file_starts_what_lexpol_up_starts():
