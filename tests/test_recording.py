@@ -114,25 +114,38 @@ def test_unknown_message_type_is_refused_by_name(tmp_path):
         BagWriter(tmp_path / "wing").add_topic("/w", "fly_msgs/msg/Wing")
 
 
-def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
-    from graph_helpers import Probe, publish_from_another_process
+def _recording_graph(tmp_path: Path, bag_name: str, **sim_params):
+    """The graph at 100 Hz fixed-rate with its recorder (bag ``tmp_path/bag_name``, flushed every
+    0.5 s), and a probe, once the recorder listens."""
+    from graph_helpers import Probe
     from lexpol_nodes.graph import Graph
 
     graph = Graph(str(COMMITTED_BUNDLE), sim_params={"terminate_on_success": False,
-                                                     "mode": "fixed_rate", "rate_hz": 100.0,
-                                                     "camera_enabled": True},
-                  log_dir=tmp_path, record={"output_dir": str(tmp_path), "bag_name": "killed",
-                                            # unflushed data is at most one period old (plus a
-                                            # message interval): 0.5 s keeps "older than 1 s" safe
-                                            "flush_period_s": 0.5})
+                                                     "mode": "fixed_rate", "rate_hz": 100.0}
+                  | sim_params, log_dir=tmp_path,
+                  # unflushed data is at most one period old (plus a message interval): 0.5 s
+                  # keeps "older than 1 s" safe
+                  record={"output_dir": str(tmp_path), "bag_name": bag_name,
+                          "flush_period_s": 0.5})
     probe = Probe()
-    try:
-        # ready: the recorder listens on /observation (besides the gate and this probe); what
+    try:  # ready: the recorder listens on /observation (besides the gate and this probe); what
         # the simulator published before that, at its start-up, no recorder could have heard
         probe.spin_until(lambda: probe.node.count_subscribers("/task_description") >= 2
                          and probe.node.count_subscribers("/observation") >= 3, 90,
                          "the graph and the recorder")
-        time.sleep(1.0)  # this probe sees the recorder's reader before the simulator matches it
+    except AssertionError:
+        probe.close()
+        graph.stop()
+        raise
+    time.sleep(1.0)  # this probe sees the recorder's reader before the simulator matches it
+    return graph, probe
+
+
+def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
+    from graph_helpers import publish_from_another_process
+
+    graph, probe = _recording_graph(tmp_path, "killed", camera_enabled=True)
+    try:
         t_ready = time.monotonic()
         publish_from_another_process("Open a drawer.")
         probe.spin_until(lambda: len(probe.observations) > 300, 30, "observations")
@@ -423,19 +436,10 @@ def test_a_respawned_recorder_continues_its_bag_and_loses_nothing_flushed(tmp_pa
     """SIGKILL the recorder mid-episode; `lexpol up`'s respawn starts it again on the same bag:
     it rebuilds the torn file, goes on in the next file (with the latched context), and the
     closed bag holds every observation older than the flush period before the kill."""
-    from graph_helpers import Probe, publish_from_another_process
-    from lexpol_nodes.graph import Graph
+    from graph_helpers import publish_from_another_process
 
-    graph = Graph(str(COMMITTED_BUNDLE), sim_params={"terminate_on_success": False,
-                                                     "mode": "fixed_rate", "rate_hz": 100.0},
-                  log_dir=tmp_path, record={"output_dir": str(tmp_path), "bag_name": "crash",
-                                            "flush_period_s": 0.5})
-    probe = Probe()
+    graph, probe = _recording_graph(tmp_path, "crash")
     try:
-        probe.spin_until(lambda: probe.node.count_subscribers("/task_description") >= 2
-                         and probe.node.count_subscribers("/observation") >= 3, 90,
-                         "the graph and the recorder")
-        time.sleep(1.0)
         t_ready = time.monotonic()
         publish_from_another_process("Open a drawer.")
         probe.spin_until(lambda: len(probe.observations) > 200, 30, "observations")
