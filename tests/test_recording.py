@@ -481,3 +481,48 @@ def test_a_respawned_recorder_continues_its_bag_and_loses_nothing_flushed(tmp_pa
     assert len(second) > 100 and between <= set(second), sorted(between - set(second))[:5]
     assert _mcap_topics(bag / "crash_1.mcap").get("/task_context") == 1  # latched, again
     assert "continuing" in (tmp_path / "recorder_node.log").read_text()
+
+
+def test_replay_names_and_skips_a_type_not_installed_and_plays_the_rest(tmp_path):
+    """A bag from elsewhere with a message type this machine lacks: replay says which topic it
+    skips and why, and republishes every other message."""
+    from graph_helpers import Probe
+    from mcap.writer import Writer
+
+    from lexpol.bags import msg_definition, write_metadata
+    from lexpol_nodes.qos import serialize_string
+
+    bag = tmp_path / "foreign"
+    bag.mkdir()
+    with open(bag / "foreign_0.mcap", "wb") as f:
+        w = Writer(f)
+        w.start(profile="ros2", library="test")
+        wing = w.register_schema("fly_msgs/msg/Wing", "ros2msg", b"float64 span\n")
+        text = w.register_schema("std_msgs/msg/String", "ros2msg",
+                                 msg_definition("std_msgs/msg/String").encode())
+        wings = w.register_channel("/wing", "cdr", wing)
+        tasks = w.register_channel("/task_description", "cdr", text)
+        for i in range(5):
+            w.add_message(wings, log_time=10**9 + i * 10**8, data=bytes(12),
+                          publish_time=10**9 + i * 10**8)
+            w.add_message(tasks, log_time=10**9 + i * 10**8 + 1,
+                          data=serialize_string(f"open the drawer {i}".encode()),
+                          publish_time=10**9 + i * 10**8 + 1)
+        w.finish()
+    write_metadata(bag)
+    probe = Probe()
+    received: list = []
+    from std_msgs.msg import String
+
+    probe.node.create_subscription(String, "/task_description", received.append, 100)
+    try:
+        out = subprocess.run([sys.executable, "-m", "lexpol.cli", "replay", str(bag),
+                              "--wait-for-subscribers", "5"], cwd=ROOT, capture_output=True,
+                             text=True, timeout=120)
+        assert out.returncode == 0, out.stderr
+        assert "/wing (fly_msgs/msg/Wing) is not replayed: the type is not installed here" \
+            in out.stderr
+        probe.spin_until(lambda: len(received) >= 5, 20, "the task strings")
+        assert [m.data for m in received] == [f"open the drawer {i}" for i in range(5)]
+    finally:
+        probe.close()
