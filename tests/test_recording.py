@@ -487,10 +487,10 @@ def test_replay_names_and_skips_a_type_not_installed_and_plays_the_rest(tmp_path
     """A bag from elsewhere with a message type this machine lacks: replay says which topic it
     skips and why, and republishes every other message."""
     from graph_helpers import Probe
+    from lexpol_nodes.qos import serialize_string
     from mcap.writer import Writer
 
     from lexpol.bags import msg_definition, write_metadata
-    from lexpol_nodes.qos import serialize_string
 
     bag = tmp_path / "foreign"
     bag.mkdir()
