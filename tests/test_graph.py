@@ -367,7 +367,8 @@ def test_tf_frames_match_the_observation_and_the_camera_is_described(graph_facto
 
     from lexpol.frames import object_quaternion
 
-    graph, probe = graph_factory({"camera_enabled": True, "camera_rate_hz": 50.0})
+    graph, probe = graph_factory({"camera_enabled": True, "camera_rate_hz": 50.0,
+                                  "tf_rate_hz": 0.0})  # /tf with every observation
     tf, static, infos, images = [], [], [], []
     node = probe.node
     node.create_subscription(TFMessage, "/tf", tf.append, 1000)

@@ -1,8 +1,9 @@
 """Simulator node: a MetaWorld scene in MuJoCo, stepped by the gated actions it receives.
 
 Publishes:  /observation (lexpol_msgs/Observation), /joint_states (sensor_msgs/JointState),
-            /tf (world -> hand, object, object_2, goal; agent and goals in a T-maze, with every
-            observation), /tf_static (world -> camera -> camera_optical, latched),
+            /tf (world -> hand, object, object_2, goal; agent and goals in a T-maze, read from
+            the observation, at tf_rate_hz), /tf_static (world -> camera -> camera_optical,
+            latched),
             /camera/image and /camera/camera_info (sensor_msgs, when camera_enabled; frame
             camera_optical), /clock (rosgraph_msgs/Clock, sim time), /episode_summary
             (lexpol_msgs/EpisodeSummary: one per episode, also when a new context, a reset or
@@ -10,8 +11,8 @@ Publishes:  /observation (lexpol_msgs/Observation), /joint_states (sensor_msgs/J
 Subscribes: /gated_action (lexpol_msgs/GatedAction), /task_context (lexpol_msgs/TaskContext)
 Services:   ~/reset_episode (lexpol_msgs/ResetEpisode), ~/set_scene (lexpol_msgs/SetScene)
 Parameters: see their descriptors (`ros2 param describe /simulator <name>`); those marked
-  live (follow_context, mode, rate_hz, action_timeout_s, camera_rate_hz, joint_state_rate_hz)
-  take effect when set on the running node, the others are read-only.
+  live (follow_context, mode, rate_hz, action_timeout_s, camera_rate_hz, joint_state_rate_hz,
+  tf_rate_hz) take effect when set on the running node, the others are read-only.
 """
 
 import time
@@ -85,6 +86,10 @@ class SimulatorNode(Node):
                              "every observation) (live)", minimum=0.0, maximum=10_000.0)
         self.joint_period = 1.0 / joint_rate if joint_rate > 0 else 0.0
         self.last_joints = 0.0
+        tf_rate = declare(self, "tf_rate_hz", 50.0, "/tf rate (0: with every observation) "
+                          "(live)", minimum=0.0, maximum=10_000.0)
+        self.tf_period = 1.0 / tf_rate if tf_rate > 0 else 0.0
+        self.last_tf = 0.0
         fixed = dict(read_only=True)
         self.runner = EpisodeRunner(
             task,
@@ -156,6 +161,8 @@ class SimulatorNode(Node):
                 self.camera_period = 1.0 / param.value
             elif param.name == "joint_state_rate_hz":
                 self.joint_period = 1.0 / param.value if param.value > 0 else 0.0
+            elif param.name == "tf_rate_hz":
+                self.tf_period = 1.0 / param.value if param.value > 0 else 0.0
         if {p.name for p in params} & {"mode", "rate_hz", "action_timeout_s"}:
             self.start_timer()
             self.get_logger().info(f"mode {self.mode}, rate_hz {self.rate_hz}, "
@@ -193,10 +200,12 @@ class SimulatorNode(Node):
                           done=rec.done)
         msg.header.stamp, msg.header.frame_id = now, "world"
         self.obs_pub.publish(msg)
-        self.tf_pub.publish(TFMessage(transforms=[transform(f, now)
-                                                  for f in scene_frames(rec.task, rec.state)]))
         wall = time.monotonic()
         self.last_publish = wall
+        if wall - self.last_tf >= self.tf_period:
+            self.last_tf = wall
+            self.tf_pub.publish(TFMessage(transforms=[
+                transform(f, now) for f in scene_frames(rec.task, rec.state)]))
         if wall - self.last_joints >= self.joint_period:
             self.last_joints = wall
             names, pos, vel = self.runner.joint_state()
