@@ -102,6 +102,43 @@ def test_a_killed_gate_is_respawned_and_the_held_episode_goes_on(supervisor):
     assert proc.poll() is None
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("supervisor", [{"mode": "fixed_rate", "rate_hz": 50.0}],
+                         indirect=True)
+@pytest.mark.parametrize("victim", ["context_node", "simulator_node"])
+def test_a_killed_context_or_simulator_is_respawned_and_the_graph_serves_on(supervisor, victim):
+    """SIGKILL the context node or the simulator mid-episode: `lexpol up` respawns it, and the
+    next task string is resolved and driven to its scene."""
+    proc, probe, log = supervisor
+    probe.spin_until(lambda: len(_children(proc.pid)) == 3 and probe.node.count_publishers(
+        TOPIC_ACTION) > 0 and probe.node.count_subscribers("/task_description") > 0, 90,
+        "the graph")
+    publish_from_another_process("Pull the drawer open.")
+    probe.spin_until(lambda: any(o.task == "drawer-open-v3" and o.step > 5
+                                 for _, o in probe.observations), 60, "the drawer episode")
+    killed = _children(proc.pid)[victim]
+    os.kill(killed, signal.SIGKILL)
+    probe.spin_until(lambda: f"{victim} respawned" in log.read_text(), 30, "the respawn")
+    probe.spin_until(lambda: _children(proc.pid).get(victim, killed) != killed
+                     and probe.node.count_subscribers("/task_description") > 0
+                     and probe.node.count_publishers("/observation") > 0, 90,
+                     f"the new {victim}")
+    n = len(probe.observations)
+    publish_from_another_process("Shut the window.")
+    probe.spin_until(lambda: any(o.task == "window-close-v3" and o.step > 5
+                                 for _, o in probe.observations[n:]), 60,
+                     "the window episode after the respawn")
+    assert any(not a.hold and _dominant_expert(a) == "window-close-v3"
+               for a in probe.actions[-20:])
+    assert f"{victim} died (exit code -9)" in log.read_text() and proc.poll() is None
+
+
+def _dominant_expert(action) -> str:
+    """The expert with the largest gate weight in a GatedAction."""
+    return action.expert_names[max(range(len(action.gate_weights)),
+                                   key=lambda i: action.gate_weights[i])]
+
+
 def test_killing_lexpol_up_takes_its_nodes_down(supervisor):
     proc, probe, _ = supervisor
     probe.spin_until(lambda: len(_children(proc.pid)) == 3 and probe.node.count_publishers(
