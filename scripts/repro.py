@@ -4,7 +4,8 @@ committed number, within the tolerance stated beside it.
 One line per result: ``reproduced`` or ``differs``, the committed and the new number. Results:
 the T-maze's settings 1 and 2 at seed 0 (committed in ``training/results/tmaze/seed0``) and the
 MT10 gate over the scripted experts (``training/bundles/mt10-scripted-gate/summary.json``) and
-the first rounds of the MT10 distillation (``training/results/mt10-distilled``). Runs
+the first rounds of the MT10 distillation run with ``deterministic: true``
+(``training/results/repro/mt10-distill-2-rounds.json``, made by the same settings). Runs
 go to a temporary folder (``--work`` keeps them). ``--out`` also writes the lines to a file.
 """
 
@@ -43,9 +44,9 @@ RESULTS = {
     "mt10-gate": Result("MT10 gate over the scripted experts: protocol score",
                         ROOT / "training/bundles/mt10-scripted-gate/summary.json",
                         lambda s: s["best_mean_success"], 0.05),
-    "mt10-distill": Result(f"MT10 distillation, first {SHORT_ROUNDS} DAgger rounds: success after "
-                           f"round {SHORT_ROUNDS}",
-                           ROOT / "training/results/mt10-distilled/summary.json",
+    "mt10-distill": Result(f"MT10 distillation, first {SHORT_ROUNDS} DAgger rounds "
+                           f"(deterministic: true): success after round {SHORT_ROUNDS}",
+                           ROOT / "training/results/repro/mt10-distill-2-rounds.json",
                            lambda s: dict(s["curve"])[SHORT_ROUNDS], 0.08),
 }
 
@@ -66,8 +67,12 @@ def rerun(key: str, work: Path) -> float:
     if key == "mt10-distill":
         from lexpol.distill import DistillConfig, train_distill
 
+        # deterministic: two runs of the default (bf16, two threads) differed by 0.14 after two
+        # rounds on this machine (0.92, 0.78); one thread and torch's deterministic kernels
+        # replay bit for bit on one machine, and other machines should differ far less
         cfg = load_config(DistillConfig, ROOT / "training/lexpol/configs/mt10-distilled.yaml",
-                          out_dir=str(work / "mt10-distill"), rounds=SHORT_ROUNDS)
+                          out_dir=str(work / "mt10-distill"), rounds=SHORT_ROUNDS,
+                          deterministic=True, time_limit_min=60.0)
         return dict(train_distill(cfg)["curve"])[SHORT_ROUNDS]
     from lexpol.gate_training import GateTrainConfig, train_gate
 
