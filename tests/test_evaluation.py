@@ -83,3 +83,21 @@ def test_expert_by_task_matrix_is_written_as_csv_and_heatmap(tmp_path):
     assert [r[0] for r in rows[1:]] == tasks
     np.testing.assert_allclose(np.array([[float(v) for v in r[1:]] for r in rows[1:]]), matrix)
     assert png == tmp_path / "m.png" and png.stat().st_size > 10_000
+
+
+def test_the_ceiling_drives_each_task_with_its_own_expert_and_needs_task_named_experts():
+    """`lexpol eval --ceiling`: each task's own scripted controller alone, beside the gate; a
+    bundle whose experts are not named by task is refused by name."""
+    import pytest
+
+    from lexpol.bundle import BundleError
+    from lexpol.bundle_eval import evaluate_bundle
+
+    report = evaluate_bundle("mt10-scripted-gate", benchmark="drawer-open-v3", episodes=2,
+                             ceiling=True, log=lambda line: None)
+    ceiling = report["ceiling"]
+    assert list(ceiling["per_task"]) == ["drawer-open-v3"] and ceiling["mean"] == 1.0
+    assert ceiling["gate_over_ceiling"] == report["success_canonical"]["mean"]
+    with pytest.raises(BundleError, match="needs an expert named by each task"):
+        evaluate_bundle("mt10-distilled", benchmark="drawer-open-v3", episodes=1, ceiling=True,
+                        log=lambda line: None)

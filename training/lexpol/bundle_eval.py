@@ -9,10 +9,12 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+import numpy as np
+
 from lexpol.bundle import BundleError, GatedPolicy, load_bundle
 from lexpol.catalogue import load_catalogue, load_heldout, read_task_texts
 from lexpol.encoder import TextEncoder
-from lexpol.envs import make_vector_env
+from lexpol.envs import make_vector_env, vector_task_names
 from lexpol.evaluation import evaluate, mean_stderr
 from lexpol.routing import (
     expert_task_matrix,
@@ -44,7 +46,7 @@ def load_served(path: str | Path) -> tuple[GatedPolicy, TextEncoder]:
 def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Sequence[int] = (100,),
                     episodes: int = 5, heldout: bool = False, routing: bool = False,
                     gate_plot: str | None = None, texts: str | Path | None = None,
-                    matrix_csv: str | Path | None = None,
+                    matrix_csv: str | Path | None = None, ceiling: bool = False,
                     log: Callable[[str], object] = print) -> dict:
     """Everything ``lexpol eval`` reports, as a dict; progress lines go to ``log``.
 
@@ -53,6 +55,8 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
         heatmap PNG beside it).
     :param texts: a ``task<TAB>text`` file: each of its lines drives its task with that text
         (see :func:`evaluate_texts`); then only those are evaluated.
+    :param ceiling: also drive each task with its own expert alone (experts named by task, as
+        the scripted ones are), on the same seeds: what a perfect gate would get.
     """
     if texts is not None:
         return evaluate_texts(path, texts, seeds, episodes, log)
@@ -81,6 +85,28 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
         report[f"success_{label}"] = {"mean": m, "stderr": se, "runs": scores}
         log(f"[{label}] mean success {m:.3f} +- {se:.3f} over {len(scores)} evaluations "
             f"({episodes} episodes per task each)")
+    if ceiling:
+        own = [policy.expert_names.index(t) if t in policy.expert_names else None for t in tasks]
+        if None in own:
+            raise BundleError(f"{path}: --ceiling needs an expert named by each task; "
+                              f"{[t for t, i in zip(tasks, own, strict=True) if i is None]} "
+                              "have none")
+        per_task: dict[str, list[float]] = {t: [] for t in tasks}
+        for seed in seeds:
+            envs = make_vector_env(bench, seed=seed, terminate_on_success=True)
+            which = np.array([policy.expert_names.index(t) for t in vector_task_names(envs)])
+            result = evaluate(lambda o, w=which: policy.experts.actions(o, which=w), envs,
+                              episodes)
+            envs.close()
+            for t, v in result.per_task.items():
+                per_task[t].append(v)
+        mean = float(np.mean([np.mean(v) for v in per_task.values()]))
+        gate = report["success_canonical"]["mean"]
+        report["ceiling"] = {"mean": mean, "per_task": {t: float(np.mean(v))
+                                                        for t, v in per_task.items()},
+                             "gate_over_ceiling": gate / mean if mean else None}
+        log(f"[ceiling] each task's own expert: mean success {mean:.3f}; the gate (canonical "
+            f"texts) gets {gate:.3f} = {gate / mean:.3f} of it")
     if gate_plot:
         weights = route_texts(policy, encoder, [catalogue.task(t).description for t in tasks])
         plot_gate_weights(weights, tasks, policy.expert_names, gate_plot,

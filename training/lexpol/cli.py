@@ -151,7 +151,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
     try:
         report = evaluate_bundle(args.bundle, args.benchmark, args.seeds, args.episodes,
                                  args.heldout, args.routing, args.gate_plot, args.texts,
-                                 args.matrix)
+                                 args.matrix, args.ceiling)
     except TaskTextsError as e:
         raise SystemExit(f"lexpol eval: {e}") from None
     if args.report:
@@ -325,6 +325,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--matrix", metavar="CSV",
                    help="with --routing: write the expert-by-task matrix here (and a heatmap "
                         "PNG beside it)")
+    e.add_argument("--ceiling", action="store_true",
+                   help="also each task with its own expert alone (scripted experts): what a "
+                        "perfect gate gets, and the gate's share of it")
     e.add_argument("--texts", metavar="TSV",
                    help="drive each task with the texts of this file (lines task<TAB>text); "
                         "per-line success and the mean")
