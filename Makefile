@@ -32,7 +32,7 @@ mt10-gate: setup
 ## (the expert-by-task matrix included).
 mt50-gate: setup
 	.venv/bin/lexpol train training/lexpol/configs/mt50-scripted-gate.yaml --bundle training/bundles/mt50-scripted-gate
-	.venv/bin/lexpol eval training/bundles/mt50-scripted-gate --seeds 100 --heldout --routing --matrix training/results/mt50-scripted-gate/expert_by_task.csv --gate-plot training/results/mt50-scripted-gate/gate.png --report training/bundles/mt50-scripted-gate/report.json
+	.venv/bin/lexpol eval training/bundles/mt50-scripted-gate --seeds 100 --ceiling --heldout --routing --matrix training/results/mt50-scripted-gate/expert_by_task.csv --gate-plot training/results/mt50-scripted-gate/gate.png --report training/bundles/mt50-scripted-gate/report.json
 
 ## The scripted controllers distilled by DAgger into a LEXPOL network (experts + gate), bundled.
 mt10-distilled: setup
