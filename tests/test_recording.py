@@ -141,6 +141,13 @@ def _recording_graph(tmp_path: Path, bag_name: str, **sim_params):
     return graph, probe
 
 
+def _older_than_a_second(probe, since: float) -> int:
+    """Observations the probe received after ``since`` and over a second ago (what a recorder
+    killed now must already have on disk, flushed every 0.5 s)."""
+    now = time.monotonic()
+    return sum(since < t < now - 1.0 for t, _ in list(probe.observations))
+
+
 def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
     from graph_helpers import publish_from_another_process
 
@@ -148,7 +155,8 @@ def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
     try:
         t_ready = time.monotonic()
         publish_from_another_process("Open a drawer.")
-        probe.spin_until(lambda: len(probe.observations) > 300, 30, "observations")
+        probe.spin_until(lambda: _older_than_a_second(probe, t_ready) > 150, 60,
+                         "observations older than a second")
         recorder = graph.procs[graph.names.index("recorder_node")]
         t_kill = time.monotonic()
         os.kill(recorder.pid, signal.SIGKILL)
@@ -163,7 +171,7 @@ def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
     report = repair(bag)
     messages = anyreader_messages(bag)
     recorded = {(m.episode_id, m.step) for topic, _, m in messages if topic == "/observation"}
-    assert len(old) > 100
+    assert len(old) > 150
     assert old <= recorded, sorted(old - recorded)[:5]
     assert report.messages == bag_info(bag)["count"]
     # the camera came through too, and the review shows it
@@ -442,7 +450,8 @@ def test_a_respawned_recorder_continues_its_bag_and_loses_nothing_flushed(tmp_pa
     try:
         t_ready = time.monotonic()
         publish_from_another_process("Open a drawer.")
-        probe.spin_until(lambda: len(probe.observations) > 200, 30, "observations")
+        probe.spin_until(lambda: _older_than_a_second(probe, t_ready) > 150, 60,
+                         "observations older than a second")
         recorder = graph.procs[graph.names.index("recorder_node")]
         t_kill = time.monotonic()
         os.kill(recorder.pid, signal.SIGKILL)
@@ -470,7 +479,7 @@ def test_a_respawned_recorder_continues_its_bag_and_loses_nothing_flushed(tmp_pa
     assert info["source"] == "metadata.yaml" and info["files"] == ["crash_0.mcap", "crash_1.mcap"]
     recorded = {(m.episode_id, m.step) for topic, _, m in anyreader_messages(bag)
                 if topic == "/observation"}
-    assert len(old) > 100 and old <= recorded, sorted(old - recorded)[:5]
+    assert len(old) > 150 and old <= recorded, sorted(old - recorded)[:5]
     # once the respawned recorder runs, it misses nothing: every observation between the first
     # and the last of its file
     from lexpol.review import decode_bag
