@@ -86,11 +86,10 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
         log(f"[{label}] mean success {m:.3f} +- {se:.3f} over {len(scores)} evaluations "
             f"({episodes} episodes per task each)")
     if ceiling:
-        own = [policy.expert_names.index(t) if t in policy.expert_names else None for t in tasks]
-        if None in own:
+        missing = [t for t in tasks if t not in policy.expert_names]
+        if missing:
             raise BundleError(f"{path}: --ceiling needs an expert named by each task; "
-                              f"{[t for t, i in zip(tasks, own, strict=True) if i is None]} "
-                              "have none")
+                              f"{missing} have none")
         per_task: dict[str, list[float]] = {t: [] for t in tasks}
         for seed in seeds:
             envs = make_vector_env(bench, seed=seed, terminate_on_success=True)

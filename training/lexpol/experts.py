@@ -48,7 +48,16 @@ class FrozenExperts(Protocol):
         ...
 
 
-class ScriptedExperts:
+class ActionSpaceBlend:
+    """``blend`` for experts that have actions but no distribution (scripted, code): the
+    gate-weighted sum of their actions, ``a = sum_i w_i a_i``."""
+
+    def blend(self, weights: np.ndarray, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        per_expert = self.actions(obs)
+        return np.einsum("bk,kbd->bd", weights, per_expert), per_expert
+
+
+class ScriptedExperts(ActionSpaceBlend):
     """MetaWorld's scripted controllers as frozen experts, named by their task.
 
     :param tasks: task names whose scripted controller becomes an expert, in order.
@@ -81,10 +90,6 @@ class ScriptedExperts:
         return np.stack(
             [np.stack([p.get_action(o.copy()) for o in obs]) for p in self._policies]
         ).clip(-1.0, 1.0)
-
-    def blend(self, weights: np.ndarray, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        per_expert = self.actions(obs)
-        return np.einsum("bk,kbd->bd", weights, per_expert), per_expert
 
 
 class NetworkExperts:
@@ -136,7 +141,7 @@ def import_function(entry: str):
     return obj
 
 
-class CodeExperts:
+class CodeExperts(ActionSpaceBlend):
     """Experts that are a user's code: a function ``obs (B, obs_dim) -> actions (k, B,
     act_dim)`` (a TorchScript module or a Python callable), blended in action space like the
     scripted ones. Checked at construction on one zero observation: the answer must have that
@@ -170,7 +175,3 @@ class CodeExperts:
         if which is not None:
             return out[np.asarray(which), np.arange(len(obs))]
         return out
-
-    def blend(self, weights: np.ndarray, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        per_expert = self.actions(obs)
-        return np.einsum("bk,kbd->bd", weights, per_expert), per_expert
