@@ -145,14 +145,11 @@ class BagWriter:
         earlier = _by_split_index(self.path.glob("*.mcap"))
         if (self.path / "metadata.yaml").exists() or (earlier and not resume):
             raise BagError(f"{self.path} already holds a bag; choose another name")
-        self.resumed_files = len(earlier)
-        for file in earlier:  # the one the dead writer had open has no summary yet
-            try:
-                _summarise(_check_mcap(file))
-            except Exception:
-                _rebuild(file)
         if compression not in COMPRESSION:
             raise BagError(f"compression {compression!r}: use one of {sorted(COMPRESSION)}")
+        self.resumed_files = len(earlier)
+        for file in earlier:  # the one the dead writer had open has no summary yet
+            _counts_rebuilding_if_torn(file)
         self.path.mkdir(parents=True, exist_ok=True)
         self._compression = getattr(CompressionType, COMPRESSION[compression])
         self.flush_period = flush_period
@@ -499,18 +496,24 @@ def repair(bag_dir: str | Path) -> RepairReport:
     counts: dict[str, int] = {}
     lost = 0
     for file in files:
-        try:
-            topics = _summarise(_check_mcap(file))["topics"]
-            part = {name: t["count"] for name, t in topics.items()}
-        except Exception:  # no summary: the file the recorder was writing
-            part, torn = _rebuild(file)
-            lost += torn
+        part, torn = _counts_rebuilding_if_torn(file)
+        lost += torn
         for topic, n in part.items():
             counts[topic] = counts.get(topic, 0) + n
     if not sum(counts.values()):
         raise BagError(f"{bag_dir}: no readable message to recover")
     write_metadata(bag_dir)
     return RepairReport(sum(counts.values()), counts, lost)
+
+
+def _counts_rebuilding_if_torn(file: Path) -> tuple[dict[str, int], int]:
+    """Messages per topic of ``file`` and the bytes lost: from its summary, or, when it has
+    none (the file a writer had open when it died), after rebuilding it with :func:`_rebuild`."""
+    try:
+        topics = _summarise(_check_mcap(file))["topics"]
+    except Exception:  # no summary (mcap, zstd and lz4 each raise their own errors)
+        return _rebuild(file)
+    return {name: t["count"] for name, t in topics.items()}, 0
 
 
 def _rebuild(file: Path) -> tuple[dict[str, int], int]:
