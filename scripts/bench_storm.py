@@ -39,6 +39,7 @@ def main() -> int:
         TOPIC_TASK,
         serialize_string,
     )
+    from lexpol_nodes.topic_tools import context_matched
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from std_msgs.msg import String
@@ -86,9 +87,7 @@ def main() -> int:
 
     try:
         end = time.monotonic() + 90
-        while node.count_publishers(TOPIC_ACTION) == 0 or not any(
-                i.node_name == "context" for i in node.get_subscriptions_info_by_topic(
-                    node.resolve_topic_name(TOPIC_TASK))) or pub.get_subscription_count() == 0:
+        while node.count_publishers(TOPIC_ACTION) == 0 or not context_matched(node, pub):
             if time.monotonic() > end or not graph.alive():
                 raise SystemExit("bench_storm: the graph did not come up")
             time.sleep(0.1)

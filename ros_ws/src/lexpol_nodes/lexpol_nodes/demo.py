@@ -35,7 +35,7 @@ def run_demo(bundle: str, instructions: tuple[str, ...] | None = None,
         TOPIC_EPISODE,
         TOPIC_TASK,
     )
-    from lexpol_nodes.topic_tools import refuse_if_taken
+    from lexpol_nodes.topic_tools import context_matched, refuse_if_taken
 
     instructions = instructions or demo_instructions(bundle)
     refuse_if_taken("demo", namespace)
@@ -60,8 +60,7 @@ def run_demo(bundle: str, instructions: tuple[str, ...] | None = None,
     rows = []
     try:
         end = time.monotonic() + 90
-        listeners = 2 if record is not None else 1  # the context node (and the recorder)
-        while pub.get_subscription_count() < listeners or node.count_publishers(TOPIC_ACTION) == 0:
+        while not context_matched(node, pub) or node.count_publishers(TOPIC_ACTION) == 0:
             if time.monotonic() > end or not graph.alive():
                 raise RuntimeError("the graph did not come up (see the node logs above)")
             rclpy.spin_once(node, timeout_sec=0.1)

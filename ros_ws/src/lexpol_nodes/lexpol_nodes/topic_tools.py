@@ -65,11 +65,18 @@ def spin_for(node, seconds: float) -> None:
         rclpy.spin_once(node, timeout_sec=0.05)
 
 
+def context_matched(node, pub) -> bool:
+    """Whether the task publisher ``pub`` (of ``node``) has matched the graph's context node and
+    every other reader discovered so far: only then does a task string reach the context node
+    (the topic is not latched, and a recorder often matches first)."""
+    readers = node.get_subscriptions_info_by_topic(pub.topic_name)
+    return (any(r.node_name == "context" for r in readers)
+            and pub.get_subscription_count() >= len(readers))
+
+
 def publish_task(text: str | bytes, wait_s: float = 10.0, namespace: str = "") -> bool:
-    """Publish one task description to the graph in ``namespace`` (``ros2 topic pub --once``),
-    once this writer has matched the graph's context node and every other reader discovered so
-    far (a recorder often matches first: publishing then would miss the context node, since the
-    topic is not latched); True when every matched reader has acknowledged it."""
+    """Publish one task description to the graph in ``namespace`` (``ros2 topic pub --once``)
+    once :func:`context_matched`; True when every matched reader has acknowledged it."""
     import rclpy
     from std_msgs.msg import String
 
@@ -78,20 +85,13 @@ def publish_task(text: str | bytes, wait_s: float = 10.0, namespace: str = "") -
     node = make_node("lexpol_task", namespace)
     try:
         pub = node.create_publisher(String, TOPIC_TASK, STREAM)
-        topic = node.resolve_topic_name(TOPIC_TASK)
-
-        def ready() -> bool:
-            readers = node.get_subscriptions_info_by_topic(topic)
-            return (any(r.node_name == "context" for r in readers)
-                    and pub.get_subscription_count() >= len(readers))
-
         end = time.monotonic() + wait_s
-        while not ready() and time.monotonic() < end:
+        while not context_matched(node, pub) and time.monotonic() < end:
             spin_for(node, 0.05)
         if pub.get_subscription_count() == 0:
             return False
-        if not ready():
-            print(f"lexpol task: no lexpol context node on {topic}; publishing to the "
+        if not context_matched(node, pub):
+            print(f"lexpol task: no lexpol context node on {pub.topic_name}; publishing to the "
                   f"{pub.get_subscription_count()} subscriber(s) there", file=sys.stderr)
         if isinstance(text, bytes):  # raw bytes: published serialized, as given
             pub.publish(serialize_string(text))
