@@ -203,10 +203,15 @@ class EpisodeRunner:
         mujoco.mju_mat2Quat(quat, data.cam_xmat[cam])
         return camera_frames(data.cam_xpos[cam].copy(), quat)
 
+    @property
+    def image_size(self) -> tuple[int, int]:
+        """Camera image ``width, height`` in pixels."""
+        return self._camera["width"], self._camera["height"]
+
     def camera_intrinsics(self) -> tuple[float, float, float, float]:
         """``fx, fy, cx, cy`` (pixels) of the configured camera at the configured image size."""
         fovy = float(self.env.unwrapped.model.cam_fovy[self._camera_id()])
-        return camera_intrinsics(fovy, self._camera["width"], self._camera["height"])
+        return camera_intrinsics(fovy, *self.image_size)
 
     def close(self) -> None:
         for env in self._scenes.values():

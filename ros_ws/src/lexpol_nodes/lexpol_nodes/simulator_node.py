@@ -52,6 +52,28 @@ from lexpol_nodes.qos import (
 from lexpol_nodes.runtime import run_node
 
 MODES = ("lockstep", "fixed_rate")
+# sensor: (parameter, default Hz, description, min, max); 0 Hz: with every observation
+SENSOR_RATES = {
+    "camera": ("camera_rate_hz", 10.0, "camera image rate (live)", 0.001, 1000.0),
+    "joints": ("joint_state_rate_hz", 50.0, "/joint_states rate (0: with every observation) "
+               "(live)", 0.0, 10_000.0),
+    "tf": ("tf_rate_hz", 50.0, "/tf rate (0: with every observation) (live)", 0.0, 10_000.0),
+}
+SENSOR_OF_PARAM = {param: sensor for sensor, (param, *_) in SENSOR_RATES.items()}
+
+
+def period(rate_hz: float) -> float:
+    """Seconds between messages at ``rate_hz`` (0: no wait, with every observation)."""
+    return 1.0 / rate_hz if rate_hz > 0 else 0.0
+
+
+def camera_info(fx: float, fy: float, cx: float, cy: float, width: int,
+                height: int) -> CameraInfo:
+    """An ideal pinhole camera's CameraInfo (MuJoCo renders without distortion)."""
+    return CameraInfo(width=width, height=height, distortion_model="plumb_bob", d=[0.0] * 5,
+                      k=[fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0],
+                      r=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+                      p=[fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0])
 
 
 def transform(frame: Frame, stamp: Time) -> TransformStamped:
@@ -79,17 +101,11 @@ class SimulatorNode(Node):
                                       "for this long the arm holds and the observation is sent "
                                       "again (both modes) (live)", minimum=0.001,
                                       maximum=3600.0)
-        camera_rate = declare(self, "camera_rate_hz", 10.0, "camera image rate (live)",
-                              minimum=0.001, maximum=1000.0)
-        self.camera_period = 1.0 / camera_rate
-        joint_rate = declare(self, "joint_state_rate_hz", 50.0, "/joint_states rate (0: with "
-                             "every observation) (live)", minimum=0.0, maximum=10_000.0)
-        self.joint_period = 1.0 / joint_rate if joint_rate > 0 else 0.0
-        self.last_joints = 0.0
-        tf_rate = declare(self, "tf_rate_hz", 50.0, "/tf rate (0: with every observation) "
-                          "(live)", minimum=0.0, maximum=10_000.0)
-        self.tf_period = 1.0 / tf_rate if tf_rate > 0 else 0.0
-        self.last_tf = 0.0
+        # the sensor topics published with observations, each at most at its own rate
+        self.sensor_period = {name: period(declare(self, param, default, doc, minimum=low,
+                                                   maximum=high))
+                              for name, (param, default, doc, low, high) in SENSOR_RATES.items()}
+        self.sensor_last = dict.fromkeys(SENSOR_RATES, 0.0)
         fixed = dict(read_only=True)
         self.runner = EpisodeRunner(
             task,
@@ -109,7 +125,6 @@ class SimulatorNode(Node):
         self.latest_action = np.zeros(self.runner.act_dim)
         self.last_publish = 0.0
         self.last_action_time = -float("inf")
-        self.last_image = 0.0
 
         # Sim time: the simulator is the graph's clock. It advances one control period per step
         # (12.5 ms in MetaWorld) and stands still while the arm holds; every stamp it writes is
@@ -157,12 +172,8 @@ class SimulatorNode(Node):
                 self.action_timeout = param.value
             elif param.name == "follow_context":
                 self.follow_context = param.value
-            elif param.name == "camera_rate_hz":
-                self.camera_period = 1.0 / param.value
-            elif param.name == "joint_state_rate_hz":
-                self.joint_period = 1.0 / param.value if param.value > 0 else 0.0
-            elif param.name == "tf_rate_hz":
-                self.tf_period = 1.0 / param.value if param.value > 0 else 0.0
+            elif param.name in SENSOR_OF_PARAM:
+                self.sensor_period[SENSOR_OF_PARAM[param.name]] = period(param.value)
         if {p.name for p in params} & {"mode", "rate_hz", "action_timeout_s"}:
             self.start_timer()
             self.get_logger().info(f"mode {self.mode}, rate_hz {self.rate_hz}, "
@@ -184,9 +195,11 @@ class SimulatorNode(Node):
             self.latest_action = np.zeros(self.runner.act_dim)
         self.get_logger().info(f"episode {rec.episode_id}: {rec.task}")
         if rec.task != self.static_scene and self.runner.render_opts:
-            self.static_scene = rec.task
+            self.static_scene = rec.task  # the camera's pose and intrinsics, once per scene
             self.tf_static_pub.publish(TFMessage(transforms=[
                 transform(f, self.sim_stamp()) for f in self.runner.camera_frames()]))
+            self.camera_info = camera_info(*self.runner.camera_intrinsics(),
+                                           *self.runner.image_size)
         self.publish(rec)
         return rec
 
@@ -202,30 +215,29 @@ class SimulatorNode(Node):
         self.obs_pub.publish(msg)
         wall = time.monotonic()
         self.last_publish = wall
-        if wall - self.last_tf >= self.tf_period:
-            self.last_tf = wall
+        if self.sensor_due("tf", wall):
             self.tf_pub.publish(TFMessage(transforms=[
                 transform(f, now) for f in scene_frames(rec.task, rec.state)]))
-        if wall - self.last_joints >= self.joint_period:
-            self.last_joints = wall
+        if self.sensor_due("joints", wall):
             names, pos, vel = self.runner.joint_state()
             joints = JointState(name=names, position=pos, velocity=vel)
             joints.header.stamp = now
             self.joint_pub.publish(joints)
-        if self.runner.render_opts and wall - self.last_image >= self.camera_period:
-            self.last_image = wall
+        if self.runner.render_opts and self.sensor_due("camera", wall):
             rgb = self.runner.render()
             img = Image(height=rgb.shape[0], width=rgb.shape[1], encoding="rgb8",
                         step=rgb.shape[1] * 3, data=rgb.tobytes())
             img.header.stamp, img.header.frame_id = now, CAMERA_OPTICAL
             self.image_pub.publish(img)
-            fx, fy, cx, cy = self.runner.camera_intrinsics()
-            info = CameraInfo(height=img.height, width=img.width, distortion_model="plumb_bob",
-                              d=[0.0] * 5, k=[fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0],
-                              r=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-                              p=[fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0])
-            info.header = img.header
-            self.camera_info_pub.publish(info)
+            self.camera_info.header = img.header
+            self.camera_info_pub.publish(self.camera_info)
+
+    def sensor_due(self, sensor: str, wall: float) -> bool:
+        """Whether ``sensor`` is due at wall time ``wall`` (and, if so, it counts as sent)."""
+        if wall - self.sensor_last[sensor] < self.sensor_period[sensor]:
+            return False
+        self.sensor_last[sensor] = wall
+        return True
 
     def advance(self, action: np.ndarray) -> None:
         rec = self.runner.step(action)
