@@ -141,6 +141,22 @@ def _recording_graph(tmp_path: Path, bag_name: str, **sim_params):
     return graph, probe
 
 
+def _sigkill_the_recorder_mid_episode(graph, probe):
+    """Drive the drawer task until 150 observations are over a second old, then SIGKILL the
+    recorder: ``(its process, when the task went out, when it was killed)``."""
+    from graph_helpers import publish_from_another_process
+
+    t_ready = time.monotonic()
+    publish_from_another_process("Open a drawer.")
+    probe.spin_until(lambda: _older_than_a_second(probe, t_ready) > 150, 60,
+                     "observations older than a second")
+    recorder = graph.procs[graph.names.index("recorder_node")]
+    t_kill = time.monotonic()
+    os.kill(recorder.pid, signal.SIGKILL)
+    recorder.wait()
+    return recorder, t_ready, t_kill
+
+
 def _older_than_a_second(probe, since: float) -> int:
     """Observations the probe received after ``since`` and over a second ago (what a recorder
     killed now must already have on disk, flushed every 0.5 s)."""
@@ -149,18 +165,9 @@ def _older_than_a_second(probe, since: float) -> int:
 
 
 def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
-    from graph_helpers import publish_from_another_process
-
     graph, probe = _recording_graph(tmp_path, "killed", camera_enabled=True)
     try:
-        t_ready = time.monotonic()
-        publish_from_another_process("Open a drawer.")
-        probe.spin_until(lambda: _older_than_a_second(probe, t_ready) > 150, 60,
-                         "observations older than a second")
-        recorder = graph.procs[graph.names.index("recorder_node")]
-        t_kill = time.monotonic()
-        os.kill(recorder.pid, signal.SIGKILL)
-        recorder.wait()
+        recorder, t_ready, t_kill = _sigkill_the_recorder_mid_episode(graph, probe)
         old = {(o.episode_id, o.step) for t, o in probe.observations
                if t_ready < t < t_kill - 1.0}
     finally:
@@ -444,18 +451,9 @@ def test_a_respawned_recorder_continues_its_bag_and_loses_nothing_flushed(tmp_pa
     """SIGKILL the recorder mid-episode; `lexpol up`'s respawn starts it again on the same bag:
     it rebuilds the torn file, goes on in the next file (with the latched context), and the
     closed bag holds every observation older than the flush period before the kill."""
-    from graph_helpers import publish_from_another_process
-
     graph, probe = _recording_graph(tmp_path, "crash")
     try:
-        t_ready = time.monotonic()
-        publish_from_another_process("Open a drawer.")
-        probe.spin_until(lambda: _older_than_a_second(probe, t_ready) > 150, 60,
-                         "observations older than a second")
-        recorder = graph.procs[graph.names.index("recorder_node")]
-        t_kill = time.monotonic()
-        os.kill(recorder.pid, signal.SIGKILL)
-        recorder.wait()
+        recorder, t_ready, t_kill = _sigkill_the_recorder_mid_episode(graph, probe)
 
         def respawned() -> bool:
             graph.respawn(log=lambda line: None)
