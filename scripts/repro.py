@@ -69,7 +69,7 @@ def rerun(key: str, work: Path) -> float:
 
         # deterministic: two runs of the default (bf16, two threads) differed by 0.14 after two
         # rounds on this machine (0.92, 0.78); one thread and torch's deterministic kernels
-        # replay bit for bit on one machine, and other machines should differ far less
+        # replay bit for bit on one machine (another machine's kernels may still differ)
         cfg = load_config(DistillConfig, ROOT / "training/lexpol/configs/mt10-distilled.yaml",
                           out_dir=str(work / "mt10-distill"), rounds=SHORT_ROUNDS,
                           deterministic=True, time_limit_min=60.0)
