@@ -12,6 +12,7 @@ from pathlib import Path
 import graph_helpers  # noqa: F401,E402  (the isolated DDS domain; fails loudly without ROS env)
 import numpy as np
 import pytest
+import yaml
 from conftest import COMMITTED_BUNDLE, ROOT
 
 from lexpol.bags import BagError, BagWriter, bag_info, msg_definition, read_messages, repair
@@ -531,5 +532,70 @@ def test_replay_names_and_skips_a_type_not_installed_and_plays_the_rest(tmp_path
             in out.stderr
         probe.spin_until(lambda: len(received) >= 5, 20, "the task strings")
         assert [m.data for m in received] == [f"open the drawer {i}" for i in range(5)]
+    finally:
+        probe.close()
+
+
+ROSBAG2_BAGS = ROOT / "tests" / "data" / "rosbag2"
+
+
+def _mcap_counts(bag: Path) -> dict[str, int]:
+    """Messages per topic over every .mcap file of a bag, read with the mcap library alone."""
+    counts: dict[str, int] = {}
+    for file in sorted(bag.glob("*.mcap")):
+        for topic, n in _mcap_topics(file).items():
+            counts[topic] = counts.get(topic, 0) + n
+    return counts
+
+
+@pytest.mark.parametrize("name", ["wbag", "talker"])
+def test_bags_written_by_rosbag2_are_read_whole(name, tmp_path):
+    """rosbag2's own test bags (multi-file; /rosout's Log, a type view does not review): bag
+    info, the reader and view account for every message the files hold."""
+    from lexpol.review import write_rerun
+
+    bag = ROSBAG2_BAGS / name
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    in_files = _mcap_counts(bag)
+    assert sum(in_files.values()) == meta["message_count"]
+    info = bag_info(bag)
+    assert info["count"] == meta["message_count"]
+    assert {t: v["count"] for t, v in info["topics"].items() if v["count"]} == in_files
+    read: dict[str, int] = {}
+    for m in read_messages(bag):
+        read[m.topic] = read.get(m.topic, 0) + 1
+    assert read == in_files
+    skipped: dict[str, int] = {}
+    shown = write_rerun(bag, tmp_path / f"{name}.rrd", skipped=skipped)
+    assert sum(shown.values()) + sum(skipped.values()) == meta["message_count"]
+    if name == "talker":
+        assert skipped == {"/rosout (rcl_interfaces/msg/Log)": 10}
+
+
+def test_replay_plays_a_rosbag2_bag_with_types_lexpol_does_not_review():
+    """rosbag2's talker bag replays whole: /topic (String) and /rosout (rcl_interfaces Log)."""
+    from graph_helpers import Probe
+    from rcl_interfaces.msg import Log
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.serialization import deserialize_message
+    from std_msgs.msg import String
+
+    probe = Probe()
+    got: dict[str, list] = {"/topic": [], "/rosout": []}
+    any_reliability = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
+    probe.node.create_subscription(String, "/topic", got["/topic"].append, any_reliability)
+    probe.node.create_subscription(Log, "/rosout", got["/rosout"].append, any_reliability)
+    try:
+        out = subprocess.run([sys.executable, "-m", "lexpol.cli", "replay",
+                              str(ROSBAG2_BAGS / "talker"), "--topics", "/topic", "/rosout",
+                              "--rate", "5", "--wait-for-subscribers", "20"], cwd=ROOT,
+                             capture_output=True, text=True, timeout=120)
+        assert out.returncode == 0, out.stderr
+        probe.spin_until(lambda: len(got["/topic"]) >= 10 and len(got["/rosout"]) >= 10, 10,
+                         "every message of the talker bag")
+        recorded = [deserialize_message(m.data, String).data
+                    for m in read_messages(ROSBAG2_BAGS / "talker", {"/topic"})]
+        assert [s.data for s in got["/topic"]] == recorded and len(recorded) == 10
+        assert all(isinstance(m, Log) for m in got["/rosout"]) and len(got["/rosout"]) == 10
     finally:
         probe.close()
