@@ -3,11 +3,12 @@
 import json
 
 import numpy as np
+import pytest
 from conftest import COMMITTED_BUNDLE
 
 from lexpol.bundle import load_bundle
 from lexpol.catalogue import load_catalogue
-from lexpol.gate_training import GateTrainConfig, train_gate
+from lexpol.gate_training import ExpertBandit, GateTrainConfig, train_gate
 
 # Which expert solves which task: measured by `lexpol eval --routing` for the committed bundle.
 MATRIX = json.loads((COMMITTED_BUNDLE / "report.json").read_text())["matrix"]
@@ -33,3 +34,45 @@ def test_gate_weight_moves_onto_a_solving_expert(tmp_path, mt10, encoder):
     peg = list(mt10).index("peg-insert-side-v3")
     assert weights[0, peg] > 0.5
     assert (tmp_path / "run" / "curve.csv").is_file() and (tmp_path / "run" / "curve.png").is_file()
+
+
+def test_ucb_tries_every_expert_then_routes_each_task_to_a_solver(tmp_path, mt10, encoder):
+    # pick-place: only its own controller solves it (push's gets 0.6); reach: three do.
+    tasks = ["pick-place-v3", "reach-v3"]
+    cfg = GateTrainConfig(benchmark=",".join(tasks), expert_tasks=mt10, exploration="ucb",
+                          episodes_per_task=20, batch_episodes=2, eval_every=1000,
+                          eval_episodes=1, out_dir=str(tmp_path / "run"))
+    train_gate(cfg, progress=False)
+    rows = [line.split(",") for line in (tmp_path / "run" / "bandit.csv").read_text().split()[1:]]
+    for task in tasks:
+        tried = {int(e) for t, e, _, _ in rows if t == task}
+        assert tried == set(range(len(mt10))), (task, sorted(tried))
+    cat = load_catalogue()
+    weights = load_bundle(tmp_path / "run" / "bundle").gate_weights(
+        encoder.encode([cat.task(t).description for t in tasks]))
+    solves = np.array(MATRIX["solves"])
+    for row, task in zip(weights, tasks, strict=True):
+        assert solves[MATRIX["tasks"].index(task), row.argmax()], (task, np.round(row, 2))
+        assert row.max() > 0.8, (task, np.round(row, 2))
+
+
+def test_bandit_tries_untried_experts_first_and_breaks_ties_by_trials():
+    bandit = ExpertBandit(n_tasks=1, k=3, c=0.3)
+    rng = np.random.default_rng(0)
+    tried = []
+    for _ in range(3):
+        e = bandit.choose(0, rng)
+        assert e not in tried
+        tried.append(e)
+        bandit.add(0, e, 1.0 if e == 2 else 0.0)
+    assert bandit.best()[0] == 2 and bandit.choose(0, rng) == 2
+    tie = ExpertBandit(n_tasks=1, k=3, c=0.3)
+    for e in (0, 1, 1):
+        tie.add(0, e, 1.0)
+    assert tie.best()[0] == 1  # both average 1.0; expert 1 has two tries
+    assert ExpertBandit(n_tasks=2, k=3, c=0.3).best().tolist() == [-1, -1]
+
+
+def test_unknown_exploration_is_refused_by_name(tmp_path):
+    with pytest.raises(ValueError, match="exploration must be"):
+        train_gate(GateTrainConfig(exploration="greedy", out_dir=str(tmp_path)), progress=False)

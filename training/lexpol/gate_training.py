@@ -1,6 +1,8 @@
 """Learning a language gate over frozen experts (the paper's frozen-experts setting).
 
-Algorithm: REINFORCE over the gate's softmax, with the choice of expert as the action. At the
+Two ways to choose which expert runs an episode (``exploration``):
+
+``reinforce``: REINFORCE over the gate's softmax, with the choice of expert as the action. At the
 start of every episode the sub-env draws one training text of its task (paraphrase
 augmentation), the gate gives ``pi(expert | text)``, one expert is sampled and runs the whole
 episode; the return is the episode's success, discounted by how long it took
@@ -8,6 +10,15 @@ episode; the return is the episode's success, discounted by how long it took
 on some goals, and the faster solver is usually the reliable one on all goals. The gate follows
 ``(success - baseline_task) * grad log pi(expert | text)`` plus an entropy bonus, with a running
 per-task baseline. Served, the gate's weights blend the experts (they end near one-hot).
+
+``ucb``: a bandit per task. Each task's sub-env picks the expert with the highest upper
+confidence bound ``mean_return + ucb_c * sqrt(ln n_task / n_task_expert)`` (every expert once
+first, in random order); the gate is fit by cross-entropy, on every training text of each task,
+to that task's best expert so far (highest mean return, ties to the most tried). REINFORCE
+settles early on a few experts that solve many tasks and rarely tries the one that solves a
+task none of them does (MT50: 0.78 of the own-controller ceiling after 300 episodes per task);
+UCB tries each expert on each task, at a cost of ``k`` episodes per task up front. The per-task
+return statistics are written as ``bandit.csv`` (an estimate of the expert-by-task matrix).
 
 Why not SAC for this: scripted experts have no action likelihood, so a SAC gate has to invent
 one (a global log-std around the blended action) and its gradient into the gate then goes
@@ -22,6 +33,7 @@ from __future__ import annotations
 import json
 import time
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -36,7 +48,7 @@ from lexpol.experts import FrozenExperts, ScriptedExperts
 from lexpol.models import GatingNetwork
 from lexpol.run_folder import save_checkpoint, start_run
 
-__all__ = ["GateTrainConfig", "train_gate"]
+__all__ = ["ExpertBandit", "GateTrainConfig", "train_gate"]
 
 
 @dataclass
@@ -63,12 +75,19 @@ class GateTrainConfig:
     """Training budget: episodes per task."""
     lr: float = 1e-3
     """Adam learning rate of the gate."""
+    exploration: str = "reinforce"
+    """How the expert of an episode is chosen: ``reinforce`` (sampled from the gate) or ``ucb``
+    (a per-task bandit; the gate is fit to each task's best expert). See the module doc."""
+    ucb_c: float = 0.3
+    """``ucb``: weight of the exploration term (returns lie in [0, 1])."""
+    fit_steps: int = 5
+    """``ucb``: cross-entropy steps of the gate per batch of finished episodes."""
     entropy_coef: float = 0.02
-    """Weight of the gate-entropy bonus."""
+    """``reinforce``: weight of the gate-entropy bonus."""
     speed_bonus: float = 0.5
     """Share of the return lost by a success at the last step (0: plain success)."""
     baseline_momentum: float = 0.9
-    """EMA momentum of the per-task success baseline."""
+    """``reinforce``: EMA momentum of the per-task success baseline."""
     batch_episodes: int = 10
     """Finished episodes per gradient step."""
     episode_steps: int = EPISODE_STEPS
@@ -99,6 +118,8 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
 
     Resumes from ``out_dir/checkpoint.pt`` when one is there. Returns a summary dict.
     """
+    if cfg.exploration not in ("reinforce", "ucb"):
+        raise ValueError(f"exploration must be 'reinforce' or 'ucb', not {cfg.exploration!r}")
     out, rng = start_run(cfg.out_dir, cfg.seed, cfg.deterministic)
     catalogue = load_catalogue()
     tasks = catalogue.benchmark(cfg.benchmark)
@@ -113,6 +134,7 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
     gate = GatingNetwork(encoder.dim, experts.k, cfg.gate_hidden, 0, cfg.head)
     gate.fit_normalizer(torch.cat(embeddings))
     opt = torch.optim.Adam(gate.parameters(), lr=cfg.lr)
+    bandit = ExpertBandit(len(tasks), experts.k, cfg.ucb_c)
     baseline = np.zeros(len(tasks))
     episodes_done = np.zeros(len(tasks), dtype=int)
     curve = LearningCurve()
@@ -125,6 +147,8 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
         baseline, episodes_done = state["baseline"], state["episodes_done"]
         curve, best = state["curve"], state["best"]
         rng = state["rng"]
+        if "bandit" in state:
+            bandit.count, bandit.total = state["bandit"]
 
     def policy() -> GatedPolicy:
         return GatedPolicy(experts, gate, encoder.encoder_id, tasks,
@@ -144,9 +168,12 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
             save_bundle(served, out / "bundle")
         curve.write_csv(out / "curve.csv")
         plot_curves({"gate": [curve]}, out / "curve.png", xlabel="episodes per task")
+        if cfg.exploration == "ucb":
+            bandit.write_csv(out / "bandit.csv", tasks)
         save_checkpoint({"gate": gate.state_dict(), "opt": opt.state_dict(),
-                             "baseline": baseline, "episodes_done": episodes_done,
-                             "curve": curve, "best": best, "rng": rng}, ckpt)
+                         "baseline": baseline, "episodes_done": episodes_done,
+                         "curve": curve, "best": best, "rng": rng,
+                         "bandit": (bandit.count, bandit.total)}, ckpt)
 
     envs = make_vector_env(cfg.benchmark, seed=cfg.seed + int(episodes_done.sum()),
                            episode_steps=cfg.episode_steps, terminate_on_success=True)
@@ -158,6 +185,10 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
     def start_episodes(envs_idx: np.ndarray) -> None:
         for i in envs_idx:
             text_idx[i] = rng.integers(len(texts[i]))
+        if cfg.exploration == "ucb":
+            for i in envs_idx:
+                chosen[i] = bandit.choose(i, rng)
+            return
         ctx = torch.stack([embeddings[i][text_idx[i]] for i in envs_idx])
         probs = gate(ctx).numpy().astype(np.float64)
         for j, i in enumerate(envs_idx):
@@ -186,12 +217,16 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
         for i in ended:
             ret = float(success[i]) * (1.0 - cfg.speed_bonus * steps[i] / cfg.episode_steps)
             batch.append((i, text_idx[i], chosen[i], ret))
+            bandit.add(i, chosen[i], ret)
             episodes_done[i] += 1
         success[ended] = False
         steps[ended] = 0
         start_episodes(ended)
         if len(batch) >= cfg.batch_episodes:
-            _reinforce_step(gate, opt, embeddings, batch, baseline, cfg)
+            if cfg.exploration == "ucb":
+                _fit_to_best(gate, opt, embeddings, bandit, cfg.fit_steps)
+            else:
+                _reinforce_step(gate, opt, embeddings, batch, baseline, cfg)
             batch.clear()
         bar.set_postfix(best=f"{best:.2f}", last=f"{curve.results[-1].mean:.2f}", refresh=False)
         bar.update(int(episodes_done.min()) - bar.n)
@@ -228,3 +263,69 @@ def _reinforce_step(gate: GatingNetwork, opt: torch.optim.Optimizer,
     opt.step()
     for t, r in zip(task, reward, strict=True):
         baseline[t] = cfg.baseline_momentum * baseline[t] + (1 - cfg.baseline_momentum) * r
+
+
+class ExpertBandit:
+    """Per-task return statistics of every expert and the UCB choice (see the module doc).
+
+    :param n_tasks: number of tasks (one bandit each).
+    :param k: number of experts (the arms).
+    :param c: weight of the exploration term.
+    """
+
+    def __init__(self, n_tasks: int, k: int, c: float) -> None:
+        self.count = np.zeros((n_tasks, k))
+        self.total = np.zeros((n_tasks, k))
+        self.c = c
+
+    def choose(self, task: int, rng: np.random.Generator) -> int:
+        """The expert to run next on ``task``: an untried one at random, else the UCB maximiser
+        (ties at random: on a task no expert has solved yet, all scores tie)."""
+        n = self.count[task]
+        untried = np.flatnonzero(n == 0)
+        if len(untried):
+            return int(rng.choice(untried))
+        score = self.total[task] / n + self.c * np.sqrt(np.log(n.sum()) / n)
+        return int(rng.choice(np.flatnonzero(score == score.max())))
+
+    def add(self, task: int, expert: int, ret: float) -> None:
+        self.count[task, expert] += 1
+        self.total[task, expert] += ret
+
+    def mean(self) -> np.ndarray:
+        """Mean return ``[task, expert]`` (NaN where never tried)."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(self.count > 0, self.total / np.maximum(self.count, 1), np.nan)
+
+    def best(self) -> np.ndarray:
+        """Each task's best expert so far: highest mean return, ties to the most tried; -1 for a
+        task with no finished episode."""
+        mean = np.nan_to_num(self.mean(), nan=-1.0)
+        out = np.full(len(mean), -1)
+        for t, row in enumerate(mean):
+            if self.count[t].sum():
+                tied = np.flatnonzero(row == row.max())
+                out[t] = tied[np.argmax(self.count[t, tied])]
+        return out
+
+    def write_csv(self, path: Path, tasks: tuple[str, ...]) -> None:
+        """``task, expert, episodes, mean_return`` for every tried pair."""
+        mean = self.mean()
+        lines = ["task,expert,episodes,mean_return"]
+        for t, e in zip(*np.nonzero(self.count), strict=True):
+            lines.append(f"{tasks[t]},{e},{int(self.count[t, e])},{mean[t, e]:.4f}")
+        path.write_text("\n".join(lines) + "\n")
+
+
+def _fit_to_best(gate: GatingNetwork, opt: torch.optim.Optimizer,
+                 embeddings: list[torch.Tensor], bandit: ExpertBandit, steps: int) -> None:
+    """Cross-entropy steps of the gate towards each task's best expert, on all its texts."""
+    best = bandit.best()
+    known = np.flatnonzero(best >= 0)
+    ctx = torch.cat([embeddings[t] for t in known])
+    target = torch.cat([torch.full((len(embeddings[t]),), int(best[t])) for t in known])
+    for _ in range(steps):
+        loss = torch.nn.functional.cross_entropy(gate.logits(ctx), target)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
