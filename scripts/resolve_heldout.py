@@ -1,6 +1,7 @@
-"""How the context node's nearest-text resolution handles the held-out phrasings: prints, for a
-benchmark, how many resolve to their own task and every miss (``python scripts/resolve_heldout.py
-MT50``). The phrasings are never trained on (lexpol/data/heldout_paraphrases.yaml)."""
+"""How the context node's task resolution handles the held-out phrasings: prints, for a
+benchmark and each resolution (the classifier the node uses, and the nearest training text), how
+many resolve to their own task and every miss (``python scripts/resolve_heldout.py MT50``). The
+phrasings are never trained on (lexpol/data/heldout_paraphrases.yaml)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import argparse
 
 from lexpol.catalogue import load_catalogue, load_heldout
 from lexpol.encoder import TextEncoder
-from lexpol.serving import ContextResolver
+from lexpol.serving import RESOLUTIONS, ContextResolver
 
 
 def main() -> None:
@@ -16,14 +17,17 @@ def main() -> None:
     p.add_argument("benchmark", nargs="?", default="MT50")
     args = p.parse_args()
     tasks = load_catalogue().benchmark(args.benchmark)
-    resolver = ContextResolver(TextEncoder(), args.benchmark)
-    pairs = [(t, text) for t, texts in load_heldout().items() if t in tasks for text in texts]
-    misses = [(t, text, got) for t, text in pairs if (got := resolver.resolve(text).task) != t]
-    print(f"{args.benchmark}: {len(pairs) - len(misses)}/{len(pairs)} held-out phrasings resolve "
-          f"to their own task")
-    for task, text, got in misses:
-        print(f"  {task:28s} {text!r} -> {got}")
-
+    encoder = TextEncoder()
+    for resolution in RESOLUTIONS:
+        resolver = ContextResolver(encoder, args.benchmark, resolution)
+        pairs = [(t, text) for t, texts in load_heldout().items() if t in tasks
+                 for text in texts]
+        misses = [(t, text, got) for t, text in pairs
+                  if (got := resolver.resolve(text).task) != t]
+        print(f"{args.benchmark}, {resolution}: {len(pairs) - len(misses)}/{len(pairs)} held-out "
+              f"phrasings resolve to their own task")
+        for task, text, got in misses:
+            print(f"  {task:28s} {text!r} -> {got}")
 
 if __name__ == "__main__":
     main()

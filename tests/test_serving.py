@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from lexpol.catalogue import UnknownTaskError, load_heldout
+from lexpol.catalogue import UnknownTaskError, load_catalogue, load_heldout
 from lexpol.encoder import InvalidTaskTextError
 from lexpol.experts import ScriptedExperts
 from lexpol.serving import ContextResolver, EpisodeRunner
@@ -19,6 +19,23 @@ def test_heldout_phrasings_resolve_to_their_own_task(encoder, capsys):
     assert sum(hits) >= 0.9 * len(hits)
     with pytest.raises(InvalidTaskTextError, match="empty"):
         resolver.resolve("  ")
+
+
+def test_the_classifier_resolves_mt50_heldout_phrasings_better_than_the_nearest_text(encoder):
+    """MT50's near-twins (lock/unlock, push/pull, with/without a wall): the classifier the
+    context node uses gets more held-out phrasings right than nearest-text resolution."""
+    heldout = load_heldout()
+    hits = {}
+    for resolution in ("classifier", "nearest"):
+        resolver = ContextResolver(encoder, "MT50", resolution)
+        hits[resolution] = sum(resolver.resolve(text).task == task
+                               for task, texts in heldout.items() for text in texts)
+        for task in resolver.tasks:  # every catalogue description resolves to its own task
+            got = resolver.resolve(load_catalogue().task(task).description)
+            assert got.task == task and 0 < got.confidence <= 1 and got.similarity > 0.99
+    assert hits["classifier"] > hits["nearest"] and hits["classifier"] >= 0.9 * 300, hits
+    with pytest.raises(ValueError, match="resolution must be one of"):
+        ContextResolver(encoder, "MT10", "closest")
 
 
 def test_episode_runner_counts_steps_and_success():

@@ -9,13 +9,16 @@ from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
+import torch
+import torch.nn.functional as F
 
 from lexpol.catalogue import load_catalogue
 from lexpol.encoder import TextEncoder, check_task_text
 from lexpol.envs import EPISODE_STEPS, make_single_env
 from lexpol.frames import Frame, camera_frames, camera_intrinsics
 
-__all__ = ["ContextResolver", "EpisodeRunner", "ResolvedContext", "StepRecord"]
+__all__ = ["RESOLUTIONS", "ContextResolver", "EpisodeRunner", "ResolvedContext", "StepRecord",
+           "TaskClassifier"]
 
 
 @dataclass(frozen=True)
@@ -25,37 +28,97 @@ class ResolvedContext:
     text: str
     embedding: np.ndarray
     task: str
-    """The known task whose catalogue text is nearest to ``text``."""
+    """The known task the text resolves to."""
     similarity: float
-    """Cosine similarity to that nearest text."""
+    """Cosine similarity to the nearest catalogue text of that task."""
+    confidence: float = 1.0
+    """The resolver's probability of that task (1.0 for nearest-text resolution)."""
+
+
+RESOLUTIONS = ("classifier", "nearest")
 
 
 class ContextResolver:
-    """Encodes task descriptions and resolves each to the nearest known task.
+    """Encodes task descriptions and resolves each to a known task.
+
+    ``classifier`` (default): a linear softmax classifier over the tasks on the standardised
+    frozen embedding, fitted at construction on the catalogue's training texts, so every other
+    task's texts, the near-opposites and near-twins among them, are its negatives. ``nearest``:
+    the task of the most similar training text. Frozen MiniLM puts opposites close (cosine 0.97
+    for window-open/-close), and the nearest text often is the opposite's; on MT50's held-out
+    phrasings the classifier resolves more to their own task (``scripts/resolve_heldout.py``
+    prints both).
 
     :param encoder: the frozen text encoder.
     :param tasks: benchmark or task names the texts may resolve to (``MT10``, ``MT50``, ...).
+    :param resolution: ``classifier`` or ``nearest``.
     """
 
-    def __init__(self, encoder: TextEncoder, tasks: str = "MT10") -> None:
+    def __init__(self, encoder: TextEncoder, tasks: str = "MT10",
+                 resolution: str = "classifier") -> None:
+        if resolution not in RESOLUTIONS:
+            raise ValueError(f"resolution must be one of {RESOLUTIONS}, not {resolution!r}")
         catalogue = load_catalogue()
         self.encoder = encoder
         self.tasks = catalogue.benchmark(tasks)
+        self.resolution = resolution
         texts, owners = [], []
-        for name in self.tasks:
+        for i, name in enumerate(self.tasks):
             for text in catalogue.task(name).training_texts:
                 texts.append(text)
-                owners.append(name)
+                owners.append(i)
         self._index = encoder.encode(texts)
-        self._owners = owners
+        self._owners = np.array(owners)
+        if resolution == "classifier":
+            self._classifier = TaskClassifier(self._index, self._owners, len(self.tasks))
 
     def resolve(self, text: str | bytes) -> ResolvedContext:
         """Encode ``text``; raises :class:`~lexpol.encoder.InvalidTaskTextError` on bad text."""
         clean = check_task_text(text)
         emb = self.encoder.encode(clean)
         sims = self._index @ emb
-        best = int(sims.argmax())
-        return ResolvedContext(clean, emb, self._owners[best], float(sims[best]))
+        if self.resolution == "classifier":
+            probs = self._classifier.probabilities(emb)
+            task = int(probs.argmax())
+            confidence = float(probs[task])
+        else:
+            task, confidence = int(self._owners[sims.argmax()]), 1.0
+        similarity = float(sims[self._owners == task].max())
+        return ResolvedContext(clean, emb, self.tasks[task], similarity, confidence)
+
+
+class TaskClassifier:
+    """Multinomial logistic regression on standardised embeddings (L-BFGS, L2 penalty).
+
+    :param x: training embeddings ``(N, dim)``.
+    :param y: their task indices ``(N,)``.
+    :param n_tasks: number of tasks.
+    :param l2: weight of the squared-weight penalty.
+    """
+
+    def __init__(self, x: np.ndarray, y: np.ndarray, n_tasks: int, l2: float = 1e-3) -> None:
+        self.mean, self.std = x.mean(0), x.std(0) + 1e-6
+        feats = torch.as_tensor((x - self.mean) / self.std, dtype=torch.float32)
+        labels = torch.as_tensor(y)
+        w = torch.zeros(x.shape[1], n_tasks, requires_grad=True)
+        b = torch.zeros(n_tasks, requires_grad=True)
+        opt = torch.optim.LBFGS([w, b], max_iter=300, line_search_fn="strong_wolfe")
+
+        def closure() -> torch.Tensor:
+            opt.zero_grad()
+            loss = F.cross_entropy(feats @ w + b, labels) + l2 * (w ** 2).sum()
+            loss.backward()
+            return loss
+
+        with torch.enable_grad():
+            opt.step(closure)
+        self.w, self.b = w.detach().numpy(), b.detach().numpy()
+
+    def probabilities(self, emb: np.ndarray) -> np.ndarray:
+        """Probability of each task for one embedding ``(dim,)``."""
+        logits = ((emb - self.mean) / self.std) @ self.w + self.b
+        e = np.exp(logits - logits.max())
+        return e / e.sum()
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,9 @@
 Subscribes: /task_description (std_msgs/String)
 Publishes:  /task_context (lexpol_msgs/TaskContext, transient local)
 Parameters: encoder (str, "all-MiniLM-L6-v2": encoder id or local model folder),
-            tasks (str, "MT10": the tasks a text may resolve to)
+            tasks (str, "MT10": the tasks a text may resolve to),
+            resolution (str, "classifier" or "nearest": how a text picks its task);
+            all read-only
 A bad string (empty, whitespace, too long, not UTF-8) is rejected with a logged error and the
 last good context stays published.
 """
@@ -13,7 +15,8 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from lexpol.encoder import DEFAULT_ENCODER, InvalidTaskTextError, TextEncoder
-from lexpol.serving import ContextResolver
+from lexpol.serving import RESOLUTIONS, ContextResolver
+from lexpol_nodes.params import declare
 from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_CONTEXT, TOPIC_TASK, deserialize_string
 from lexpol_nodes.runtime import run_node
 
@@ -21,9 +24,15 @@ from lexpol_nodes.runtime import run_node
 class ContextNode(Node):
     def __init__(self) -> None:
         super().__init__("context")
-        encoder = self.declare_parameter("encoder", DEFAULT_ENCODER).value
-        tasks = self.declare_parameter("tasks", "MT10").value
-        self.resolver = ContextResolver(TextEncoder(encoder), tasks)
+        encoder = declare(self, "encoder", DEFAULT_ENCODER,
+                          "frozen text encoder: id or local model folder", read_only=True)
+        tasks = declare(self, "tasks", "MT10", "benchmark or task names a text may resolve to",
+                        read_only=True)
+        resolution = declare(self, "resolution", "classifier",
+                             "how a text picks its task: the classifier over the catalogue's "
+                             "training texts, or the nearest training text",
+                             choices=RESOLUTIONS, read_only=True)
+        self.resolver = ContextResolver(TextEncoder(encoder), tasks, resolution)
         self.revision = 0
         self.pub = self.create_publisher(TaskContext, TOPIC_CONTEXT, LATCHED)
         # raw=True: the bytes arrive undecoded, so non-UTF-8 text is rejected here, not crashed on
@@ -45,7 +54,8 @@ class ContextNode(Node):
         msg.header.stamp = self.get_clock().now().to_msg()
         self.pub.publish(msg)
         self.get_logger().info(f"context {self.revision}: {ctx.text!r} -> {ctx.task} "
-                               f"(similarity {ctx.similarity:.2f})")
+                               f"(confidence {ctx.confidence:.2f}, similarity "
+                               f"{ctx.similarity:.2f})")
 
 
 def main(args=None) -> None:
