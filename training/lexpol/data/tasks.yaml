@@ -133,7 +133,7 @@ tasks:
       - "Please shut the sliding window."
       - "Slide the window pane closed by its handle."
       - "Close the sliding window all the way."
-  # ---------------------------------------------------------------- rest of MT50 (4 paraphrases each)
+  # ---------------------------------------------------------------- rest of MT50 (8 paraphrases each)
   assembly-v3:
     scripted_policy: SawyerAssemblyV3Policy
     description: Pick up a nut and place it onto a peg.
@@ -142,6 +142,10 @@ tasks:
       - "Grab the ring-shaped nut and slide it down over the peg."
       - "Could you assemble the nut onto the peg?"
       - "Nut: place it on the peg."
+      - "Please pick up the nut and fit it over the peg."
+      - "Assemble: put the ring on the post."
+      - "Lift the nut and lower it onto the upright peg until it sits at the bottom."
+      - "Thread the nut down onto the peg."
   basketball-v3:
     scripted_policy: SawyerBasketballV3Policy
     description: Dunk the basketball into the basket.
@@ -150,6 +154,10 @@ tasks:
       - "Pick up the basketball and dunk it."
       - "Could you score a basket with the ball?"
       - "Basketball: dunk it into the hoop."
+      - "Please pick up the ball and drop it into the hoop."
+      - "Shoot the ball into the basket."
+      - "Grab the basketball, lift it above the rim and let it fall through the hoop."
+      - "Make a basket with the ball."
   bin-picking-v3:
     scripted_policy: SawyerBinPickingV3Policy
     description: Grasp the puck from one bin and place it into another bin.
@@ -158,6 +166,10 @@ tasks:
       - "Pick the puck out of the first bin and drop it in the second bin."
       - "Could you transfer the puck between the bins?"
       - "Bins: move the puck into the other bin."
+      - "Please move the puck over to the other bin."
+      - "Lift the puck out of its bin and set it down in the target bin."
+      - "Take the puck from the left bin to the right bin."
+      - "Bin picking: transfer the puck."
   box-close-v3:
     scripted_policy: SawyerBoxCloseV3Policy
     description: Grasp the cover and close the box with it.
@@ -166,6 +178,10 @@ tasks:
       - "Pick up the box cover and place it on top of the box."
       - "Could you close the box with its lid?"
       - "Box: put the lid on."
+      - "Please close the box."
+      - "Lift the lid and set it down on top of the box to close it."
+      - "Cover the box with its lid."
+      - "Box closing: place the cover on the box."
   button-press-topdown-wall-v3:
     scripted_policy: SawyerButtonPressTopdownWallV3Policy
     description: Bypass a wall and press a button from the top.
@@ -174,6 +190,10 @@ tasks:
       - "Press the button from the top, with a wall in the way."
       - "Could you get past the wall and push the button down from above?"
       - "Wall in front, button on top: press it down."
+      - "Please press the top button that is behind a wall."
+      - "Push the button down from above, reaching over the wall in front of it."
+      - "Top button behind a wall: push it down."
+      - "Press down on the button past the wall."
   button-press-v3:
     scripted_policy: SawyerButtonPressV3Policy
     description: Press a button from the front.
@@ -182,6 +202,10 @@ tasks:
       - "Press the front-facing button."
       - "Could you push in the button that faces you?"
       - "Button on the front: press it in."
+      - "Please press the button in from the front."
+      - "Push the button straight ahead until it clicks in."
+      - "Button press: push the button that faces the robot."
+      - "Poke the front button in."
   button-press-wall-v3:
     scripted_policy: SawyerButtonPressWallV3Policy
     description: Bypass a wall and press a button from the front.
@@ -190,6 +214,10 @@ tasks:
       - "Press the button from the front, with a wall in the way."
       - "Could you reach past the wall and push the button in horizontally?"
       - "Wall in the way: press the button in from the front."
+      - "Please press the front button behind the wall."
+      - "Push the horizontal button in, reaching around the wall that blocks it."
+      - "Front button behind a wall: push it in."
+      - "Get around the wall and press the button in."
   coffee-button-v3:
     scripted_policy: SawyerCoffeeButtonV3Policy
     description: Push a button on the coffee machine.
@@ -198,6 +226,10 @@ tasks:
       - "Push the button on the coffee maker."
       - "Could you hit the start button on the coffee machine?"
       - "Coffee machine: press the button."
+      - "Please press the button on the coffee machine."
+      - "Start the coffee machine by pushing its button."
+      - "Hit the coffee maker's button."
+      - "Coffee button: press it."
   coffee-pull-v3:
     scripted_policy: SawyerCoffeePullV3Policy
     description: Pull a mug from a coffee machine.
@@ -206,6 +238,10 @@ tasks:
       - "Slide the coffee cup away from the machine toward you."
       - "Could you take the mug out of the coffee machine?"
       - "Mug: pull it out of the coffee maker."
+      - "Please pull the mug away from the coffee machine."
+      - "Drag the cup out from under the spout toward yourself."
+      - "Take the mug back from the coffee maker to the goal."
+      - "Coffee mug: pull it away from the machine."
   coffee-push-v3:
     scripted_policy: SawyerCoffeePushV3Policy
     description: Push a mug under a coffee machine.
@@ -214,6 +250,10 @@ tasks:
       - "Slide the coffee cup under the machine's spout."
       - "Could you push the mug over to the coffee maker?"
       - "Mug: push it under the coffee machine."
+      - "Please push the mug to the coffee machine."
+      - "Slide the cup forward until it sits under the spout of the coffee maker."
+      - "Move the mug into place under the coffee machine."
+      - "Coffee mug: push it under the spout."
   dial-turn-v3:
     scripted_policy: SawyerDialTurnV3Policy
     description: Rotate a dial 180 degrees.
@@ -222,6 +262,10 @@ tasks:
       - "Spin the dial's knob by half a turn."
       - "Could you rotate the dial a half turn?"
       - "Dial: turn it 180 degrees."
+      - "Please turn the dial half a turn."
+      - "Twist the knob around by 180 degrees."
+      - "Rotate the dial until it points the other way."
+      - "Dial turn: rotate the knob."
   disassemble-v3:
     scripted_policy: SawyerDisassembleV3Policy
     description: Pick a nut out of a peg.
@@ -230,6 +274,10 @@ tasks:
       - "Lift the ring-shaped nut up and off the peg."
       - "Could you remove the nut from the peg?"
       - "Nut: pull it off the peg."
+      - "Please take the nut off the peg."
+      - "Disassemble: lift the ring off the post."
+      - "Grab the nut and pull it straight up until it comes free of the peg."
+      - "Remove the ring from the peg."
   door-close-v3:
     scripted_policy: SawyerDoorCloseV3Policy
     description: Close a door with a revolving joint.
@@ -238,6 +286,10 @@ tasks:
       - "Swing the door shut."
       - "Could you push the hinged door closed?"
       - "Door: close it."
+      - "Please close the door."
+      - "Push the open door until it shuts."
+      - "Swing the hinged door closed."
+      - "Door closing: shut it."
   door-lock-v3:
     scripted_policy: SawyerDoorLockV3Policy
     description: Lock the door by rotating the lock clockwise.
@@ -246,6 +298,10 @@ tasks:
       - "Turn the door's lock lever down to lock it."
       - "Could you rotate the door lock clockwise to lock it?"
       - "Door lock: lock it."
+      - "Please lock the door."
+      - "Turn the lock on the door downward to lock it."
+      - "Rotate the door's latch clockwise until it is locked."
+      - "Door locking: turn the lock down."
   door-unlock-v3:
     scripted_policy: SawyerDoorUnlockV3Policy
     description: Unlock the door by rotating the lock counter-clockwise.
@@ -254,6 +310,10 @@ tasks:
       - "Turn the door's lock lever back up to unlock it."
       - "Could you rotate the door lock counter-clockwise to unlock it?"
       - "Door lock: unlock it."
+      - "Please unlock the door."
+      - "Turn the lock on the door upward to unlock it."
+      - "Rotate the door's latch counter-clockwise until it is unlocked."
+      - "Door unlocking: turn the lock up."
   hand-insert-v3:
     scripted_policy: SawyerHandInsertV3Policy
     description: Pick up a block and insert it into a hole in the table.
@@ -262,6 +322,10 @@ tasks:
       - "Grab the wooden block and lower it down into the hole in the table."
       - "Could you insert the block into the hole with your gripper?"
       - "Hole in the table: drop the block in."
+      - "Please put the block into the hole in the table."
+      - "Pick the block up and drop it down the hole."
+      - "Insert the block into the opening in the table top."
+      - "Hand insert: put the block in the hole."
   faucet-open-v3:
     scripted_policy: SawyerFaucetOpenV3Policy
     description: Turn the faucet on by rotating it counter-clockwise.
@@ -270,6 +334,10 @@ tasks:
       - "Open the tap."
       - "Could you swing the faucet handle counter-clockwise to turn the water on?"
       - "Faucet: turn it on."
+      - "Please turn the faucet on."
+      - "Rotate the tap's handle to the left to open it."
+      - "Open the faucet so the water runs."
+      - "Faucet opening: turn it counter-clockwise."
   faucet-close-v3:
     scripted_policy: SawyerFaucetCloseV3Policy
     description: Turn the faucet off by rotating it clockwise.
@@ -278,6 +346,10 @@ tasks:
       - "Close the tap."
       - "Could you swing the faucet handle clockwise to turn the water off?"
       - "Faucet: turn it off."
+      - "Please turn the faucet off."
+      - "Rotate the tap's handle to the right to close it."
+      - "Shut the faucet so the water stops."
+      - "Faucet closing: turn it clockwise."
   hammer-v3:
     scripted_policy: SawyerHammerV3Policy
     description: Hammer a nail into the wall.
@@ -286,6 +358,10 @@ tasks:
       - "Use the hammer to knock the nail into the wall."
       - "Could you hammer the nail in?"
       - "Nail: hammer it into the wall."
+      - "Please hammer the nail into the wall."
+      - "Grab the hammer and hit the nail until it is driven in."
+      - "Drive the nail in with the hammer."
+      - "Hammer: knock the nail in."
   handle-press-side-v3:
     scripted_policy: SawyerHandlePressSideV3Policy
     description: Press a handle down from the side.
@@ -294,6 +370,10 @@ tasks:
       - "Reach in from the side and press the handle down."
       - "Could you press down the handle that is mounted on the side?"
       - "Side handle: push it down."
+      - "Please press the side handle down."
+      - "Push down the handle that sticks out to the side."
+      - "Lower the sideways handle all the way."
+      - "Handle on the side: press it down."
   handle-press-v3:
     scripted_policy: SawyerHandlePressV3Policy
     description: Press a handle down.
@@ -302,6 +382,10 @@ tasks:
       - "Press down on the handle in front of you."
       - "Could you press the handle all the way down?"
       - "Handle: press it down."
+      - "Please press the handle down."
+      - "Push down the handle that faces you."
+      - "Lower the front handle all the way."
+      - "Handle in front: press it down."
   handle-pull-side-v3:
     scripted_policy: SawyerHandlePullSideV3Policy
     description: Pull a handle up from the side.
@@ -310,6 +394,10 @@ tasks:
       - "Reach in from the side and lift the handle up."
       - "Could you pull up the handle that is mounted on the side?"
       - "Side handle: pull it up."
+      - "Please pull the side handle up."
+      - "Raise the handle that sticks out to the side."
+      - "Lift the sideways handle all the way up."
+      - "Handle on the side: pull it up."
   handle-pull-v3:
     scripted_policy: SawyerHandlePullV3Policy
     description: Pull a handle up.
@@ -318,6 +406,10 @@ tasks:
       - "Pull up on the handle in front of you."
       - "Could you pull the handle all the way up?"
       - "Handle: pull it up."
+      - "Please pull the handle up."
+      - "Raise the handle that faces you."
+      - "Lift the front handle all the way up."
+      - "Handle in front: pull it up."
   lever-pull-v3:
     scripted_policy: SawyerLeverPullV3Policy
     description: Pull a lever up 90 degrees.
@@ -326,6 +418,10 @@ tasks:
       - "Swing the lever up until it points straight up."
       - "Could you pull the lever up a quarter turn?"
       - "Lever: pull it up."
+      - "Please pull the lever up."
+      - "Lift the lever until it stands upright."
+      - "Rotate the lever up by a quarter turn."
+      - "Lever pulling: raise it."
   pick-place-wall-v3:
     scripted_policy: SawyerPickPlaceWallV3Policy
     description: Pick up a puck, bypass a wall and place the puck at a goal.
@@ -334,6 +430,10 @@ tasks:
       - "Grab the puck, carry it past the wall, and put it down at the target."
       - "Could you place the puck at the goal on the other side of the wall?"
       - "Wall in the way: pick the puck up and place it at the goal."
+      - "Please pick up the puck and carry it over the wall to the goal."
+      - "Lift the puck above the wall and set it down at the target."
+      - "Pick and place the puck with a wall in between."
+      - "Carry the puck over the barrier to the goal."
   pick-out-of-hole-v3:
     scripted_policy: SawyerPickOutOfHoleV3Policy
     description: Pick up a puck from a hole.
@@ -342,6 +442,10 @@ tasks:
       - "Reach into the hole, grab the puck, and lift it out to the goal."
       - "Could you pick the puck up out of the hole?"
       - "Hole: get the puck out of it."
+      - "Please lift the puck out of the hole."
+      - "Reach down into the hole, grasp the puck and raise it to the goal."
+      - "Pull the puck up out of its hole."
+      - "Pick out of hole: lift the puck out."
   plate-slide-v3:
     scripted_policy: SawyerPlateSlideV3Policy
     description: Slide a plate into a cabinet.
@@ -350,6 +454,10 @@ tasks:
       - "Slide the plate away from you into the cabinet."
       - "Could you slide the plate into the cabinet in front of you?"
       - "Plate: slide it into the cabinet."
+      - "Please slide the plate into the cabinet."
+      - "Push the plate straight ahead into the cabinet."
+      - "Move the plate forward along the table into the cabinet."
+      - "Plate sliding: put it in the cabinet."
   plate-slide-side-v3:
     scripted_policy: SawyerPlateSlideSideV3Policy
     description: Slide a plate sideways into a cabinet.
@@ -358,6 +466,10 @@ tasks:
       - "Slide the plate across to the cabinet on the side."
       - "Could you slide the plate into the side cabinet?"
       - "Plate: slide it sideways into the cabinet."
+      - "Please slide the plate sideways into the cabinet."
+      - "Push the plate to the side into the cabinet."
+      - "Move the plate along the table into the cabinet on the side."
+      - "Side plate sliding: put it in the cabinet."
   plate-slide-back-v3:
     scripted_policy: SawyerPlateSlideBackV3Policy
     description: Slide a plate out of a cabinet back toward the robot.
@@ -366,6 +478,10 @@ tasks:
       - "Slide the plate from the cabinet back toward you."
       - "Could you get the plate out of the cabinet in front of you?"
       - "Plate: slide it back out of the cabinet."
+      - "Please slide the plate back out of the cabinet."
+      - "Pull the plate out of the cabinet toward you."
+      - "Draw the plate back out of the cabinet in front."
+      - "Plate sliding back: take it out of the cabinet."
   plate-slide-back-side-v3:
     scripted_policy: SawyerPlateSlideBackSideV3Policy
     description: Slide a plate sideways out of a cabinet.
@@ -374,6 +490,10 @@ tasks:
       - "Slide the plate back out of the side cabinet."
       - "Could you get the plate out of the side cabinet?"
       - "Plate: slide it sideways out of the cabinet."
+      - "Please slide the plate sideways out of the cabinet."
+      - "Pull the plate out of the cabinet to the side."
+      - "Draw the plate back out of the side cabinet."
+      - "Side plate sliding back: take it out of the cabinet."
   peg-unplug-side-v3:
     scripted_policy: SawyerPegUnplugSideV3Policy
     description: Unplug a peg sideways.
@@ -382,6 +502,10 @@ tasks:
       - "Unplug the peg from the side."
       - "Could you pull the plugged-in peg out horizontally?"
       - "Peg: unplug it sideways."
+      - "Please unplug the peg."
+      - "Pull the peg sideways out of its socket."
+      - "Grab the peg and draw it out of the hole horizontally."
+      - "Peg unplugging: take it out."
   soccer-v3:
     scripted_policy: SawyerSoccerV3Policy
     description: Kick a soccer ball into the goal.
@@ -390,6 +514,10 @@ tasks:
       - "Score a goal with the ball."
       - "Could you kick the football into the goal?"
       - "Soccer ball: get it into the goal."
+      - "Please kick the ball into the goal."
+      - "Push the ball along the ground into the net."
+      - "Get the soccer ball into the goal."
+      - "Soccer: score a goal."
   stick-push-v3:
     scripted_policy: SawyerStickPushV3Policy
     description: Grasp a stick and push a container with it.
@@ -398,6 +526,10 @@ tasks:
       - "Pick up the stick and shove the thermos forward with it."
       - "Could you grab the stick and push the container with it?"
       - "Stick: use it to push the container."
+      - "Please push the container with the stick."
+      - "Grab the stick and use it to shove the thermos forward to the goal."
+      - "Push the thermos away with the stick."
+      - "Stick push: move the container forward with the stick."
   stick-pull-v3:
     scripted_policy: SawyerStickPullV3Policy
     description: Grasp a stick and pull a container with it.
@@ -406,6 +538,10 @@ tasks:
       - "Pick up the stick, hook the thermos handle, and drag it over."
       - "Could you grab the stick and pull the container with it?"
       - "Stick: use it to pull the container."
+      - "Please pull the container with the stick."
+      - "Grab the stick and use it to drag the thermos back to the goal."
+      - "Pull the thermos toward you with the stick."
+      - "Stick pull: move the container back with the stick."
   push-wall-v3:
     scripted_policy: SawyerPushWallV3Policy
     description: Bypass a wall and push a puck to a goal.
@@ -414,6 +550,10 @@ tasks:
       - "Slide the puck past the wall to the target."
       - "Could you push the puck to the goal behind the wall?"
       - "Wall in the way: push the puck to the goal."
+      - "Please push the puck to the goal past the wall."
+      - "Slide the puck around the wall onto the target."
+      - "Push the puck to the goal with a wall in between."
+      - "Puck behind a wall: push it to the goal."
   push-back-v3:
     scripted_policy: SawyerPushBackV3Policy
     description: Pull a block back toward the robot to a goal.
@@ -422,6 +562,10 @@ tasks:
       - "Drag the block backward to the target near you."
       - "Could you bring the block back toward the robot?"
       - "Block: pull it back to the goal."
+      - "Please pull the block back to the goal."
+      - "Drag the block toward the robot onto the target."
+      - "Bring the block back to the goal near you."
+      - "Push back: move the block toward you."
   reach-wall-v3:
     scripted_policy: SawyerReachWallV3Policy
     description: Bypass a wall and reach a goal position.
@@ -430,6 +574,10 @@ tasks:
       - "Move the gripper around the wall to the target position."
       - "Could you reach the goal on the other side of the wall?"
       - "Wall in the way: reach the target."
+      - "Please reach the goal behind the wall."
+      - "Move the hand over the wall to the goal point."
+      - "Reach the target with a wall in between."
+      - "Goal behind a wall: reach it."
   shelf-place-v3:
     scripted_policy: SawyerShelfPlaceV3Policy
     description: Pick and place a block onto a shelf.
@@ -438,6 +586,10 @@ tasks:
       - "Pick up the block and set it on the shelf."
       - "Could you place the block onto the shelf?"
       - "Shelf: put the block on it."
+      - "Please put the block on the shelf."
+      - "Lift the block up and set it down on the shelf."
+      - "Place the block onto the shelf."
+      - "Shelf place: put the block up there."
   sweep-into-v3:
     scripted_policy: SawyerSweepIntoV3Policy
     description: Sweep a block into a hole in the table.
@@ -446,6 +598,10 @@ tasks:
       - "Slide the block along the table until it drops into the hole."
       - "Could you brush the block into the hole?"
       - "Hole: sweep the block into it."
+      - "Please sweep the block into the hole."
+      - "Push the block along the table into the hole."
+      - "Brush the block over until it falls into the hole."
+      - "Sweep into: move the block into the hole."
   sweep-v3:
     scripted_policy: SawyerSweepV3Policy
     description: Sweep a block off the table.
@@ -454,6 +610,10 @@ tasks:
       - "Push the block sideways off the table."
       - "Could you brush the block off the table?"
       - "Block: sweep it off the table."
+      - "Please sweep the block off the table."
+      - "Push the block along until it falls off the table."
+      - "Brush the block off the table's edge."
+      - "Sweep: clear the block off the table."
   # ---------------------------------------------------------------- T-maze (lexpol.tmaze)
   tmaze-blue:
     scripted_policy: null
