@@ -1,6 +1,7 @@
 """Core-library benchmark: prints, in one run,
 1. batch-1 gated-action latency for k=4 and k=10, stacked experts vs. a Python loop over
-   per-expert modules (ratio), and
+   per-expert modules (ratio), and against reading the actor's weights once (a sum over every
+   weight tensor: the memory traffic a batch-1 action cannot avoid), and
 2. SAC update time at batch 1280 (128 x 10 MT10 tasks, LEXPOL k=4, 3x400), fp32 vs. bf16
    autocast (ratio),
 3. the SAC update of every method (bf16): GFLOP per update (counted by torch's FLOP counter),
@@ -49,7 +50,9 @@ def median_time(fn, repeats: int, inner: int) -> float:
     return statistics.median(times)
 
 
-def latency(k: int, repeats: int) -> tuple[float, float]:
+def latency(k: int, repeats: int) -> tuple[float, float, float, int]:
+    """Median seconds per batch-1 action (stacked, looped), per read of all weights, and the
+    weights' size in bytes."""
     torch.manual_seed(0)
     actor = LexpolActor(GaussianExperts(k, 39, 4), GatingNetwork(384, k)).eval()
     members = [actor.experts.net.member(i).eval() for i in range(k)]
@@ -66,14 +69,22 @@ def latency(k: int, repeats: int) -> tuple[float, float]:
         means = torch.stack([o[:, :4] for o in outs])
         return torch.tanh(torch.einsum("bk,kbd->bd", w, means))
 
+    weights = [w.detach() for w in actor.parameters()]
+
+    @torch.no_grad()
+    def read_weights():
+        return [w.sum() for w in weights]
+
     torch.testing.assert_close(stacked(), looped(), rtol=1e-4, atol=1e-5)
     for _ in range(50):
-        stacked(), looped()
-    ts, tl = [], []
-    for _ in range(repeats):  # interleave the two so load changes hit both
+        stacked(), looped(), read_weights()
+    ts, tl, tr = [], [], []
+    for _ in range(repeats):  # interleave them so load changes hit all
         ts.append(median_time(stacked, 1, 200))
         tl.append(median_time(looped, 1, 200))
-    return statistics.median(ts), statistics.median(tl)
+        tr.append(median_time(read_weights, 1, 200))
+    size = sum(w.numel() * w.element_size() for w in weights)
+    return statistics.median(ts), statistics.median(tl), statistics.median(tr), size
 
 
 def update_time(agents: dict, batch: dict, updates: int) -> dict:
@@ -122,9 +133,10 @@ def main() -> None:
 
     print("\n1. batch-1 gated action (3x400 experts, gate 2x50), median per action")
     for k in () if 1 in args.skip else (4, 10):
-        s, l_ = latency(k, args.repeats)
+        s, l_, r, size = latency(k, args.repeats)
         print(f"   k={k:2d}: stacked {s * 1e6:7.1f} us   loop over modules {l_ * 1e6:7.1f} us   "
-              f"loop/stacked = {l_ / s:.2f}x")
+              f"loop/stacked = {l_ / s:.2f}x   reading the {size / 1e6:.1f} MB of weights "
+              f"once {r * 1e6:7.1f} us   stacked/read = {s / r:.2f}x")
 
     print("\n2. SAC update, LEXPOL k=4, batch 1280 (128 x 10 tasks), median per update")
     batch = _bench_batch()
