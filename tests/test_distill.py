@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 import torch
 
 from lexpol.bundle import load_bundle
@@ -26,13 +27,14 @@ def _action_error(actor: LexpolActor, data: DaggerData, ctx: list[torch.Tensor])
     return float(((a - torch.from_numpy(data.target).clamp(-0.99, 0.99)) ** 2).mean())
 
 
-def test_a_dagger_round_lowers_the_action_error_on_fixed_states(encoder):
+@pytest.mark.parametrize("loss", ["mse", "l1"])
+def test_a_dagger_round_lowers_the_action_error_on_fixed_states(encoder, loss):
     """One round (student rollouts labelled by the teacher, then the fit) lowers the student's
-    error against the teacher on states it was not fitted on."""
+    error against the teacher on states it was not fitted on, with either action loss."""
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
     cfg = DistillConfig(benchmark="reach-v3", episodes_per_round=2, updates_per_round=150,
-                        batch=256, paraphrases=True)
+                        batch=256, paraphrases=True, loss=loss)
     teacher = ScriptedExperts(TASKS)
     ctx = [torch.as_tensor(encoder.encode(["Reach the goal.", "Move to the goal."])),
            torch.as_tensor(encoder.encode(["Open a drawer.", "Pull the drawer open."]))]
@@ -52,6 +54,8 @@ def test_a_dagger_round_lowers_the_action_error_on_fixed_states(encoder):
     fit_student(actor, opt, data, ctx, cfg, rng)
     after = _action_error(actor, fixed, ctx)
     assert after < 0.6 * before, (before, after)
+    with pytest.raises(ValueError, match="loss must be one of"):
+        fit_student(actor, opt, data, ctx, DistillConfig(loss="huber"), rng)
 
 
 def test_balanced_batches_take_the_same_number_of_states_from_every_task():

@@ -13,9 +13,9 @@ Each round:
    cloning) and ``beta_decay ** round`` after it.
 2. **Label** every visited state with the teacher's action and add it to the data set
    (aggregated over all rounds).
-3. **Fit** the student: ``updates_per_round`` Adam steps of the mean squared error between the
-   student's action and the teacher's (clipped to ``target_clip``, which tanh can reach), on
-   batches with the same number of states from every task.
+3. **Fit** the student: ``updates_per_round`` Adam steps of the mean squared (or absolute,
+   ``loss``) error between the student's action and the teacher's (clipped to ``target_clip``,
+   which tanh can reach), on batches with the same number of states from every task.
 4. **Evaluate** on separate env seeds (the protocol's 5 episodes per task, canonical texts); the
    bundle kept is the best-evaluated round's.
 """
@@ -72,6 +72,10 @@ class DistillConfig:
     """The teacher acts with probability ``beta_decay ** round`` from round 1 on."""
     teacher_noise: float = 0.1
     """Std of the Gaussian noise added to the teacher's executed actions (not to its labels)."""
+    loss: str = "mse"
+    """Action loss: ``mse`` or ``l1``. Where the teacher switches phase (its action flips within
+    a small move), MSE fits the average of both sides, an action neither side takes; L1 fits
+    the median, one side or the other."""
     target_clip: float = 0.99
     """Teacher actions are clipped to +-this before the loss (tanh never reaches 1)."""
     updates_per_round: int = 1500
@@ -95,6 +99,9 @@ class DistillConfig:
     """Stop after the round that crosses this many minutes."""
     out_dir: str = "runs/distill"
     """Where the curve, checkpoint and bundle are written."""
+
+
+LOSSES = {"mse": F.mse_loss, "l1": F.l1_loss}
 
 
 class DaggerData:
@@ -130,7 +137,10 @@ class DaggerData:
 def fit_student(actor: LexpolActor, opt: torch.optim.Optimizer, data: DaggerData,
                 embeddings: list[torch.Tensor], cfg: DistillConfig, rng: np.random.Generator
                 ) -> float:
-    """``cfg.updates_per_round`` Adam steps of the action MSE; the mean loss of the last 10%."""
+    """``cfg.updates_per_round`` Adam steps of the action loss; the mean loss of the last 10%."""
+    if cfg.loss not in LOSSES:
+        raise ValueError(f"loss must be one of {tuple(LOSSES)}, not {cfg.loss!r}")
+    action_loss = LOSSES[cfg.loss]
     autocast = torch.autocast("cpu", dtype=torch.bfloat16) if cfg.bf16 else nullcontext()
     obs = torch.from_numpy(data.obs)
     target = torch.from_numpy(data.target).clamp(-cfg.target_clip, cfg.target_clip)
@@ -142,7 +152,7 @@ def fit_student(actor: LexpolActor, opt: torch.optim.Optimizer, data: DaggerData
         rows = torch.from_numpy(rows)
         with autocast:
             action = actor.deterministic(obs[rows], ctx_table[ctx_row[rows]])  # the served action
-        loss = F.mse_loss(action.float(), target[rows])
+        loss = action_loss(action.float(), target[rows])
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
