@@ -17,8 +17,12 @@ first, in random order); the gate is fit by cross-entropy, on every training tex
 to that task's best expert so far (highest mean return, ties to the most tried). REINFORCE
 settles early on a few experts that solve many tasks and rarely tries the one that solves a
 task none of them does (MT50: 0.78 of the own-controller ceiling after 300 episodes per task);
-UCB tries each expert on each task, at a cost of ``k`` episodes per task up front. The per-task
-return statistics are written as ``bandit.csv`` (an estimate of the expert-by-task matrix).
+UCB tries each expert on each task, at a cost of ``k`` episodes per task up front. The gate
+does not choose experts in training here, so it is fit only for each evaluation, afresh from its
+initial weights to convergence on the current targets (on MT50, a gate fit a few steps per
+batch as the targets moved sent 0.92 of the held-out phrasings to an expert that had solved
+their task; the same final targets fit afresh, 0.98). The per-task return statistics are
+written as ``bandit.csv`` (an estimate of the expert-by-task matrix).
 
 Why not SAC for this: scripted experts have no action likelihood, so a SAC gate has to invent
 one (a global log-std around the blended action) and its gradient into the gate then goes
@@ -80,8 +84,9 @@ class GateTrainConfig:
     (a per-task bandit; the gate is fit to each task's best expert). See the module doc."""
     ucb_c: float = 0.3
     """``ucb``: weight of the exploration term (returns lie in [0, 1])."""
-    fit_steps: int = 5
-    """``ucb``: cross-entropy steps of the gate per batch of finished episodes."""
+    fit_steps: int = 2000
+    """``ucb``: full-batch cross-entropy steps of the gate, from its initial weights, before each
+    evaluation."""
     entropy_coef: float = 0.02
     """``reinforce``: weight of the gate-entropy bonus."""
     speed_bonus: float = 0.5
@@ -133,6 +138,7 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
 
     gate = GatingNetwork(encoder.dim, experts.k, cfg.gate_hidden, 0, cfg.head)
     gate.fit_normalizer(torch.cat(embeddings))
+    initial_gate = {k: v.clone() for k, v in gate.state_dict().items()}
     opt = torch.optim.Adam(gate.parameters(), lr=cfg.lr)
     bandit = ExpertBandit(len(tasks), experts.k, cfg.ucb_c)
     baseline = np.zeros(len(tasks))
@@ -159,6 +165,9 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
 
     def run_eval() -> None:
         nonlocal best
+        if cfg.exploration == "ucb":
+            gate.load_state_dict(initial_gate)
+            _fit_to_best(gate, embeddings, bandit, cfg.fit_steps, cfg.lr)
         served = policy()
         result = evaluate(lambda o: served.act(o, canonical).action, eval_envs,
                           cfg.eval_episodes)
@@ -223,9 +232,7 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
         steps[ended] = 0
         start_episodes(ended)
         if len(batch) >= cfg.batch_episodes:
-            if cfg.exploration == "ucb":
-                _fit_to_best(gate, opt, embeddings, bandit, cfg.fit_steps)
-            else:
+            if cfg.exploration == "reinforce":
                 _reinforce_step(gate, opt, embeddings, batch, baseline, cfg)
             batch.clear()
         bar.set_postfix(best=f"{best:.2f}", last=f"{curve.results[-1].mean:.2f}", refresh=False)
@@ -317,11 +324,15 @@ class ExpertBandit:
         path.write_text("\n".join(lines) + "\n")
 
 
-def _fit_to_best(gate: GatingNetwork, opt: torch.optim.Optimizer,
-                 embeddings: list[torch.Tensor], bandit: ExpertBandit, steps: int) -> None:
-    """Cross-entropy steps of the gate towards each task's best expert, on all its texts."""
+def _fit_to_best(gate: GatingNetwork, embeddings: list[torch.Tensor], bandit: ExpertBandit,
+                 steps: int, lr: float) -> None:
+    """Full-batch cross-entropy steps (fresh Adam) of the gate towards each task's best expert,
+    on all its texts."""
+    opt = torch.optim.Adam(gate.parameters(), lr=lr)
     best = bandit.best()
     known = np.flatnonzero(best >= 0)
+    if not len(known):  # before the first finished episode: the initial gate
+        return
     ctx = torch.cat([embeddings[t] for t in known])
     target = torch.cat([torch.full((len(embeddings[t]),), int(best[t])) for t in known])
     for _ in range(steps):
