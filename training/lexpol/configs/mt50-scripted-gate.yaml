@@ -1,11 +1,14 @@
-# The committed bundle training/bundles/mt50-scripted-gate/: a language gate learned by
-# REINFORCE over MetaWorld's 50 frozen MT50 scripted controllers. Every option not set here has
-# the default printed by `lexpol train --defaults gate`.
+# The committed bundle training/bundles/mt50-scripted-gate/: a language gate over MetaWorld's 50
+# frozen MT50 scripted controllers, learned with a per-task UCB bandit choosing the experts and
+# the gate fit to each task's best one (REINFORCE, the default, reaches 0.78 of the
+# own-controller ceiling here; see docs/results/mt50-scripted-gate.md). Every option not set here
+# has the default printed by `lexpol train --defaults gate`.
 algorithm: gate
 benchmark: MT50
 experts: scripted
+exploration: ucb
 paraphrases: true
-episodes_per_task: 300
+episodes_per_task: 150
 eval_every: 50
 seed: 0
 time_limit_min: 45.0
