@@ -49,7 +49,7 @@ def test_defaults_round_trip_through_a_config_file(tmp_path):
 
     out = run("train", "--defaults", "gate")
     assert out.returncode == 0, out.stderr
-    assert "# Weight of the gate-entropy bonus." in out.stdout
+    assert "# Adam learning rate of the gate." in out.stdout
     path = tmp_path / "gate.yaml"
     path.write_text(out.stdout)
     assert load_config(GateTrainConfig, path) == GateTrainConfig()
