@@ -128,3 +128,8 @@ def test_eval_texts_drives_each_task_with_each_line(tmp_path):
     mean = sum(x["success"] for x in lines) / 3
     assert f"mean success {mean:.3f} over 3 texts" in out.stdout
     assert lines[1]["success"] == 1.0
+
+
+def test_train_threads_must_be_positive(tmp_path):
+    out = run("distill", "--threads", "0", str(tmp_path / "none.yaml"))
+    assert out.returncode == 2 and "--threads: must be >= 1, not 0" in out.stderr

@@ -30,6 +30,13 @@ def _trainer_config(path: str | None, algorithm: str | None = None, default: str
     return load_config(classes[algorithm], path)
 
 
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, not {value}")
+    return value
+
+
 def cmd_train(args: argparse.Namespace) -> int:
     import dataclasses
 
@@ -48,6 +55,10 @@ def cmd_train(args: argparse.Namespace) -> int:
                          f"{cfg.algorithm!r}; train it with `lexpol train`")
     if args.out:
         cfg.out_dir = args.out
+    if args.threads:
+        import torch
+
+        torch.set_num_threads(args.threads)
     if not args.seeds:
         out = _train_one(args.config, cfg)
     else:  # one run per seed in out_dir/seedN; the median seed's bundle stands for them
@@ -289,6 +300,10 @@ def build_parser() -> argparse.ArgumentParser:
         parser.add_argument("--seeds", type=int, nargs="+",
                             help="train once per seed into OUT/seedN; per-seed scores and mean "
                                  "+- stderr in OUT/seeds.json")
+        parser.add_argument("--threads", type=_positive_int,
+                            help="torch threads (default: one per core); give 1 when other jobs "
+                                 "share the cores: threads waiting on a busy core slow a run "
+                                 "several times over")
         parser.set_defaults(func=cmd_train)
 
     x = sub.add_parser("experiment", help="methods x seeds from one config: resumable runs")
