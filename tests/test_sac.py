@@ -194,3 +194,31 @@ def test_train_sac_smoke_run_checkpoints_and_resumes(tmp_path):
     best_step = curve[curve[:, 1] == curve[:, 1].max(), 0].max()
     assert policy.metadata["steps_per_task"] == best_step and len(policy.expert_names) == 3
     assert policy.metadata["eval_mean_success"] == pytest.approx(curve[:, 1].max(), abs=1e-4)
+
+
+def test_fine_tuning_starts_from_a_bundle_and_holds_the_actor_while_the_critics_learn(tmp_path):
+    """init_from: the distilled MT10 bundle's actor explores and is served as it is while
+    actor_delay lasts (it solves reach from the first evaluation); then the actor learns."""
+    from conftest import ROOT
+
+    from lexpol.bundle import load_bundle
+    from lexpol.sac import train_sac
+
+    source_path = ROOT / "training" / "bundles" / "mt10-distilled"
+    source = load_bundle(source_path)
+    cfg = tiny_config(benchmark="reach-v3", init_from=str(source_path), total_steps=100,
+                      init_steps=50, actor_delay=50, eval_every=100, checkpoint_every=100,
+                      eval_episodes=2, out_dir=str(tmp_path / "run"))
+    held = train_sac(cfg, progress=False)
+    assert held["best_mean_success"] == 1.0  # the bundle's own success on reach
+    state = torch.load(tmp_path / "run" / "checkpoint.pt", weights_only=False)["agent"]["actor"]
+    start = {f"experts.{k}": v for k, v in source.experts.net.state_dict().items()}
+    start |= {f"gate.{k}": v for k, v in source.gate.state_dict().items()}
+    assert all(torch.equal(state[k], v) for k, v in start.items())
+    cfg.total_steps = 130
+    train_sac(cfg, progress=False)
+    state = torch.load(tmp_path / "run" / "checkpoint.pt", weights_only=False)["agent"]["actor"]
+    assert any(not torch.equal(state[k], v) for k, v in start.items())
+    with pytest.raises(ValueError, match="init_from starts a lexpol actor"):
+        train_sac(tiny_config(init_from=str(source_path), method="care",
+                              out_dir=str(tmp_path / "bad")), progress=False)

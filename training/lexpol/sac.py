@@ -72,6 +72,14 @@ class SACConfig:
     """Bundle whose network experts initialise the actor's experts."""
     freeze_experts: bool = False
     """Keep the experts fixed and learn only the gate (needs ``experts_from``)."""
+    init_from: str | None = None
+    """Bundle whose whole actor (network experts and gate, with its sizes) starts this one: RL
+    fine-tuning, e.g. of a distilled bundle. Its actor then also explores in the first
+    ``init_steps`` (instead of uniform noise)."""
+    actor_delay: int = 0
+    """Steps per task after ``init_steps`` in which only the critics learn and the actor is held
+    (with ``init_from``: a critic that knows nothing would first pull a good actor off its
+    policy)."""
     total_steps: int = 100_000
     """Environment steps per task."""
     init_steps: int = 1500
@@ -283,20 +291,40 @@ class SAC:
             a = self.actor.deterministic(o, ctx) if deterministic else self.actor.sample(o, ctx)[0]
         return a.float().cpu().numpy()
 
-    def update(self, batch: dict[str, np.ndarray]) -> dict[str, float]:
-        """One gradient step of critics, actor and temperature on ``batch``; the losses."""
+    def update(self, batch: dict[str, np.ndarray], learn_actor: bool = True) -> dict[str, float]:
+        """One gradient step of critics, actor and temperature on ``batch`` (``learn_actor``
+        false: of the critics only); the losses."""
         b = {k: torch.as_tensor(v, device=self.device) for k, v in batch.items()}
-        return {k: v.item() for k, v in self._update_step(b).items()}
+        step = self._update_step if learn_actor else self._critic_step
+        return {k: v.item() for k, v in step(b).items()}
+
+    def _critic_step(self, b: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        task = b["task"].long()
+        alpha = self.alpha(task).detach()
+        critic_loss = self._critic_update(b, self.contexts[task], self._critic_ctx(task), alpha)
+        self._track_critics()
+        return {"critic_loss": critic_loss.detach(), "alpha": alpha.mean()}
+
+    def _critic_update(self, b: dict[str, torch.Tensor], ctx: torch.Tensor, cctx: torch.Tensor,
+                       alpha: torch.Tensor) -> torch.Tensor:
+        critic_loss = self._critic_loss(b, ctx, cctx, alpha)
+        self.critic_opt.zero_grad(set_to_none=True)
+        critic_loss.backward()
+        self.critic_opt.step()
+        return critic_loss
+
+    def _track_critics(self) -> None:
+        """Polyak step of the target critics towards the critics."""
+        with torch.no_grad():
+            torch._foreach_lerp_(list(self.critic_target.parameters()),
+                                 list(self.critic.parameters()), self.cfg.tau)
 
     def _step(self, b: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
         task, obs = b["task"].long(), b["obs"]
         ctx, cctx = self.contexts[task], self._critic_ctx(task)
         alpha = self.alpha(task).detach()
 
-        critic_loss = self._critic_loss(b, ctx, cctx, alpha)
-        self.critic_opt.zero_grad(set_to_none=True)
-        critic_loss.backward()
-        self.critic_opt.step()
+        critic_loss = self._critic_update(b, ctx, cctx, alpha)
 
         # Actor: maximise min-Q minus alpha * log-prob. The critics' weights are constants here,
         # so the backward pass skips their weight gradients (the critic step above is done).
@@ -315,9 +343,7 @@ class SAC:
         alpha_loss.backward()
         self.alpha_opt.step()
 
-        with torch.no_grad():
-            torch._foreach_lerp_(list(self.critic_target.parameters()),
-                                 list(self.critic.parameters()), self.cfg.tau)
+        self._track_critics()
         return {"critic_loss": critic_loss.detach(), "actor_loss": actor_loss.detach(),
                 "alpha_loss": alpha_loss.detach(), "alpha": self.alpha(task).mean().detach(),
                 "entropy": -logp.mean().detach()}
@@ -372,7 +398,16 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         contexts = torch.eye(len(tasks))
 
     actor = None
-    if cfg.experts_from:
+    if cfg.init_from:
+        if cfg.experts_from or cfg.method != "lexpol":
+            raise ValueError("init_from starts a lexpol actor from a bundle; it does not go with "
+                             "experts_from or another method")
+        source = load_bundle(cfg.init_from, encoder_id=encoder.encoder_id)
+        if not isinstance(source.experts, NetworkExperts):
+            raise ValueError(f"{cfg.init_from} has scripted experts; SAC needs network ones")
+        actor = LexpolActor(source.experts.net.requires_grad_(True),
+                            source.gate.requires_grad_(True))
+    elif cfg.experts_from:
         source = load_bundle(cfg.experts_from, encoder_id=encoder.encoder_id)
         if not isinstance(source.experts, NetworkExperts):
             raise ValueError(f"{cfg.experts_from} has scripted experts; SAC needs network ones "
@@ -444,7 +479,7 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
                disable=not progress, mininterval=0.1 if sys.stderr.isatty() else 30.0)
     progress_file = ProgressFile(out, cfg.total_steps)
     while step < cfg.total_steps:
-        if step < cfg.init_steps:
+        if step < cfg.init_steps and not cfg.init_from:
             action = rng.uniform(-1, 1, size=(n, ACT_DIM)).astype(np.float32)
         else:
             action = agent.act(obs, task_ids)
@@ -460,7 +495,8 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         obs = next_obs
         step += 1
         if step >= cfg.init_steps:
-            logs = agent.update(replay.sample(cfg.batch_per_task, rng))
+            logs = agent.update(replay.sample(cfg.batch_per_task, rng),
+                                learn_actor=step > cfg.init_steps + cfg.actor_delay)
         bar.update(1)
         progress_file.update(step, best=best)
         if step % 100 == 0 and logs:
