@@ -113,7 +113,7 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
         report["gate_weights"] = {"tasks": list(tasks), "weights": weights.tolist()}
         log(f"gate weights per task written to {gate_plot}")
     if routing:
-        names, matrix = expert_task_matrix(policy.experts, bench, episodes=episodes)
+        names, matrix = expert_task_matrix(policy.experts, bench, episodes=episodes, log=log)
         report["matrix"] = {"tasks": list(names), "experts": list(policy.expert_names),
                             "success": matrix.tolist(), "solves": solves(matrix).tolist()}
         if matrix_csv:

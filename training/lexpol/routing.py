@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import csv
 import textwrap
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -30,9 +30,10 @@ SOLVE_THRESHOLD = 0.8
 
 def expert_task_matrix(
     experts: FrozenExperts, benchmark: str = "MT10", episodes: int = 5, seed: int = 1,
-    episode_steps: int = EPISODE_STEPS,
+    episode_steps: int = EPISODE_STEPS, log: Callable[[str], object] = lambda _: None,
 ) -> tuple[tuple[str, ...], np.ndarray]:
-    """Success of every expert on every task: ``(tasks, matrix[task, expert])``."""
+    """Success of every expert on every task: ``(tasks, matrix[task, expert])``; a progress line
+    per expert goes to ``log``."""
     envs = make_vector_env(benchmark, seed=seed, episode_steps=episode_steps,
                            terminate_on_success=True)
     tasks = None
@@ -42,6 +43,9 @@ def expert_task_matrix(
                           episodes, reset_seed=seed)
         tasks = tuple(result.per_task)
         cols.append([result.per_task[t] for t in tasks])
+        solved = [t.removesuffix("-v3") for t in tasks if result.per_task[t] >= SOLVE_THRESHOLD]
+        log(f"[matrix] expert {e + 1}/{experts.k} ({experts.names[e]}): mean success "
+            f"{result.mean:.3f}, solves {len(solved)} task(s): {' '.join(solved)}")
     envs.close()
     return tasks, np.array(cols).T
 
