@@ -222,3 +222,36 @@ def test_fine_tuning_starts_from_a_bundle_and_holds_the_actor_while_the_critics_
     with pytest.raises(ValueError, match="init_from starts a lexpol actor"):
         train_sac(tiny_config(init_from=str(source_path), method="care",
                               out_dir=str(tmp_path / "bad")), progress=False)
+
+
+def test_the_anchor_keeps_a_fine_tuned_actor_near_the_bundle_it_starts_from(tmp_path):
+    """anchor_weight: on the same batches, the anchored actor's deterministic actions move less
+    from the starting bundle's than the actor's without the anchor; it needs init_from."""
+    from conftest import ROOT
+
+    from lexpol.bundle import load_bundle
+    from lexpol.models import LexpolActor
+    from lexpol.sac import SAC, train_sac
+
+    source_path = ROOT / "training" / "bundles" / "mt10-distilled"
+    contexts = torch.as_tensor(np.random.default_rng(0).normal(size=(2, 384)), dtype=torch.float32)
+    obs = torch.as_tensor(filled_replay(size=64).sample(32, np.random.default_rng(9))["obs"])
+    task = torch.tensor([0] * 32 + [1] * 32)
+    drift = {}
+    for weight in (0.0, 50.0):
+        source = load_bundle(source_path)
+        actor = LexpolActor(source.experts.net.requires_grad_(True),
+                            source.gate.requires_grad_(True))
+        torch.manual_seed(0)
+        agent = SAC(tiny_config(actor_lr=1e-3, anchor_weight=weight), contexts, actor)
+        with torch.no_grad():
+            start = agent.actor.deterministic(obs, contexts[task]).clone()
+        replay, rng = filled_replay(), np.random.default_rng(1)
+        for _ in range(40):
+            agent.update(replay.sample(32, rng))
+        with torch.no_grad():
+            drift[weight] = (agent.actor.deterministic(obs, contexts[task]) - start).abs().mean()
+    assert drift[0.0] > 0.01  # without the anchor the actor does move
+    assert drift[50.0] < 0.5 * drift[0.0]
+    with pytest.raises(ValueError, match="anchor_weight .* needs init_from"):
+        train_sac(tiny_config(anchor_weight=1.0, out_dir=str(tmp_path / "bad")), progress=False)

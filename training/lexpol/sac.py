@@ -80,6 +80,10 @@ class SACConfig:
     """Steps per task after ``init_steps`` in which only the critics learn and the actor is held
     (with ``init_from``: a critic that knows nothing would first pull a good actor off its
     policy)."""
+    anchor_weight: float = 0.0
+    """With ``init_from``: the actor's loss adds this x mean |Q| x the squared distance between
+    its deterministic action and the starting bundle's on the batch's states, so fine-tuning
+    stays near the policy it starts from (TD3+BC's form, whose alpha 2.5 is 0.4 here); 0: none."""
     total_steps: int = 100_000
     """Environment steps per task."""
     init_steps: int = 1500
@@ -246,6 +250,9 @@ class SAC:
         self.critic_target.requires_grad_(False)
         if cfg.freeze_experts:
             self.actor.experts.requires_grad_(False)
+        # The starting actor, frozen, for the anchor loss (taken before any update or resume).
+        self.anchor = (copy.deepcopy(self.actor).requires_grad_(False) if cfg.anchor_weight
+                       else None)
         actor_params = [p for p in self.actor.parameters() if p.requires_grad]
         self.actor_opt = self._adam(actor_params, cfg.actor_lr)
         self.critic_opt = self._adam(self.critic.parameters(), cfg.critic_lr)
@@ -333,6 +340,11 @@ class SAC:
             q_pi = self.critic(obs, cctx, new_a, frozen=True).float().min(0).values
         logp = logp.float()
         actor_loss = (alpha * logp - q_pi).mean()
+        if self.anchor is not None:
+            with self._autocast():
+                drift = F.mse_loss(self.actor.deterministic(obs, ctx).float(),
+                                   self._anchor_action(obs, ctx))
+            actor_loss = actor_loss + self.cfg.anchor_weight * q_pi.abs().mean().detach() * drift
         self.actor_opt.zero_grad(set_to_none=True)
         actor_loss.backward()
         self.actor_opt.step()
@@ -347,6 +359,11 @@ class SAC:
         return {"critic_loss": critic_loss.detach(), "actor_loss": actor_loss.detach(),
                 "alpha_loss": alpha_loss.detach(), "alpha": self.alpha(task).mean().detach(),
                 "entropy": -logp.mean().detach()}
+
+    @torch.no_grad()
+    def _anchor_action(self, obs: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
+        with self._autocast():
+            return self.anchor.deterministic(obs, ctx).float()
 
     def _critic_loss(self, b: dict[str, torch.Tensor], ctx: torch.Tensor, cctx: torch.Tensor,
                      alpha: torch.Tensor) -> torch.Tensor:
@@ -398,6 +415,9 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         contexts = torch.eye(len(tasks))
 
     actor = None
+    if cfg.anchor_weight and not cfg.init_from:
+        raise ValueError("anchor_weight keeps the actor near the bundle it starts from: it needs "
+                         "init_from")
     if cfg.init_from:
         if cfg.experts_from or cfg.method != "lexpol":
             raise ValueError("init_from starts a lexpol actor from a bundle; it does not go with "
