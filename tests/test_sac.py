@@ -255,3 +255,25 @@ def test_the_anchor_keeps_a_fine_tuned_actor_near_the_bundle_it_starts_from(tmp_
     assert drift[50.0] < 0.5 * drift[0.0]
     with pytest.raises(ValueError, match="anchor_weight .* needs init_from"):
         train_sac(tiny_config(anchor_weight=1.0, out_dir=str(tmp_path / "bad")), progress=False)
+
+
+def test_init_log_std_resets_the_exploration_of_a_bundle_and_keeps_its_means(tmp_path):
+    """A distilled bundle's log-std is untrained; set_log_std makes it one constant for every
+    expert, state and action without touching the means; init_log_std needs init_from."""
+    from conftest import ROOT
+
+    from lexpol.bundle import load_bundle
+    from lexpol.sac import train_sac
+
+    experts = load_bundle(ROOT / "training" / "bundles" / "mt10-distilled").experts.net
+    obs = torch.as_tensor(np.random.default_rng(0).normal(size=(16, 39)), dtype=torch.float32)
+    mean_before, log_std_before = experts(obs)
+    assert log_std_before.std() > 0.1  # varies by state and expert before
+    experts.set_log_std(-1.6)
+    mean, log_std = experts(obs)
+    torch.testing.assert_close(mean, mean_before)
+    torch.testing.assert_close(log_std, torch.full_like(log_std, -1.6))
+    with pytest.raises(ValueError, match="log_std must lie in"):
+        experts.set_log_std(5.0)
+    with pytest.raises(ValueError, match="init_log_std .* needs init_from"):
+        train_sac(tiny_config(init_log_std=-1.0, out_dir=str(tmp_path / "bad")), progress=False)

@@ -160,6 +160,15 @@ class GaussianExperts(nn.Module):
         mean, raw = self.net(obs).chunk(2, dim=-1)
         return mean, bounded_log_std(raw)
 
+    @torch.no_grad()
+    def set_log_std(self, log_std: float) -> None:
+        """Make every expert's log-std the constant ``log_std`` (the means are untouched)."""
+        if not LOG_STD_MIN < log_std < LOG_STD_MAX:
+            raise ValueError(f"log_std must lie in ({LOG_STD_MIN}, {LOG_STD_MAX}), not {log_std}")
+        raw = math.atanh(2 * (log_std - LOG_STD_MIN) / (LOG_STD_MAX - LOG_STD_MIN) - 1)
+        self.net.weights[-1][..., self.act_dim:] = 0.0
+        self.net.biases[-1][..., self.act_dim:] = raw
+
 
 def bounded_log_std(raw: torch.Tensor) -> torch.Tensor:
     """Map a network's raw output smoothly into [LOG_STD_MIN, LOG_STD_MAX]."""

@@ -80,6 +80,10 @@ class SACConfig:
     """Steps per task after ``init_steps`` in which only the critics learn and the actor is held
     (with ``init_from``: a critic that knows nothing would first pull a good actor off its
     policy)."""
+    init_log_std: float | None = None
+    """With ``init_from``: start every expert's log-std at this constant instead of the bundle's
+    (distillation fits only the means, so a distilled bundle's log-std is untrained and may
+    explore nothing); ``None``: keep it."""
     anchor_weight: float = 0.0
     """With ``init_from``: the actor's loss adds this x mean |Q| x the squared distance between
     its deterministic action and the starting bundle's on the batch's states, so fine-tuning
@@ -415,6 +419,9 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         contexts = torch.eye(len(tasks))
 
     actor = None
+    if cfg.init_log_std is not None and not cfg.init_from:
+        raise ValueError("init_log_std sets the log-std of the bundle the actor starts from: it "
+                         "needs init_from")
     if cfg.anchor_weight and not cfg.init_from:
         raise ValueError("anchor_weight keeps the actor near the bundle it starts from: it needs "
                          "init_from")
@@ -427,6 +434,8 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
             raise ValueError(f"{cfg.init_from} has scripted experts; SAC needs network ones")
         actor = LexpolActor(source.experts.net.requires_grad_(True),
                             source.gate.requires_grad_(True))
+        if cfg.init_log_std is not None:
+            actor.experts.set_log_std(cfg.init_log_std)
     elif cfg.experts_from:
         source = load_bundle(cfg.experts_from, encoder_id=encoder.encoder_id)
         if not isinstance(source.experts, NetworkExperts):

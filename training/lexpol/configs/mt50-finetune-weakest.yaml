@@ -4,7 +4,11 @@
 # With SAC's defaults (actor_lr 3e-4, temperature 1.0: training/results/mt50-finetune-weakest/
 # default-recipe) the actor collapsed from 0.525 to 0.0 within 5,000 actor steps per task; with
 # the actor 10x slower and the temperature from 0.01 (slow-actor) within 1,000. So the actor's
-# loss also holds it near the bundle's own actions (anchor_weight, TD3+BC's 2.5 as 0.4).
+# loss also holds it near the bundle's own actions (anchor_weight, TD3+BC's 2.5 as 0.4). That
+# collapsed too (anchored): the distilled bundle's log-std was never trained (-9.3 on average,
+# down to -20), so its rollouts held no action noise, the critics never saw another action, and
+# their action gradient, which the actor follows, was extrapolation. So every expert's log-std
+# starts at -1.6 (std 0.2 before the tanh), and SAC's temperature takes it from there.
 # Every option not set here has the default printed by `lexpol train --defaults sac`.
 algorithm: sac
 method: lexpol
@@ -15,6 +19,7 @@ actor_delay: 5000
 actor_lr: 3.0e-5
 init_temperature: 0.01
 anchor_weight: 0.4
+init_log_std: -1.6
 total_steps: 15000
 eval_every: 2500
 eval_episodes: 10
