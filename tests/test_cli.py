@@ -133,3 +133,20 @@ def test_eval_texts_drives_each_task_with_each_line(tmp_path):
 def test_train_threads_must_be_positive(tmp_path):
     out = run("distill", "--threads", "0", str(tmp_path / "none.yaml"))
     assert out.returncode == 2 and "--threads: must be >= 1, not 0" in out.stderr
+
+
+def test_copying_a_bundle_onto_itself_keeps_it_and_onto_another_folder_replaces_that(tmp_path):
+    """--bundle may name the run's own bundle folder: removing the destination first used to
+    delete the bundle there."""
+    from lexpol.cli import copy_bundle
+
+    source = tmp_path / "run" / "bundle"
+    source.mkdir(parents=True)
+    (source / "manifest.json").write_text("{}")
+    copy_bundle(source, tmp_path / "run" / ".." / "run" / "bundle")
+    assert (source / "manifest.json").read_text() == "{}"
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "stale.json").write_text("old")
+    copy_bundle(source, other)
+    assert sorted(p.name for p in other.iterdir()) == ["manifest.json"]

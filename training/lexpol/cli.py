@@ -79,11 +79,19 @@ def cmd_train(args: argparse.Namespace) -> int:
               + f"; mean {mean:.3f} +- {se:.3f}; median seed {median} "
               f"({Path(cfg.out_dir) / 'seeds.json'})")
     if args.bundle:
-        dest = Path(args.bundle)
-        shutil.rmtree(dest, ignore_errors=True)
-        shutil.copytree(out / "bundle", dest)
-        print(f"bundle copied to {dest}")
+        copy_bundle(out / "bundle", Path(args.bundle))
     return 0
+
+
+def copy_bundle(source: Path, dest: Path) -> None:
+    """Replace ``dest`` by a copy of the run's bundle ``source``; nothing when they are one
+    folder (removing ``dest`` first would delete the bundle itself)."""
+    if dest.resolve() == source.resolve():
+        print(f"bundle in {dest}")
+        return
+    shutil.rmtree(dest, ignore_errors=True)
+    shutil.copytree(source, dest)
+    print(f"bundle copied to {dest}")
 
 
 def _train_one(config: str, cfg) -> Path:
