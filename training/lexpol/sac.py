@@ -346,8 +346,9 @@ class SAC:
         actor_loss = (alpha * logp - q_pi).mean()
         if self.anchor is not None:
             with self._autocast():
-                drift = F.mse_loss(self.actor.deterministic(obs, ctx).float(),
-                                   self._anchor_action(obs, ctx))
+                with torch.no_grad():
+                    start = self.anchor.deterministic(obs, ctx).float()
+                drift = F.mse_loss(self.actor.deterministic(obs, ctx).float(), start)
             actor_loss = actor_loss + self.cfg.anchor_weight * q_pi.abs().mean().detach() * drift
         self.actor_opt.zero_grad(set_to_none=True)
         actor_loss.backward()
@@ -363,11 +364,6 @@ class SAC:
         return {"critic_loss": critic_loss.detach(), "actor_loss": actor_loss.detach(),
                 "alpha_loss": alpha_loss.detach(), "alpha": self.alpha(task).mean().detach(),
                 "entropy": -logp.mean().detach()}
-
-    @torch.no_grad()
-    def _anchor_action(self, obs: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
-        with self._autocast():
-            return self.anchor.deterministic(obs, ctx).float()
 
     def _critic_loss(self, b: dict[str, torch.Tensor], ctx: torch.Tensor, cctx: torch.Tensor,
                      alpha: torch.Tensor) -> torch.Tensor:
