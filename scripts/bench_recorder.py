@@ -16,8 +16,9 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
-os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+from lexpol_nodes.runtime import use_private_domain
+
+use_private_domain()
 
 
 def steps_per_second(graph, seconds: float, listeners: int) -> float:

@@ -17,9 +17,9 @@ import threading
 import time
 
 import numpy as np
+from lexpol_nodes.runtime import use_private_domain
 
-os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+use_private_domain()
 
 VALID = ["Open a drawer.", "Push the puck to a goal.", "Reach a goal position.",
          "Close the window.", "Press the button from the top.", "Insert a peg sideways."]

@@ -3,15 +3,14 @@ publishing a task string from a separate process."""
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 import threading
 import time
 
-# one DDS domain per test run, localhost only (set before any rclpy use in this process)
-os.environ["ROS_DOMAIN_ID"] = str(1 + os.getpid() % 100)
-os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+from lexpol_nodes.runtime import use_private_domain
+
+use_private_domain(override=True)  # one DDS domain per test run, before any rclpy use
 
 import rclpy  # noqa: E402
 from conftest import ROOT  # noqa: E402

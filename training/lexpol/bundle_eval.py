@@ -168,6 +168,7 @@ def evaluate_texts(path: str | Path, texts: str | Path, seeds: Sequence[int] = (
             for t, i in zip(tasks, lines, strict=True):
                 if i is not None:
                     success[i].append(result.per_task[t])
+            log(f"seed {seed}, round {j + 1}/{rounds}: mean success {result.mean:.3f}")
         envs.close()
     per_line = [float(sum(s) / len(s)) for s in success]
     for (task, text), s in zip(pairs, per_line, strict=True):

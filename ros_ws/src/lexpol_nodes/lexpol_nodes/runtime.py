@@ -18,6 +18,15 @@ SUPERVISED_ENV = "LEXPOL_SUPERVISOR_PID"
 PR_SET_PDEATHSIG = 1
 
 
+def use_private_domain(override: bool = False) -> None:
+    """Put this process, and the nodes it starts, on a DDS domain of its own (derived from the
+    pid) with localhost-only discovery, so a benchmark or test run never meets another graph.
+    Call before ``rclpy.init``. ``override=False`` keeps a ``ROS_DOMAIN_ID`` already set."""
+    put = os.environ.__setitem__ if override else os.environ.setdefault
+    put("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
+    put("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+
 def die_with_supervisor() -> None:
     """Under ``lexpol up``: have the kernel send SIGINT when the supervisor dies (and exit now if
     it is already gone), so no node outlives it."""
