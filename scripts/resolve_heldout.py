@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import argparse
 
-from lexpol.catalogue import load_catalogue, load_heldout
+from lexpol.catalogue import load_catalogue, load_heldout, read_task_texts
 from lexpol.encoder import TextEncoder
 from lexpol.serving import RESOLUTIONS, ContextResolver
 
@@ -15,13 +15,18 @@ from lexpol.serving import RESOLUTIONS, ContextResolver
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("benchmark", nargs="?", default="MT50")
+    p.add_argument("--texts", metavar="TSV", help="task<TAB>text lines instead of the catalogue's "
+                   "held-out phrasings")
     args = p.parse_args()
     tasks = load_catalogue().benchmark(args.benchmark)
     encoder = TextEncoder()
     for resolution in RESOLUTIONS:
         resolver = ContextResolver(encoder, args.benchmark, resolution)
-        pairs = [(t, text) for t, texts in load_heldout().items() if t in tasks
-                 for text in texts]
+        if args.texts:
+            pairs = read_task_texts(args.texts, tasks)
+        else:
+            pairs = [(t, text) for t, texts in load_heldout().items() if t in tasks
+                     for text in texts]
         misses = [(t, text, got) for t, text in pairs
                   if (got := resolver.resolve(text).task) != t]
         print(f"{args.benchmark}, {resolution}: {len(pairs) - len(misses)}/{len(pairs)} held-out "

@@ -1,12 +1,15 @@
 # lexpol task catalogue: MetaWorld v3 task names, a canonical description, training paraphrases,
 # and (optional) the phrasing `lexpol demo` types for the task (default: the description).
-version: "1.0"
+# Catalogue 1.1 added 3-8 paraphrases to each MetaWorld task (the last ones of each list): shorter,
+# casual and synonym phrasings. None repeats a held-out phrasing (heldout_paraphrases.yaml,
+# heldout_mt50_b.tsv) up to case and punctuation, nor has cosine >= 0.95 to one under the encoder.
+version: "1.1"
 benchmarks:
   MT10: [reach-v3, push-v3, pick-place-v3, door-open-v3, drawer-open-v3, drawer-close-v3, button-press-topdown-v3, peg-insert-side-v3, window-open-v3, window-close-v3]
   TMAZE: [tmaze-blue, tmaze-red, tmaze-red-then-blue]
   MT50: [assembly-v3, basketball-v3, bin-picking-v3, box-close-v3, button-press-topdown-v3, button-press-topdown-wall-v3, button-press-v3, button-press-wall-v3, coffee-button-v3, coffee-pull-v3, coffee-push-v3, dial-turn-v3, disassemble-v3, door-close-v3, door-lock-v3, door-open-v3, door-unlock-v3, hand-insert-v3, drawer-close-v3, drawer-open-v3, faucet-open-v3, faucet-close-v3, hammer-v3, handle-press-side-v3, handle-press-v3, handle-pull-side-v3, handle-pull-v3, lever-pull-v3, pick-place-wall-v3, pick-out-of-hole-v3, pick-place-v3, plate-slide-v3, plate-slide-side-v3, plate-slide-back-v3, plate-slide-back-side-v3, peg-insert-side-v3, peg-unplug-side-v3, soccer-v3, stick-push-v3, stick-pull-v3, push-v3, push-wall-v3, push-back-v3, reach-v3, reach-wall-v3, shelf-place-v3, sweep-into-v3, sweep-v3, window-open-v3, window-close-v3]
 tasks:
-  # ---------------------------------------------------------------- MT10 (8 paraphrases each)
+  # ---------------------------------------------------------------- MT10 (13-16 paraphrases each)
   reach-v3:
     scripted_policy: SawyerReachV3Policy
     description: Reach a goal position.
@@ -19,6 +22,14 @@ tasks:
       - "Put the end effector at the target location."
       - "Target position: reach it."
       - "Please move the arm so the gripper arrives at the goal point."
+      - "Reach the target."
+      - "Move to the goal point."
+      - "Hand to target."
+      - "Get your gripper over to the marked spot."
+      - "Can the arm reach the target position?"
+      - "Position the end effector at the goal."
+      - "Move there and stop at the goal."
+      - "Reach out and touch the target location."
   push-v3:
     scripted_policy: SawyerPushV3Policy
     description: Push the puck to a goal.
@@ -32,6 +43,12 @@ tasks:
       - "Shove the puck away from you to the marked location."
       - "Please push the hockey puck onto the target."
       - "Move the puck to the goal by pushing it along the table without lifting it."
+      - "Slide the disc over to the goal."
+      - "Puck push."
+      - "Can you nudge the puck onto the goal?"
+      - "Keep the puck on the table and push it to the target."
+      - "Shove the small disc to the marked spot."
+      - "Push the hockey puck forward."
   pick-place-v3:
     scripted_policy: SawyerPickPlaceV3Policy
     description: Pick and place a puck to a goal.
@@ -45,6 +62,13 @@ tasks:
       - "Grasp the puck, carry it through the air, and drop it off at the goal."
       - "Please pick up that puck and put it where the target is."
       - "Lift the puck and bring it to the goal point."
+      - "Pick and place the puck at the target."
+      - "Lift the disc and put it on the goal."
+      - "Puck pick and place."
+      - "Carry the puck through the air to the target."
+      - "Can you pick up the puck and drop it at the goal?"
+      - "Grab the disc and set it down on the marked spot."
+      - "Raise the puck and place it at the target position."
   door-open-v3:
     scripted_policy: SawyerDoorOpenV3Policy
     description: Open a door with a revolving joint.
@@ -58,6 +82,14 @@ tasks:
       - "Please open the door on its hinge."
       - "Grab the door handle and swing the door wide open."
       - "Rotate the door open around its hinge."
+      - "Open the hinged door."
+      - "Pull the door toward you until it is open."
+      - "Door: swing it open."
+      - "Open that door wide."
+      - "Can the door be opened?"
+      - "Grab the door handle and pull it open."
+      - "Swing open the revolving door."
+      - "Make the door open."
   drawer-open-v3:
     scripted_policy: SawyerDrawerOpenV3Policy
     description: Open a drawer.
@@ -70,6 +102,12 @@ tasks:
       - "Please grab the drawer handle and pull it out."
       - "Pull out the drawer."
       - "Open up the drawer by pulling on its handle."
+      - "Drawer: pull it open."
+      - "Slide out the drawer."
+      - "Can the drawer be opened?"
+      - "Grab the drawer handle and pull it toward you."
+      - "Extend the drawer."
+      - "Make the drawer open."
   drawer-close-v3:
     scripted_policy: SawyerDrawerCloseV3Policy
     description: Push and close a drawer.
@@ -83,6 +121,13 @@ tasks:
       - "Please shut the open drawer."
       - "Push the drawer in until it is closed."
       - "Close up the drawer by pushing on its front."
+      - "Close the drawer up."
+      - "Push in the drawer."
+      - "Slide in the drawer."
+      - "Can the drawer be closed?"
+      - "Push the drawer handle away from you."
+      - "Retract the drawer."
+      - "Make the drawer closed."
   button-press-topdown-v3:
     scripted_policy: SawyerButtonPressTopdownV3Policy
     description: Press a button from the top.
@@ -96,6 +141,14 @@ tasks:
       - "Please push the button straight down."
       - "Reach over the button and press it down from the top."
       - "Press down on the upward-facing button."
+      - "Press the button down from the top."
+      - "Push down the top button."
+      - "Button from above."
+      - "Press the button vertically downward."
+      - "Can you push the button from above?"
+      - "Tap the button by moving straight down."
+      - "Depress the button from the top."
+      - "Top button press."
   peg-insert-side-v3:
     scripted_policy: SawyerPegInsertionSideV3Policy
     description: Insert a peg sideways.
@@ -108,6 +161,11 @@ tasks:
       - "Please pick up the peg and put it into the side hole."
       - "Plug the peg into the hole from the side."
       - "Insert the peg horizontally."
+      - "Peg into the hole sideways."
+      - "Push the peg horizontally into the box's hole."
+      - "Can you insert the peg from the side?"
+      - "Grab the peg and plug it into the side hole."
+      - "Fit the peg into the opening from the side."
   window-open-v3:
     scripted_policy: SawyerWindowOpenV3Policy
     description: Push and open a window.
@@ -121,6 +179,13 @@ tasks:
       - "Please open up the sliding window."
       - "Slide the window pane open by its handle."
       - "Open the sliding window all the way."
+      - "Open the sliding window."
+      - "Slide the window pane open."
+      - "Push the window open sideways."
+      - "Can the window be opened?"
+      - "Open up that window all the way."
+      - "Move the window to the open position."
+      - "Make the window open."
   window-close-v3:
     scripted_policy: SawyerWindowCloseV3Policy
     description: Push and close a window.
@@ -133,7 +198,14 @@ tasks:
       - "Please shut the sliding window."
       - "Slide the window pane closed by its handle."
       - "Close the sliding window all the way."
-  # ---------------------------------------------------------------- rest of MT50 (8 paraphrases each)
+      - "Shut the window."
+      - "Slide the window pane closed."
+      - "Push the window shut sideways."
+      - "Can the window be closed?"
+      - "Close up that window all the way."
+      - "Move the window to the closed position."
+      - "Make the window closed."
+  # ---------------------------------------------------------------- rest of MT50 (11-16 paraphrases each)
   assembly-v3:
     scripted_policy: SawyerAssemblyV3Policy
     description: Pick up a nut and place it onto a peg.
@@ -146,6 +218,11 @@ tasks:
       - "Assemble: put the ring on the post."
       - "Lift the nut and lower it onto the upright peg until it sits at the bottom."
       - "Thread the nut down onto the peg."
+      - "Nut onto peg."
+      - "Assemble the nut and the peg."
+      - "Lift the nut and lower it around the peg."
+      - "Place the washer on the peg."
+      - "Slide the ring nut down onto the post."
   basketball-v3:
     scripted_policy: SawyerBasketballV3Policy
     description: Dunk the basketball into the basket.
@@ -158,6 +235,14 @@ tasks:
       - "Shoot the ball into the basket."
       - "Grab the basketball, lift it above the rim and let it fall through the hoop."
       - "Make a basket with the ball."
+      - "Dunk the ball."
+      - "Put the ball in the basket."
+      - "Ball into hoop."
+      - "Pick up the basketball and drop it through the hoop."
+      - "Can you dunk the basketball?"
+      - "Throw the ball into the net of the hoop."
+      - "Make a basket."
+      - "Score a basket with the basketball."
   bin-picking-v3:
     scripted_policy: SawyerBinPickingV3Policy
     description: Grasp the puck from one bin and place it into another bin.
@@ -170,6 +255,14 @@ tasks:
       - "Lift the puck out of its bin and set it down in the target bin."
       - "Take the puck from the left bin to the right bin."
       - "Bin picking: transfer the puck."
+      - "Move the puck between bins."
+      - "Puck from one bin to the other."
+      - "Pick the puck from the bin and place it in the other bin."
+      - "Transfer the puck to the other bin."
+      - "Can you move the puck into the second bin?"
+      - "Lift the puck out of its bin and drop it into the next bin."
+      - "Take the puck from the first box to the second box."
+      - "Bin to bin puck transfer."
   box-close-v3:
     scripted_policy: SawyerBoxCloseV3Policy
     description: Grasp the cover and close the box with it.
@@ -182,6 +275,11 @@ tasks:
       - "Lift the lid and set it down on top of the box to close it."
       - "Cover the box with its lid."
       - "Box closing: place the cover on the box."
+      - "Lid onto box."
+      - "Cover the box."
+      - "Can you put the cover on the box?"
+      - "Pick up the lid and set it on the box."
+      - "Shut the box by placing its cover on top."
   button-press-topdown-wall-v3:
     scripted_policy: SawyerButtonPressTopdownWallV3Policy
     description: Bypass a wall and press a button from the top.
@@ -194,6 +292,10 @@ tasks:
       - "Push the button down from above, reaching over the wall in front of it."
       - "Top button behind a wall: push it down."
       - "Press down on the button past the wall."
+      - "Press the button from above with a wall in front."
+      - "Button from the top, wall in the way."
+      - "Can you press the button down behind the wall?"
+      - "Push the button down, avoiding the wall."
   button-press-v3:
     scripted_policy: SawyerButtonPressV3Policy
     description: Press a button from the front.
@@ -206,6 +308,13 @@ tasks:
       - "Push the button straight ahead until it clicks in."
       - "Button press: push the button that faces the robot."
       - "Poke the front button in."
+      - "Push the button forward."
+      - "Button from the front."
+      - "Press the button that faces you."
+      - "Can you push in the button?"
+      - "Poke the button horizontally."
+      - "Press in the button."
+      - "Push the front-facing button in."
   button-press-wall-v3:
     scripted_policy: SawyerButtonPressWallV3Policy
     description: Bypass a wall and press a button from the front.
@@ -218,6 +327,11 @@ tasks:
       - "Push the horizontal button in, reaching around the wall that blocks it."
       - "Front button behind a wall: push it in."
       - "Get around the wall and press the button in."
+      - "Press the front button with a wall in the way."
+      - "Button from the front, wall in the way."
+      - "Can you push the button in behind the wall?"
+      - "Front button press past a wall."
+      - "Push the button in, avoiding the wall."
   coffee-button-v3:
     scripted_policy: SawyerCoffeeButtonV3Policy
     description: Push a button on the coffee machine.
@@ -230,6 +344,11 @@ tasks:
       - "Start the coffee machine by pushing its button."
       - "Hit the coffee maker's button."
       - "Coffee button: press it."
+      - "Push the coffee maker's button."
+      - "Coffee machine: press its button."
+      - "Can you start the coffee maker?"
+      - "Push the start button of the coffee machine."
+      - "Press the button to brew coffee."
   coffee-pull-v3:
     scripted_policy: SawyerCoffeePullV3Policy
     description: Pull a mug from a coffee machine.
@@ -242,6 +361,14 @@ tasks:
       - "Drag the cup out from under the spout toward yourself."
       - "Take the mug back from the coffee maker to the goal."
       - "Coffee mug: pull it away from the machine."
+      - "Pull the mug out of the coffee machine."
+      - "Mug away from the coffee machine."
+      - "Slide the cup out from under the machine."
+      - "Pull the coffee cup toward you."
+      - "Can you take the mug from the coffee maker?"
+      - "Drag the mug out to the goal."
+      - "Get the mug out of the coffee machine."
+      - "Pull the cup away from the spout."
   coffee-push-v3:
     scripted_policy: SawyerCoffeePushV3Policy
     description: Push a mug under a coffee machine.
@@ -254,6 +381,13 @@ tasks:
       - "Slide the cup forward until it sits under the spout of the coffee maker."
       - "Move the mug into place under the coffee machine."
       - "Coffee mug: push it under the spout."
+      - "Mug under the coffee machine."
+      - "Slide the cup under the machine's spout."
+      - "Push the coffee cup away from you toward the machine."
+      - "Can you put the mug under the coffee maker?"
+      - "Shove the mug over to the coffee machine."
+      - "Get the mug into the coffee machine."
+      - "Push the cup under the spout."
   dial-turn-v3:
     scripted_policy: SawyerDialTurnV3Policy
     description: Rotate a dial 180 degrees.
@@ -266,6 +400,14 @@ tasks:
       - "Twist the knob around by 180 degrees."
       - "Rotate the dial until it points the other way."
       - "Dial turn: rotate the knob."
+      - "Rotate the dial."
+      - "Turn the knob half a turn."
+      - "Dial: rotate it."
+      - "Spin the dial 180 degrees."
+      - "Can you turn the dial around?"
+      - "Twist the knob a half rotation."
+      - "Rotate the knob until it faces the opposite way."
+      - "Dial rotation."
   disassemble-v3:
     scripted_policy: SawyerDisassembleV3Policy
     description: Pick a nut out of a peg.
@@ -278,6 +420,12 @@ tasks:
       - "Disassemble: lift the ring off the post."
       - "Grab the nut and pull it straight up until it comes free of the peg."
       - "Remove the ring from the peg."
+      - "Nut off the peg."
+      - "Disassemble the nut from the peg."
+      - "Can you take the nut off the peg?"
+      - "Pull the washer up and away from the post."
+      - "Unstack the nut from the peg."
+      - "Take the ring nut off the pole."
   door-close-v3:
     scripted_policy: SawyerDoorCloseV3Policy
     description: Close a door with a revolving joint.
@@ -290,6 +438,13 @@ tasks:
       - "Push the open door until it shuts."
       - "Swing the hinged door closed."
       - "Door closing: shut it."
+      - "Push the door shut."
+      - "Door: swing it closed."
+      - "Shut that door."
+      - "Can the door be closed?"
+      - "Push the hinged door until it closes."
+      - "Swing shut the revolving door."
+      - "Make the door closed."
   door-lock-v3:
     scripted_policy: SawyerDoorLockV3Policy
     description: Lock the door by rotating the lock clockwise.
@@ -302,6 +457,11 @@ tasks:
       - "Turn the lock on the door downward to lock it."
       - "Rotate the door's latch clockwise until it is locked."
       - "Door locking: turn the lock down."
+      - "Rotate the lock lever down."
+      - "Can you lock the door?"
+      - "Turn the door's lock clockwise."
+      - "Set the door lock to locked."
+      - "Lock the door by turning its lock."
   door-unlock-v3:
     scripted_policy: SawyerDoorUnlockV3Policy
     description: Unlock the door by rotating the lock counter-clockwise.
@@ -314,6 +474,11 @@ tasks:
       - "Turn the lock on the door upward to unlock it."
       - "Rotate the door's latch counter-clockwise until it is unlocked."
       - "Door unlocking: turn the lock up."
+      - "Rotate the lock lever up."
+      - "Can you unlock the door?"
+      - "Turn the door's lock counter-clockwise."
+      - "Set the door lock to unlocked."
+      - "Unlock the door by turning its lock."
   hand-insert-v3:
     scripted_policy: SawyerHandInsertV3Policy
     description: Pick up a block and insert it into a hole in the table.
@@ -326,6 +491,12 @@ tasks:
       - "Pick the block up and drop it down the hole."
       - "Insert the block into the opening in the table top."
       - "Hand insert: put the block in the hole."
+      - "Insert the block into the hole."
+      - "Block into the hole."
+      - "Put the block down into the hole in the table."
+      - "Can you put the block into the table's hole?"
+      - "Grab the block and insert it into the opening."
+      - "Lower the block into the table hole."
   faucet-open-v3:
     scripted_policy: SawyerFaucetOpenV3Policy
     description: Turn the faucet on by rotating it counter-clockwise.
@@ -338,6 +509,11 @@ tasks:
       - "Rotate the tap's handle to the left to open it."
       - "Open the faucet so the water runs."
       - "Faucet opening: turn it counter-clockwise."
+      - "Rotate the faucet counter-clockwise."
+      - "Can you turn the faucet on?"
+      - "Swing the tap handle to turn the water on."
+      - "Start the faucet."
+      - "Turn the faucet on."
   faucet-close-v3:
     scripted_policy: SawyerFaucetCloseV3Policy
     description: Turn the faucet off by rotating it clockwise.
@@ -350,6 +526,11 @@ tasks:
       - "Rotate the tap's handle to the right to close it."
       - "Shut the faucet so the water stops."
       - "Faucet closing: turn it clockwise."
+      - "Rotate the faucet clockwise."
+      - "Can you turn the faucet off?"
+      - "Swing the tap handle to turn the water off."
+      - "Stop the faucet."
+      - "Turn the faucet off."
   hammer-v3:
     scripted_policy: SawyerHammerV3Policy
     description: Hammer a nail into the wall.
@@ -362,6 +543,10 @@ tasks:
       - "Grab the hammer and hit the nail until it is driven in."
       - "Drive the nail in with the hammer."
       - "Hammer: knock the nail in."
+      - "Hammer in the nail."
+      - "Can you pound the nail into the wall?"
+      - "Nail: hammer it in."
+      - "Strike the nail with the hammer."
   handle-press-side-v3:
     scripted_policy: SawyerHandlePressSideV3Policy
     description: Press a handle down from the side.
@@ -374,6 +559,12 @@ tasks:
       - "Push down the handle that sticks out to the side."
       - "Lower the sideways handle all the way."
       - "Handle on the side: press it down."
+      - "Side handle: press it down."
+      - "Lower the handle from the side."
+      - "Can you press the side handle?"
+      - "Push the sideways handle downward."
+      - "Press down the handle mounted sideways."
+      - "Side handle down."
   handle-press-v3:
     scripted_policy: SawyerHandlePressV3Policy
     description: Press a handle down.
@@ -386,6 +577,11 @@ tasks:
       - "Push down the handle that faces you."
       - "Lower the front handle all the way."
       - "Handle in front: press it down."
+      - "Lower the handle."
+      - "Can you press the handle?"
+      - "Push the handle downward."
+      - "Press the handle all the way."
+      - "Handle down."
   handle-pull-side-v3:
     scripted_policy: SawyerHandlePullSideV3Policy
     description: Pull a handle up from the side.
@@ -398,6 +594,11 @@ tasks:
       - "Raise the handle that sticks out to the side."
       - "Lift the sideways handle all the way up."
       - "Handle on the side: pull it up."
+      - "Raise the handle from the side."
+      - "Can you pull the side handle?"
+      - "Pull the sideways handle upward."
+      - "Lift the handle mounted sideways."
+      - "Side handle up."
   handle-pull-v3:
     scripted_policy: SawyerHandlePullV3Policy
     description: Pull a handle up.
@@ -410,6 +611,11 @@ tasks:
       - "Raise the handle that faces you."
       - "Lift the front handle all the way up."
       - "Handle in front: pull it up."
+      - "Raise the handle."
+      - "Can you pull the handle?"
+      - "Pull the handle upward."
+      - "Lift the handle all the way."
+      - "Handle up."
   lever-pull-v3:
     scripted_policy: SawyerLeverPullV3Policy
     description: Pull a lever up 90 degrees.
@@ -422,6 +628,11 @@ tasks:
       - "Lift the lever until it stands upright."
       - "Rotate the lever up by a quarter turn."
       - "Lever pulling: raise it."
+      - "Lever up."
+      - "Raise the lever 90 degrees."
+      - "Lift the lever arm up."
+      - "Can you pull the lever?"
+      - "Rotate the lever up to vertical."
   pick-place-wall-v3:
     scripted_policy: SawyerPickPlaceWallV3Policy
     description: Pick up a puck, bypass a wall and place the puck at a goal.
@@ -434,6 +645,13 @@ tasks:
       - "Lift the puck above the wall and set it down at the target."
       - "Pick and place the puck with a wall in between."
       - "Carry the puck over the barrier to the goal."
+      - "Puck over the wall to the goal."
+      - "Lift the puck over the wall and put it on the target."
+      - "Carry the puck around the wall to the goal."
+      - "Can you pick and place the puck behind the wall?"
+      - "Grab the puck, avoid the wall, set it at the goal."
+      - "Move the puck over the wall by carrying it."
+      - "Pick and place past a wall."
   pick-out-of-hole-v3:
     scripted_policy: SawyerPickOutOfHoleV3Policy
     description: Pick up a puck from a hole.
@@ -446,6 +664,11 @@ tasks:
       - "Reach down into the hole, grasp the puck and raise it to the goal."
       - "Pull the puck up out of its hole."
       - "Pick out of hole: lift the puck out."
+      - "Puck out of the hole."
+      - "Can you get the puck out of the hole?"
+      - "Reach down into the hole and pick up the puck."
+      - "Remove the puck from the hole."
+      - "Pick the puck from the hole to the goal."
   plate-slide-v3:
     scripted_policy: SawyerPlateSlideV3Policy
     description: Slide a plate into a cabinet.
@@ -458,6 +681,11 @@ tasks:
       - "Push the plate straight ahead into the cabinet."
       - "Move the plate forward along the table into the cabinet."
       - "Plate sliding: put it in the cabinet."
+      - "Plate into the cabinet."
+      - "Can you put the plate in the cabinet?"
+      - "Push the plate away from you into the cabinet."
+      - "Slot the plate into the cabinet."
+      - "Plate in."
   plate-slide-side-v3:
     scripted_policy: SawyerPlateSlideSideV3Policy
     description: Slide a plate sideways into a cabinet.
@@ -470,6 +698,11 @@ tasks:
       - "Push the plate to the side into the cabinet."
       - "Move the plate along the table into the cabinet on the side."
       - "Side plate sliding: put it in the cabinet."
+      - "Plate into the side cabinet."
+      - "Can you put the plate in the cabinet from the side?"
+      - "Push the plate in from the side."
+      - "Slot the plate into the cabinet sideways."
+      - "Plate in sideways."
   plate-slide-back-v3:
     scripted_policy: SawyerPlateSlideBackV3Policy
     description: Slide a plate out of a cabinet back toward the robot.
@@ -482,6 +715,12 @@ tasks:
       - "Pull the plate out of the cabinet toward you."
       - "Draw the plate back out of the cabinet in front."
       - "Plate sliding back: take it out of the cabinet."
+      - "Plate out of the cabinet."
+      - "Slide the plate back toward you out of the cabinet."
+      - "Can you take the plate out of the cabinet?"
+      - "Pull the plate toward you from the cabinet."
+      - "Remove the plate from the cabinet."
+      - "Plate out."
   plate-slide-back-side-v3:
     scripted_policy: SawyerPlateSlideBackSideV3Policy
     description: Slide a plate sideways out of a cabinet.
@@ -494,6 +733,9 @@ tasks:
       - "Pull the plate out of the cabinet to the side."
       - "Draw the plate back out of the side cabinet."
       - "Side plate sliding back: take it out of the cabinet."
+      - "Plate out of the side cabinet."
+      - "Remove the plate sideways from the cabinet."
+      - "Plate out sideways."
   peg-unplug-side-v3:
     scripted_policy: SawyerPegUnplugSideV3Policy
     description: Unplug a peg sideways.
@@ -506,6 +748,14 @@ tasks:
       - "Pull the peg sideways out of its socket."
       - "Grab the peg and draw it out of the hole horizontally."
       - "Peg unplugging: take it out."
+      - "Unplug the peg sideways."
+      - "Peg out of the hole."
+      - "Pull the peg out of the hole."
+      - "Remove the peg sideways."
+      - "Can you unplug the peg?"
+      - "Grab the peg and pull it out horizontally."
+      - "Extract the peg from the hole."
+      - "Pull out the plugged peg."
   soccer-v3:
     scripted_policy: SawyerSoccerV3Policy
     description: Kick a soccer ball into the goal.
@@ -518,6 +768,13 @@ tasks:
       - "Push the ball along the ground into the net."
       - "Get the soccer ball into the goal."
       - "Soccer: score a goal."
+      - "Ball into the net."
+      - "Push the soccer ball into the goal."
+      - "Score a soccer goal."
+      - "Can you get the ball into the goal?"
+      - "Shoot the soccer ball at the net."
+      - "Put the football in the goal."
+      - "Kick the soccer ball."
   stick-push-v3:
     scripted_policy: SawyerStickPushV3Policy
     description: Grasp a stick and push a container with it.
@@ -530,6 +787,10 @@ tasks:
       - "Grab the stick and use it to shove the thermos forward to the goal."
       - "Push the thermos away with the stick."
       - "Stick push: move the container forward with the stick."
+      - "Use the stick to shove the container forward."
+      - "Can you push the container using the stick?"
+      - "Pick up the stick and push the bottle to the goal."
+      - "Stick: push the container."
   stick-pull-v3:
     scripted_policy: SawyerStickPullV3Policy
     description: Grasp a stick and pull a container with it.
@@ -542,6 +803,10 @@ tasks:
       - "Grab the stick and use it to drag the thermos back to the goal."
       - "Pull the thermos toward you with the stick."
       - "Stick pull: move the container back with the stick."
+      - "Use the stick to drag the container back."
+      - "Can you pull the container using the stick?"
+      - "Pick up the stick and pull the bottle to the goal."
+      - "Stick: pull the container."
   push-wall-v3:
     scripted_policy: SawyerPushWallV3Policy
     description: Bypass a wall and push a puck to a goal.
@@ -554,6 +819,11 @@ tasks:
       - "Slide the puck around the wall onto the target."
       - "Push the puck to the goal with a wall in between."
       - "Puck behind a wall: push it to the goal."
+      - "Puck around the wall to the goal."
+      - "Slide the puck around the wall."
+      - "Push the puck to the goal, avoiding the wall."
+      - "Can you push the puck around the wall?"
+      - "Push past a wall."
   push-back-v3:
     scripted_policy: SawyerPushBackV3Policy
     description: Pull a block back toward the robot to a goal.
@@ -566,6 +836,13 @@ tasks:
       - "Drag the block toward the robot onto the target."
       - "Bring the block back to the goal near you."
       - "Push back: move the block toward you."
+      - "Block back toward you."
+      - "Drag the block back to the goal."
+      - "Slide the block backward toward the robot."
+      - "Can you pull the block toward you?"
+      - "Bring the block back to the target."
+      - "Pull the cube back to the goal."
+      - "Move the block back toward the robot."
   reach-wall-v3:
     scripted_policy: SawyerReachWallV3Policy
     description: Bypass a wall and reach a goal position.
@@ -578,6 +855,11 @@ tasks:
       - "Move the hand over the wall to the goal point."
       - "Reach the target with a wall in between."
       - "Goal behind a wall: reach it."
+      - "Reach around the wall to the target."
+      - "Can you reach the target behind the wall?"
+      - "Get the hand to the goal, avoiding the wall."
+      - "Reach over a wall."
+      - "Go past the wall to the goal position."
   shelf-place-v3:
     scripted_policy: SawyerShelfPlaceV3Policy
     description: Pick and place a block onto a shelf.
@@ -590,6 +872,10 @@ tasks:
       - "Lift the block up and set it down on the shelf."
       - "Place the block onto the shelf."
       - "Shelf place: put the block up there."
+      - "Block on the shelf."
+      - "Can you set the block on the shelf?"
+      - "Move the block up to the shelf."
+      - "Shelf the block."
   sweep-into-v3:
     scripted_policy: SawyerSweepIntoV3Policy
     description: Sweep a block into a hole in the table.
@@ -602,6 +888,13 @@ tasks:
       - "Push the block along the table into the hole."
       - "Brush the block over until it falls into the hole."
       - "Sweep into: move the block into the hole."
+      - "Block into the hole by sweeping."
+      - "Push the block into the hole."
+      - "Slide the block into the hole."
+      - "Can you sweep the block into the hole?"
+      - "Brush the block along the table into the hole."
+      - "Sweep the cube into the opening."
+      - "Sweep into the hole."
   sweep-v3:
     scripted_policy: SawyerSweepV3Policy
     description: Sweep a block off the table.
@@ -614,6 +907,12 @@ tasks:
       - "Push the block along until it falls off the table."
       - "Brush the block off the table's edge."
       - "Sweep: clear the block off the table."
+      - "Block off the table."
+      - "Push the block off the table."
+      - "Slide the block off the edge."
+      - "Can you sweep the block off?"
+      - "Brush the block off the edge of the table."
+      - "Sweep off the table."
   # ---------------------------------------------------------------- T-maze (lexpol.tmaze)
   tmaze-blue:
     scripted_policy: null
