@@ -6,6 +6,7 @@ import pytest
 import torch
 
 from lexpol.bundle import BundleError, GatedPolicy, load_bundle, save_bundle
+from lexpol.catalogue import load_catalogue
 from lexpol.experts import NetworkExperts, ScriptedExperts
 from lexpol.models import GatingNetwork, GaussianExperts
 from lexpol.spaces import InvalidObservationError
@@ -69,6 +70,16 @@ def test_bundle_mismatches_are_refused_by_name(network_bundle, damage, message):
     _, path = network_bundle
     damage(path)
     with pytest.raises(BundleError, match=message):
+        load_bundle(path)
+
+
+def test_bundle_of_an_earlier_minor_catalogue_version_loads(network_bundle):
+    _, path = network_bundle
+    major = load_catalogue().version.split(".")[0]
+    edit_manifest(path, lambda m: m.update(catalogue_version=f"{major}.0"))
+    assert load_bundle(path).tasks
+    edit_manifest(path, lambda m: m.update(catalogue_version=f"{int(major) + 1}.0"))
+    with pytest.raises(BundleError, match="same major version only"):
         load_bundle(path)
 
 

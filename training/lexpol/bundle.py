@@ -16,7 +16,7 @@ act_dim)`` and are checked for those sizes at load.
 
 ``save_bundle`` writes it, ``load_bundle`` validates it (a path, or the name of a bundle committed
 under ``training/bundles/``, see :data:`COMMITTED_BUNDLES`) and returns a :class:`GatedPolicy`,
-refusing a bundle whose files, sizes, encoder or catalogue version do not fit, with a
+refusing a bundle whose files, sizes, encoder or catalogue major version do not fit, with a
 :class:`BundleError` that names the mismatch.
 """
 
@@ -248,9 +248,9 @@ def load_bundle(
              f"bundle {path}: embedding size {enc['embedding_dim']}, the encoder gives "
              f"{embedding_dim}")
     catalogue = load_catalogue()
-    _require(version == catalogue.version,
+    _require(str(version).split(".")[0] == catalogue.version.split(".")[0],
              f"bundle {path}: task catalogue version {version!r}, installed is "
-             f"{catalogue.version!r}")
+             f"{catalogue.version!r} (a bundle loads under the same major version only)")
     try:
         tensors = load_file(str(path / WEIGHTS))
     except Exception as e:  # safetensors raises its own error types for corrupt files

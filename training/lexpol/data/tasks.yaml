@@ -3,6 +3,8 @@
 # Catalogue 1.1 added 3-8 paraphrases to each MetaWorld task (the last ones of each list): shorter,
 # casual and synonym phrasings. None repeats a held-out phrasing (heldout_paraphrases.yaml,
 # heldout_mt50_b.tsv) up to case and punctuation, nor has cosine >= 0.95 to one under the encoder.
+# version MAJOR.MINOR: a minor step only adds or rewords texts, so a bundle made under 1.x loads
+# under any 1.y; renaming, reordering or removing tasks or benchmarks is a major step.
 version: "1.1"
 benchmarks:
   MT10: [reach-v3, push-v3, pick-place-v3, door-open-v3, drawer-open-v3, drawer-close-v3, button-press-topdown-v3, peg-insert-side-v3, window-open-v3, window-close-v3]
