@@ -342,7 +342,10 @@ def test_the_simulator_is_the_clock_and_stamps_are_sim_time(graph_factory):
     def ns(t) -> int:
         return t.sec * 10**9 + t.nanosec
 
-    assert all(b - a == 12_500_000 for a, b in zip(ticks, ticks[1:], strict=False) if b > a)
+    # /clock is keep-last 10: a probe that falls behind the loop misses ticks, never reorders them
+    gaps = [b - a for a, b in zip(ticks, ticks[1:], strict=False) if b > a]
+    assert gaps and all(g % 12_500_000 == 0 for g in gaps)
+    assert gaps.count(12_500_000) > len(gaps) / 2
     assert sorted(ticks) == ticks  # sim time never goes back
     by_key = {(o.episode_id, o.step): ns(o.header.stamp) for _, o in probe.observations}
     steps = sorted(k for k in by_key if k[0] == max(by_key)[0])

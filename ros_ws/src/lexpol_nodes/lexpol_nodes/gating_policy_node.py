@@ -25,6 +25,8 @@ from lexpol_nodes.runtime import run_node
 
 
 class GatingPolicyNode(Node):
+    fast_subscriptions = True  # spin on runtime.FastSubscriptionExecutor
+
     def __init__(self) -> None:
         super().__init__("gating_policy")
         fixed = dict(read_only=True)

@@ -30,6 +30,8 @@ DISCOVERY_PERIOD_S = 0.5
 
 
 class RecorderNode(Node):
+    fast_subscriptions = True  # spin on runtime.FastSubscriptionExecutor
+
     def __init__(self) -> None:
         super().__init__("recorder")
         fixed = dict(read_only=True)

@@ -1,17 +1,33 @@
 """Running a node: init, spin, clean shutdown on Ctrl-C, a clear message on a refused config.
 
-rclpy's experimental EventsExecutor has less overhead per callback, but in this rclpy (7.1.6) it
-delivered neither the context node's raw subscription nor the simulator's transient-local
-context subscription, so every node spins on the default executor.
+rclpy's executors rebuild their wait set over every entity of the node (its topics, timers,
+services and the six parameter services) on each callback, in Python: in the lockstep loop that
+was a third of the simulator's and the gate's CPU time. Nodes that set ``fast_subscriptions``
+(the simulator, the gate) spin on :class:`FastSubscriptionExecutor`, which waits on their
+subscriptions alone and serves timers and services through the ordinary executor when due.
+``LEXPOL_EXECUTOR=single`` keeps the plain SingleThreadedExecutor (for comparison). rclpy's
+experimental EventsExecutor has less overhead too, but in this rclpy (7.1.6) it delivered
+neither the context node's raw subscription nor the simulator's transient-local context
+subscription.
 """
 
 import ctypes
 import os
 import signal
+import time
 from collections.abc import Callable
+from contextlib import ExitStack
 
 import rclpy
+from rclpy.exceptions import InvalidHandle
+from rclpy.executors import SingleThreadedExecutor, TimeoutException
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
+from rclpy.subscription import Subscription
+
+EXECUTOR_ENV = "LEXPOL_EXECUTOR"
+"""``fast`` (default: :class:`FastSubscriptionExecutor` for the nodes that ask for it) or
+``single`` (the plain SingleThreadedExecutor everywhere, for comparison)."""
 
 SUPERVISED_ENV = "LEXPOL_SUPERVISOR_PID"
 """Set by ``lexpol up`` to its pid: the node then dies with it."""
@@ -38,6 +54,93 @@ def die_with_supervisor() -> None:
         raise SystemExit("the supervisor (lexpol up) is gone")
 
 
+class FastSubscriptionExecutor(SingleThreadedExecutor):
+    """A SingleThreadedExecutor whose node's subscriptions take a fast path (see the module doc).
+
+    Each ``spin_once`` waits on the node's subscriptions alone, through a wait set rebuilt only
+    when the set of subscriptions changes, and runs the callbacks of those that have a message.
+    Everything else (timers, services, parameter requests) goes through the ordinary executor
+    when a timer is due, and otherwise at least every ``service_period`` while messages flow and
+    every ``idle_wait`` when none do.
+
+    :param node: the node to spin.
+    :param service_period: the longest delay of services while messages flow, in seconds.
+    :param idle_wait: the longest single wait, in seconds.
+    """
+
+    def __init__(self, node: Node, service_period: float = 0.005, idle_wait: float = 0.02,
+                 context=None) -> None:
+        super().__init__(context=context)
+        self._node = node
+        self._period, self._idle = service_period, idle_wait
+        self._served = 0.0
+        self._subs: list[Subscription] = []
+        self._wait_set = None
+
+    def _serve_others(self, most: int = 20) -> None:
+        self._served = time.monotonic()
+        for _ in range(most):
+            try:
+                handler, _, _ = self.wait_for_ready_callbacks(timeout_sec=0.0)
+            except TimeoutException:
+                return
+            handler()
+            if handler.exception() is not None:
+                raise handler.exception()
+
+    def _next_timer_s(self) -> float:
+        due = [t.time_until_next_call() for t in self._node.timers if not t.is_canceled()]
+        due = [d for d in due if d is not None]
+        return min(due) / 1e9 if due else self._idle
+
+    def spin_once(self, timeout_sec: float | None = None) -> None:
+        timer_s = self._next_timer_s()
+        if timer_s <= 0 or time.monotonic() - self._served >= self._period:
+            self._serve_others()
+            timer_s = self._next_timer_s()
+        if not self._context.ok():
+            return
+        subs = list(self._node.subscriptions)
+        if not subs:  # an empty wait set cannot be waited on: wait the ordinary way
+            super().spin_once(timeout_sec=max(0.0, min(timer_s, self._idle)))
+            return
+        if subs != self._subs:
+            self._subs = subs
+            self._wait_set = _rclpy.WaitSet(len(subs), 0, 0, 0, 0, 0, self._context.handle)
+        taken = []
+        try:
+            with ExitStack() as held:  # as rclpy does: no handle is destroyed while waited on
+                for sub in subs:
+                    held.enter_context(sub.handle)
+                self._wait_set.clear_entities()
+                for sub in subs:
+                    self._wait_set.add_subscription(sub.handle)
+                self._wait_set.wait(int(max(0.0, min(timer_s, self._idle)) * 1e9))
+                for sub in subs:
+                    msg_info = sub.handle.take_message(sub.msg_type, sub.raw)
+                    if msg_info is not None:
+                        taken.append((sub, msg_info))
+        except InvalidHandle:  # a subscription destroyed meanwhile: the next call rebuilds
+            self._subs = []
+        for sub, msg_info in taken:
+            if sub._callback_type is Subscription.CallbackType.MessageOnly:
+                sub.callback(msg_info[0])
+            else:
+                sub.callback(*msg_info)
+
+
+def make_executor(node: Node) -> SingleThreadedExecutor:
+    """The executor ``node`` spins on: :class:`FastSubscriptionExecutor` when the node sets
+    ``fast_subscriptions`` (unless ``LEXPOL_EXECUTOR=single``), else a
+    SingleThreadedExecutor."""
+    choice = os.environ.get(EXECUTOR_ENV, "fast")
+    if choice not in ("fast", "single"):
+        raise SystemExit(f"{EXECUTOR_ENV} must be 'fast' or 'single', not {choice!r}")
+    if getattr(node, "fast_subscriptions", False) and choice == "fast":
+        return FastSubscriptionExecutor(node, context=node.context)
+    return SingleThreadedExecutor(context=node.context)
+
+
 def run_node(make: Callable[[], Node], cleanup: Callable[[Node], None] | None = None,
              args=None) -> None:
     die_with_supervisor()
@@ -49,7 +152,7 @@ def run_node(make: Callable[[], Node], cleanup: Callable[[Node], None] | None = 
         rclpy.try_shutdown()
         raise
     try:
-        rclpy.spin(node)
+        rclpy.spin(node, make_executor(node))
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         pass
     finally:

@@ -86,6 +86,8 @@ def transform(frame: Frame, stamp: Time) -> TransformStamped:
 
 
 class SimulatorNode(Node):
+    fast_subscriptions = True  # spin on runtime.FastSubscriptionExecutor
+
     def __init__(self) -> None:
         super().__init__("simulator")
         task = declare(self, "task", "reach-v3", "initial scene (a catalogue task name)",

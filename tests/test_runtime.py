@@ -1,0 +1,148 @@
+"""The nodes' executor (lexpol_nodes.runtime): FastSubscriptionExecutor still delivers every
+message in order, fires timers, answers parameter requests and picks up subscriptions made later,
+over real DDS (one private domain per run)."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import pytest
+from lexpol_nodes.runtime import (
+    EXECUTOR_ENV,
+    FastSubscriptionExecutor,
+    make_executor,
+    use_private_domain,
+)
+
+use_private_domain(override=True)
+
+import rclpy  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.parameter_client import AsyncParameterClient  # noqa: E402
+from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
+from std_msgs.msg import String  # noqa: E402
+
+DEEP = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+
+
+class Spun:
+    """A node in its own context, spun in a thread by the executor ``make_executor`` picks."""
+
+    def __init__(self, name: str, fast: bool = True) -> None:
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx)
+        self.node = rclpy.create_node(name, context=self.ctx)
+        self.node.fast_subscriptions = fast
+        self.received: list[str] = []
+        self.ticks = 0
+
+    def start(self):
+        self.executor = make_executor(self.node)
+        self.executor.add_node(self.node)
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+        return self.executor
+
+    def _spin(self) -> None:
+        while not self.stop.is_set():
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def close(self) -> None:
+        self.stop.set()
+        self.thread.join(timeout=10)
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.ctx)
+
+
+def wait_for(cond, timeout: float, what: str) -> None:
+    end = time.monotonic() + timeout
+    while not cond():
+        assert time.monotonic() < end, f"timed out waiting for {what}"
+        time.sleep(0.01)
+
+
+@pytest.fixture
+def talker():
+    t = Spun("talker", fast=False)
+    pub = t.node.create_publisher(String, "chatter", DEEP)
+    t.start()
+    yield t, pub
+    t.close()
+
+
+def test_fast_executor_delivers_in_order_fires_timers_and_answers_parameters(talker):
+    t, pub = talker
+    listener = Spun("listener")
+    listener.node.declare_parameter("gain", 1.0)
+    listener.node.create_subscription(String, "chatter",
+                                      lambda m: listener.received.append(m.data), DEEP)
+
+    def tick() -> None:
+        listener.ticks += 1
+
+    listener.node.create_timer(0.01, tick)
+    assert isinstance(listener.start(), FastSubscriptionExecutor)
+    try:
+        wait_for(lambda: pub.get_subscription_count() >= 1, 30, "discovery")
+        t0 = time.monotonic()
+        for i in range(300):
+            pub.publish(String(data=str(i)))
+            time.sleep(0.001)
+        wait_for(lambda: len(listener.received) == 300, 30, "all 300 messages")
+        assert listener.received == [str(i) for i in range(300)]
+        # a 100 Hz timer keeps firing while messages flow (its callbacks go the ordinary way)
+        assert listener.ticks >= 0.5 * 100 * (time.monotonic() - t0)
+
+        client = AsyncParameterClient(t.node, "listener")
+        assert client.wait_for_services(timeout_sec=30)
+        future = client.set_parameters([Parameter("gain", value=2.5)])
+        wait_for(future.done, 10, "the parameter request's answer")
+        assert future.result().results[0].successful
+        assert listener.node.get_parameter("gain").value == 2.5
+    finally:
+        listener.close()
+
+
+def test_fast_executor_picks_up_a_subscription_created_later(talker):
+    """A node with no subscription at first (the recorder before discovery) waits the ordinary
+    way, then takes the fast path for one created in a timer callback."""
+    t, pub = talker
+    listener = Spun("late_listener")
+
+    def subscribe() -> None:
+        if not list(listener.node.subscriptions):
+            listener.node.create_subscription(
+                String, "chatter", lambda m: listener.received.append(m.data), DEEP)
+
+    listener.node.create_timer(0.2, subscribe)
+    listener.start()
+    try:
+        wait_for(lambda: pub.get_subscription_count() >= 1, 30, "the late subscription")
+        for i in range(50):
+            pub.publish(String(data=str(i)))
+        wait_for(lambda: len(listener.received) == 50, 30, "all 50 messages")
+        assert listener.received == [str(i) for i in range(50)]
+    finally:
+        listener.close()
+
+
+def test_executor_choice(monkeypatch):
+    node_ctx = rclpy.Context()
+    rclpy.init(context=node_ctx)
+    node = rclpy.create_node("chooser", context=node_ctx)
+    try:
+        assert type(make_executor(node)) is SingleThreadedExecutor  # not asked for
+        node.fast_subscriptions = True
+        assert isinstance(make_executor(node), FastSubscriptionExecutor)
+        monkeypatch.setenv(EXECUTOR_ENV, "single")
+        assert type(make_executor(node)) is SingleThreadedExecutor
+        monkeypatch.setenv(EXECUTOR_ENV, "events")
+        with pytest.raises(SystemExit, match="LEXPOL_EXECUTOR must be 'fast' or 'single'"):
+            make_executor(node)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=node_ctx)
