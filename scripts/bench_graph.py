@@ -5,7 +5,9 @@
 2. p50/p99 observation-to-action latency: when this probe received each GatedAction minus when it
    received the Observation it answers (the gated policy plus one DDS hop; stamps are sim time,
    so wall-clock latency is measured here).
-Same scene (drawer-open, committed MT10 bundle), same episode handling. Run with the ROS env
+With ``--executors fast single`` (``make bench-graph``) the ROS side runs twice, its nodes on
+lexpol's FastSubscriptionExecutor and on rclpy's SingleThreadedExecutor, and the ratio of the two
+rates is printed. Same scene (drawer-open, committed MT10 bundle), same episode handling. Run with the ROS env
 sourced (`make bench-graph`). The load average is printed: other work skews both sides.
 """
 
@@ -17,7 +19,7 @@ import threading
 import time
 
 import numpy as np
-from lexpol_nodes.runtime import use_private_domain
+from lexpol_nodes.runtime import EXECUTOR_ENV, use_private_domain
 
 use_private_domain()
 
@@ -108,15 +110,24 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--seconds", type=float, default=20.0, help="measuring window of each side")
     p.add_argument("--bundle", default=default_bundle())
+    p.add_argument("--executors", nargs="+", default=["fast"], choices=["fast", "single"],
+                   help="the nodes' executor (LEXPOL_EXECUTOR) for each ROS run; 'fast single' "
+                        "also prints their ratio")
     args = p.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f}; scene from {TEXT!r}; window {args.seconds} s")
     local = in_process(args.bundle, args.seconds)
-    ros, lat, n = through_ros(args.bundle, args.seconds)
-    print(f"lockstep steps/s: through ROS {ros:7.1f}   in-process {local:7.1f}   "
-          f"ratio ROS/in-process = {ros / local:.2f} (goal >= 0.5)")
-    p50, p99 = np.percentile(lat * 1e3, [50, 99])
-    print(f"observation-to-action latency over {len(lat)} actions: p50 {p50:.2f} ms, "
-          f"p99 {p99:.2f} ms (goal p99 <= 2 ms)")
+    rates = {}
+    for executor in args.executors:
+        os.environ[EXECUTOR_ENV] = executor  # the graph's nodes inherit it
+        ros, lat, n = through_ros(args.bundle, args.seconds)
+        rates[executor] = ros
+        print(f"[{executor} executor] lockstep steps/s: through ROS {ros:7.1f}   in-process "
+              f"{local:7.1f}   ratio ROS/in-process = {ros / local:.2f} (goal >= 0.5)")
+        p50, p99 = np.percentile(lat * 1e3, [50, 99])
+        print(f"[{executor} executor] observation-to-action latency over {len(lat)} actions: "
+              f"p50 {p50:.2f} ms, p99 {p99:.2f} ms (goal p99 <= 2 ms)")
+    if len(rates) == 2:
+        print(f"fast/single executor lockstep rate = {rates['fast'] / rates['single']:.2f}")
 
 
 if __name__ == "__main__":
