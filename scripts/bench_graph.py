@@ -6,9 +6,10 @@
    received the Observation it answers (the gated policy plus one DDS hop; stamps are sim time,
    so wall-clock latency is measured here).
 With ``--executors fast single`` (``make bench-graph``) the ROS side runs twice, its nodes on
-lexpol's FastSubscriptionExecutor and on rclpy's SingleThreadedExecutor, and the ratio of the two
-rates is printed. Same scene (drawer-open, committed MT10 bundle), same episode handling. Run with the ROS env
-sourced (`make bench-graph`). The load average is printed: other work skews both sides.
+lexpol's FastSubscriptionExecutor and on rclpy's SingleThreadedExecutor; with ``--clock-rates 100
+0`` once per simulator clock_rate_hz. With two ROS runs the ratio of their rates is printed.
+Same scene (drawer-open, committed MT10 bundle), same episode handling. Run with the ROS env
+sourced. The load average is printed: other work skews both sides.
 """
 
 from __future__ import annotations
@@ -48,7 +49,8 @@ def in_process(bundle: str, seconds: float) -> float:
     return rate
 
 
-def through_ros(bundle: str, seconds: float) -> tuple[float, np.ndarray, int]:
+def through_ros(bundle: str, seconds: float,
+                sim_params: dict | None = None) -> tuple[float, np.ndarray, int]:
     import rclpy
     from lexpol_msgs.msg import GatedAction, Observation
     from lexpol_nodes.graph import Graph
@@ -57,7 +59,7 @@ def through_ros(bundle: str, seconds: float) -> tuple[float, np.ndarray, int]:
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-    graph = Graph(bundle, quiet=True)
+    graph = Graph(bundle, sim_params=sim_params, quiet=True)
     try:
         deep = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
         ctx = rclpy.Context()
@@ -111,23 +113,27 @@ def main() -> None:
     p.add_argument("--seconds", type=float, default=20.0, help="measuring window of each side")
     p.add_argument("--bundle", default=default_bundle())
     p.add_argument("--executors", nargs="+", default=["fast"], choices=["fast", "single"],
-                   help="the nodes' executor (LEXPOL_EXECUTOR) for each ROS run; 'fast single' "
-                        "also prints their ratio")
+                   help="the nodes' executor (LEXPOL_EXECUTOR) for each ROS run")
+    p.add_argument("--clock-rates", nargs="+", type=float, default=[100.0], metavar="HZ",
+                   help="the simulator's clock_rate_hz for each ROS run (0: /clock every step)")
     args = p.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f}; scene from {TEXT!r}; window {args.seconds} s")
     local = in_process(args.bundle, args.seconds)
     rates = {}
     for executor in args.executors:
         os.environ[EXECUTOR_ENV] = executor  # the graph's nodes inherit it
-        ros, lat, n = through_ros(args.bundle, args.seconds)
-        rates[executor] = ros
-        print(f"[{executor} executor] lockstep steps/s: through ROS {ros:7.1f}   in-process "
-              f"{local:7.1f}   ratio ROS/in-process = {ros / local:.2f} (goal >= 0.5)")
-        p50, p99 = np.percentile(lat * 1e3, [50, 99])
-        print(f"[{executor} executor] observation-to-action latency over {len(lat)} actions: "
-              f"p50 {p50:.2f} ms, p99 {p99:.2f} ms (goal p99 <= 2 ms)")
+        for clock in args.clock_rates:
+            label = f"{executor} executor, /clock {'every step' if clock == 0 else f'{clock:g} Hz'}"
+            ros, lat, n = through_ros(args.bundle, args.seconds, {"clock_rate_hz": clock})
+            rates[label] = ros
+            print(f"[{label}] lockstep steps/s: through ROS {ros:7.1f}   in-process {local:7.1f}"
+                  f"   ratio ROS/in-process = {ros / local:.2f} (goal >= 0.5)")
+            p50, p99 = np.percentile(lat * 1e3, [50, 99])
+            print(f"[{label}] observation-to-action latency over {len(lat)} actions: "
+                  f"p50 {p50:.2f} ms, p99 {p99:.2f} ms (goal p99 <= 2 ms)")
     if len(rates) == 2:
-        print(f"fast/single executor lockstep rate = {rates['fast'] / rates['single']:.2f}")
+        (a, ra), (b, rb) = rates.items()
+        print(f"lockstep rate [{a}] / [{b}] = {ra / rb:.2f}")
 
 
 if __name__ == "__main__":

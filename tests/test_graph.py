@@ -327,36 +327,47 @@ def test_fixed_rate_never_steps_on_a_stale_action(graph_factory):
     assert graph.alive()
 
 
-def test_the_simulator_is_the_clock_and_stamps_are_sim_time(graph_factory):
-    """/clock advances one control period (12.5 ms) per step; observations carry that time, and
-    the gate (use_sim_time, set by the supervisor) stamps its answers with it too."""
+@pytest.mark.parametrize("clock_rate_hz", [0.0, 100.0])
+def test_the_simulator_is_the_clock_and_stamps_are_sim_time(graph_factory, clock_rate_hz):
+    """Sim time advances one control period (12.5 ms) per step; /clock carries it, once per step
+    (clock_rate_hz 0) or at most 100 times per wall-clock second (the default), never going
+    back; observations carry it, and the gate stamps each answer with the time of the
+    observation it answers."""
     from rosgraph_msgs.msg import Clock
 
-    graph, probe = graph_factory()
+    graph, probe = graph_factory({"clock_rate_hz": clock_rate_hz})
     ticks: list[int] = []
     probe.node.create_subscription(
         Clock, "/clock", lambda m: ticks.append(m.clock.sec * 10**9 + m.clock.nanosec), 100)
     publish_from_another_process("Open a drawer.")
-    probe.spin_until(lambda: len(ticks) > 30 and len(probe.actions) > 30, 60, "steps")
+    probe.spin_until(lambda: len(ticks) > 30 and len(probe.actions) > 300, 60, "steps")
+    t0, n0 = time.monotonic(), len(ticks)
+    time.sleep(2.0)
+    rate = (len(ticks) - n0) / (time.monotonic() - t0)
 
     def ns(t) -> int:
         return t.sec * 10**9 + t.nanosec
 
+    assert sorted(ticks) == ticks  # sim time never goes back
     # /clock is keep-last 10: a probe that falls behind the loop misses ticks, never reorders them
     gaps = [b - a for a, b in zip(ticks, ticks[1:], strict=False) if b > a]
     assert gaps and all(g % 12_500_000 == 0 for g in gaps)
-    assert gaps.count(12_500_000) > len(gaps) / 2
-    assert sorted(ticks) == ticks  # sim time never goes back
+    if clock_rate_hz == 0:
+        assert gaps.count(12_500_000) > len(gaps) / 2  # one tick per step
+    else:
+        assert rate <= 1.2 * clock_rate_hz
+        assert max(gaps) > 12_500_000  # the loop steps faster than /clock is sent
     by_key = {(o.episode_id, o.step): ns(o.header.stamp) for _, o in probe.observations}
     steps = sorted(k for k in by_key if k[0] == max(by_key)[0])
     for a, b in zip(steps, steps[1:], strict=False):
         assert by_key[b] - by_key[a] == 12_500_000 * (b[1] - a[1])
+    assert max(by_key.values()) - max(ticks) <= 12_500_000 * 200  # /clock keeps up with steps
     answered = [a for a in probe.actions if (a.episode_id, a.step) in by_key and not a.hold]
     assert answered
     for a in answered[-20:]:
         assert ns(a.observation_stamp) == by_key[(a.episode_id, a.step)]
-        assert abs(ns(a.header.stamp) - ns(a.observation_stamp)) <= 12_500_000
-    assert max(ticks) < 10**9 * 60  # sim time, not the host's epoch clock
+        assert ns(a.header.stamp) == ns(a.observation_stamp)
+    assert max(ticks) < 10**9 * 60 * 60  # sim time, not the host's epoch clock
     assert graph.alive()
 
 

@@ -75,7 +75,7 @@ class ExternalPolicyNode(Node):
                                     f"{type(e).__name__}: {e}; holding")
         else:
             out.hold, out.action = False, action.clip(-1.0, 1.0)
-        out.header.stamp = self.get_clock().now().to_msg()
+        out.header.stamp = obs.header.stamp  # data derived from a message carries its time
         self.pub.publish(out)
 
 

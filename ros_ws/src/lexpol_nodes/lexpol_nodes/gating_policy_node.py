@@ -108,7 +108,7 @@ class GatingPolicyNode(Node):
                 out.expert_actions = answer.expert_actions[:, 0].astype(np.float32).ravel()
                 out.gate_weights = answer.weights[0].astype(np.float32)
                 out.context_revision = self.task_context.revision
-        out.header.stamp = self.get_clock().now().to_msg()
+        out.header.stamp = obs.header.stamp  # data derived from a message carries its time
         self.pub.publish(out)
 
 

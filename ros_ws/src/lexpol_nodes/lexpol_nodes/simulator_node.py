@@ -5,14 +5,14 @@ Publishes:  /observation (lexpol_msgs/Observation), /joint_states (sensor_msgs/J
             the observation, at tf_rate_hz), /tf_static (world -> camera -> camera_optical,
             latched),
             /camera/image and /camera/camera_info (sensor_msgs, when camera_enabled; frame
-            camera_optical), /clock (rosgraph_msgs/Clock, sim time), /episode_summary
-            (lexpol_msgs/EpisodeSummary: one per episode, also when a new context, a reset or
-            a scene switch cuts it short; end_reason says which)
+            camera_optical), /clock (rosgraph_msgs/Clock, sim time, at clock_rate_hz),
+            /episode_summary (lexpol_msgs/EpisodeSummary: one per episode, also when a new
+            context, a reset or a scene switch cuts it short; end_reason says which)
 Subscribes: /gated_action (lexpol_msgs/GatedAction), /task_context (lexpol_msgs/TaskContext)
 Services:   ~/reset_episode (lexpol_msgs/ResetEpisode), ~/set_scene (lexpol_msgs/SetScene)
 Parameters: see their descriptors (`ros2 param describe /simulator <name>`); those marked
   live (follow_context, mode, rate_hz, action_timeout_s, camera_rate_hz, joint_state_rate_hz,
-  tf_rate_hz) take effect when set on the running node, the others are read-only.
+  tf_rate_hz, clock_rate_hz) take effect when set on the running node, the others are read-only.
 """
 
 import time
@@ -58,6 +58,11 @@ SENSOR_RATES = {
     "joints": ("joint_state_rate_hz", 50.0, "/joint_states rate (0: with every observation) "
                "(live)", 0.0, 10_000.0),
     "tf": ("tf_rate_hz", 50.0, "/tf rate (0: with every observation) (live)", 0.0, 10_000.0),
+    # every node with use_sim_time wakes for each /clock message: one per step cost a tenth of
+    # the lockstep rate. Sim time still advances one control period per step; /clock carries
+    # the latest step's time at most this often (Gazebo's /clock publish_rate is the same idea)
+    "clock": ("clock_rate_hz", 100.0, "/clock messages per wall-clock second, each with the "
+              "latest step's sim time (0: one per step) (live)", 0.0, 10_000.0),
 }
 SENSOR_OF_PARAM = {param: sensor for sensor, (param, *_) in SENSOR_RATES.items()}
 
@@ -130,7 +135,8 @@ class SimulatorNode(Node):
 
         # Sim time: the simulator is the graph's clock. It advances one control period per step
         # (12.5 ms in MetaWorld) and stands still while the arm holds; every stamp it writes is
-        # this time, and the other nodes follow it on `clock` with use_sim_time (lexpol up).
+        # this time, and the other nodes follow it on /clock (at clock_rate_hz) with
+        # use_sim_time (lexpol up).
         self.sim_time_ns = 0
         self.clock_pub = self.create_publisher(Clock, TOPIC_CLOCK, CLOCK_QOS)
         self.obs_pub = self.create_publisher(Observation, TOPIC_OBSERVATION, STREAM)
@@ -214,8 +220,10 @@ class SimulatorNode(Node):
                           state=rec.state, reward=rec.reward, success=rec.success,
                           done=rec.done)
         msg.header.stamp, msg.header.frame_id = now, "world"
-        self.obs_pub.publish(msg)
         wall = time.monotonic()
+        if self.sensor_due("clock", wall):  # before the observation: no stamp ahead of /clock
+            self.clock_pub.publish(Clock(clock=now))
+        self.obs_pub.publish(msg)
         self.last_publish = wall
         if self.sensor_due("tf", wall):
             self.tf_pub.publish(TFMessage(transforms=[
@@ -244,7 +252,6 @@ class SimulatorNode(Node):
     def advance(self, action: np.ndarray) -> None:
         rec = self.runner.step(action)
         self.sim_time_ns += round(self.runner.control_period * 1e9)
-        self.clock_pub.publish(Clock(clock=self.sim_stamp()))
         self.publish(rec)
         if rec.done:
             self.summarise(rec, EpisodeSummary.END_DONE)
