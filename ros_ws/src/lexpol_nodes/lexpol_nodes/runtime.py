@@ -3,8 +3,9 @@
 rclpy's executors rebuild their wait set over every entity of the node (its topics, timers,
 services and the six parameter services) on each callback, in Python: in the lockstep loop that
 was a third of the simulator's and the gate's CPU time. Nodes that set ``fast_subscriptions``
-(the simulator, the gate) spin on :class:`FastSubscriptionExecutor`, which waits on their
-subscriptions alone and serves timers and services through the ordinary executor when due.
+(the simulator, the gate, the recorder) spin on :class:`FastSubscriptionExecutor`, which waits
+on their subscriptions alone and serves timers and services through the ordinary executor when
+due.
 ``LEXPOL_EXECUTOR=single`` keeps the plain SingleThreadedExecutor (for comparison). rclpy's
 experimental EventsExecutor has less overhead too, but in this rclpy (7.1.6) it delivered
 neither the context node's raw subscription nor the simulator's transient-local context
