@@ -159,10 +159,12 @@ def _sigkill_the_recorder_mid_episode(graph, probe):
 
 
 def _older_than_a_second(probe, since: float) -> int:
-    """Observations the probe received after ``since`` and over a second ago (what a recorder
-    killed now must already have on disk, flushed every 0.5 s)."""
+    """Distinct observations (episode, step) the probe received after ``since`` and over a
+    second ago (what a recorder killed now must already have on disk, flushed every 0.5 s); an
+    observation sent again while the arm holds counts once, as the tests' sets count it."""
     now = time.monotonic()
-    return sum(since < t < now - 1.0 for t, _ in list(probe.observations))
+    return len({(o.episode_id, o.step) for t, o in list(probe.observations)
+                if since < t < now - 1.0})
 
 
 def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
@@ -582,17 +584,19 @@ def test_replay_plays_a_rosbag2_bag_with_types_lexpol_does_not_review():
 
     probe = Probe()
     got: dict[str, list] = {"/topic": [], "/rosout": []}
-    any_reliability = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
-    probe.node.create_subscription(String, "/topic", got["/topic"].append, any_reliability)
-    probe.node.create_subscription(Log, "/rosout", got["/rosout"].append, any_reliability)
+    # replay publishes reliable (the graph's stream or latched profile): a reliable reader gets
+    # every message (a best-effort one may lose some on a loaded machine)
+    reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    probe.node.create_subscription(String, "/topic", got["/topic"].append, reliable)
+    probe.node.create_subscription(Log, "/rosout", got["/rosout"].append, reliable)
     try:
         out = subprocess.run([sys.executable, "-m", "lexpol.cli", "replay",
                               str(ROSBAG2_BAGS / "talker"), "--topics", "/topic", "/rosout",
                               "--rate", "5", "--wait-for-subscribers", "20"], cwd=ROOT,
                              capture_output=True, text=True, timeout=120)
         assert out.returncode == 0, out.stderr
-        probe.spin_until(lambda: len(got["/topic"]) >= 10 and len(got["/rosout"]) >= 10, 10,
-                         "every message of the talker bag")
+        probe.spin_until(lambda: len(got["/topic"]) >= 10 and len(got["/rosout"]) >= 10, 30,
+                         f"every message of the talker bag (stderr: {out.stderr[-300:]!r})")
         recorded = [deserialize_message(m.data, String).data
                     for m in read_messages(ROSBAG2_BAGS / "talker", {"/topic"})]
         assert [s.data for s in got["/topic"]] == recorded and len(recorded) == 10
