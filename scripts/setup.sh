@@ -41,9 +41,23 @@ fi
 mkdir -p "$STAMPS"
 lock_hash=$(sha256sum requirements.lock | cut -d' ' -f1)
 if [ "$(cat "$STAMPS/python-deps" 2>/dev/null)" != "$lock_hash" ]; then
+  # The install needs ~6.5 GB (torch's CUDA libraries are most of it) and pip unpacks each wheel
+  # in a temporary folder first: use one beside the venv, not a possibly small /tmp, and say
+  # plainly when the disk cannot hold it instead of failing half-way with ENOSPC.
+  need_kb=$((7 * 1024 * 1024))
+  free_kb=$(df -Pk "$ROOT" | awk 'NR==2 {print $4}')
+  if [ "$free_kb" -lt "$need_kb" ]; then
+    echo "[setup] not enough disk for the Python dependencies: $((free_kb / 1024)) MiB free on" \
+      "the filesystem of $ROOT, about $((need_kb / 1024)) MiB needed" >&2
+    exit 1
+  fi
   log "installing pinned Python dependencies (requirements.lock; first time takes a few minutes)"
-  "$VENV/bin/python" -m pip install -q --upgrade pip
-  "$VENV/bin/python" -m pip install -q -r requirements.lock
+  mkdir -p "$VENV/.pip-tmp"
+  export TMPDIR=$VENV/.pip-tmp
+  "$VENV/bin/python" -m pip install -q --no-cache-dir --upgrade pip
+  "$VENV/bin/python" -m pip install -q --no-cache-dir --no-deps -r requirements.lock
+  rm -rf "$VENV/.pip-tmp"
+  unset TMPDIR
   echo "$lock_hash" > "$STAMPS/python-deps"
 fi
 
@@ -57,7 +71,7 @@ fi
 ros_hash=$(sha256sum requirements-ros.lock scripts/fix_ros_cmake.py | sha256sum | cut -d' ' -f1)
 if [ "$(cat "$STAMPS/ros-deps" 2>/dev/null)" != "$ros_hash" ]; then
   log "installing ROS 2 Jazzy wheels and colcon (requirements-ros.lock)"
-  "$VENV/bin/python" -m pip install -q -r requirements-ros.lock
+  "$VENV/bin/python" -m pip install -q --no-cache-dir -r requirements-ros.lock
   "$VENV/bin/python" scripts/fix_ros_cmake.py
   echo "$ros_hash" > "$STAMPS/ros-deps"
 fi
