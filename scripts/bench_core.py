@@ -1,7 +1,8 @@
 """Core-library benchmark: prints, in one run,
-1. batch-1 gated-action latency for k=4 and k=10, stacked experts vs. a Python loop over
-   per-expert modules (ratio), and against reading the actor's weights once (a sum over every
-   weight tensor: the memory traffic a batch-1 action cannot avoid), and
+1. batch-1 gated-action latency for k=4 and k=10: the training actor's deterministic action
+   (stacked experts) vs. a Python loop over per-expert modules and vs. the served path (ratios),
+   and the served path against one matrix-vector product over as many bytes as its weights
+   (the memory traffic a batch-1 action cannot avoid), and
 2. SAC update time at batch 1280 (128 x 10 MT10 tasks, LEXPOL k=4, 3x400), fp32 vs. bf16
    autocast (ratio),
 3. the SAC update of every method (bf16): GFLOP per update (counted by torch's FLOP counter),
@@ -35,7 +36,8 @@ import numpy as np
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
-from lexpol.models import GatingNetwork, GaussianExperts, LexpolActor
+from lexpol.experts import NetworkExperts
+from lexpol.models import ExpertMeans, GatingNetwork, GaussianExperts, LexpolActor
 from lexpol.sac import METHODS, ONE_HOT_METHODS, SAC, MultiTaskReplay, SACConfig
 
 
@@ -50,16 +52,25 @@ def median_time(fn, repeats: int, inner: int) -> float:
     return statistics.median(times)
 
 
-def latency(k: int, repeats: int) -> tuple[float, float, float, int]:
-    """Median seconds per batch-1 action (stacked, looped), per read of all weights, and the
-    weights' size in bytes."""
+def latency(k: int, repeats: int) -> dict:
+    """Median seconds per batch-1 action of: the training actor (``deterministic``, the gate run
+    every call), a Python loop over per-expert modules, the served path
+    (:class:`~lexpol.experts.NetworkExperts` over :class:`~lexpol.models.ExpertMeans`, the gate's
+    weights computed once for the context, numpy in and out), and one matrix-vector product over
+    as many bytes as the served weights (the memory traffic a batch-1 action cannot avoid)."""
     torch.manual_seed(0)
     actor = LexpolActor(GaussianExperts(k, 39, 4), GatingNetwork(384, k)).eval()
     members = [actor.experts.net.member(i).eval() for i in range(k)]
     obs, ctx = torch.randn(1, 39), torch.randn(1, 384)
+    served = NetworkExperts(actor.experts, [f"e{i}" for i in range(k)])
+    with torch.no_grad():
+        weights = actor.gate(ctx).numpy()
+    obs_np = obs.numpy()
+    nbytes = ExpertMeans(actor.experts).nbytes
+    floor_matrix, floor_vector = torch.randn(nbytes // 4 // 400, 400), torch.randn(400)
 
     @torch.no_grad()
-    def stacked():
+    def training_actor():
         return actor.deterministic(obs, ctx)
 
     @torch.no_grad()
@@ -69,22 +80,27 @@ def latency(k: int, repeats: int) -> tuple[float, float, float, int]:
         means = torch.stack([o[:, :4] for o in outs])
         return torch.tanh(torch.einsum("bk,kbd->bd", w, means))
 
-    weights = [w.detach() for w in actor.parameters()]
+    def served_action():
+        return served.blend(weights, obs_np)[0]
 
-    @torch.no_grad()
+    @torch.inference_mode()
     def read_weights():
-        return [w.sum() for w in weights]
+        return torch.mv(floor_matrix, floor_vector)
 
-    torch.testing.assert_close(stacked(), looped(), rtol=1e-4, atol=1e-5)
+    torch.testing.assert_close(training_actor(), looped(), rtol=1e-4, atol=1e-5)
+    gap = float(np.abs(served_action() - training_actor().numpy()).max())
+    fns = {"actor": training_actor, "loop": looped, "served": served_action,
+           "read": read_weights}
     for _ in range(50):
-        stacked(), looped(), read_weights()
-    ts, tl, tr = [], [], []
+        for fn in fns.values():
+            fn()
+    times: dict = {name: [] for name in fns}
     for _ in range(repeats):  # interleave them so load changes hit all
-        ts.append(median_time(stacked, 1, 200))
-        tl.append(median_time(looped, 1, 200))
-        tr.append(median_time(read_weights, 1, 200))
-    size = sum(w.numel() * w.element_size() for w in weights)
-    return statistics.median(ts), statistics.median(tl), statistics.median(tr), size
+        for name, fn in fns.items():
+            times[name].append(median_time(fn, 1, 200))
+    out = {name: statistics.median(t) for name, t in times.items()}
+    out.update(nbytes=nbytes, gap=gap)
+    return out
 
 
 def update_time(agents: dict, batch: dict, updates: int) -> dict:
@@ -131,12 +147,18 @@ def main() -> None:
     print(f"torch {torch.__version__}, threads {torch.get_num_threads()}, "
           f"load average {os.getloadavg()[0]:.2f} (other work lowers absolute numbers)")
 
-    print("\n1. batch-1 gated action (3x400 experts, gate 2x50), median per action")
+    print("\n1. batch-1 gated action (3x400 experts, gate 2x50), median per action; served = "
+          "the gating node's path (weights cached per context)")
     for k in () if 1 in args.skip else (4, 10):
-        s, l_, r, size = latency(k, args.repeats)
-        print(f"   k={k:2d}: stacked {s * 1e6:7.1f} us   loop over modules {l_ * 1e6:7.1f} us   "
-              f"loop/stacked = {l_ / s:.2f}x   reading the {size / 1e6:.1f} MB of weights "
-              f"once {r * 1e6:7.1f} us   stacked/read = {s / r:.2f}x")
+        t = latency(k, args.repeats)
+        print(f"   k={k:2d}: training actor {t['actor'] * 1e6:6.1f} us   loop over modules "
+              f"{t['loop'] * 1e6:6.1f} us   served {t['served'] * 1e6:6.1f} us   "
+              f"actor/served = {t['actor'] / t['served']:.2f}x   loop/actor = "
+              f"{t['loop'] / t['actor']:.2f}x")
+        print(f"         one read of {t['nbytes'] / 1e6:.1f} MB (the served weights) "
+              f"{t['read'] * 1e6:6.1f} us = {t['nbytes'] / t['read'] / 1e9:.0f} GB/s   "
+              f"served/read = {t['served'] / t['read']:.2f}x   served - actor: max "
+              f"{t['gap']:.1e}")
 
     print("\n2. SAC update, LEXPOL k=4, batch 1280 (128 x 10 tasks), median per update")
     batch = _bench_batch()

@@ -137,3 +137,38 @@ def test_scripted_experts_do_not_corrupt_the_observation(mt10):
         alone = ScriptedExperts([mt10[i]]).actions(before[None].copy())
         np.testing.assert_array_equal(together[i], alone[0])
     env.close()
+
+
+@pytest.mark.parametrize("hidden", [(), (32, 32), (400, 400, 400)])
+@pytest.mark.parametrize("batch", [1, 7])
+def test_served_expert_means_equal_the_training_actors(hidden, batch):
+    """The serving path (ExpertMeans, used by NetworkExperts) gives the training actor's
+    deterministic action: the same means, and the same blended action under the gate's
+    weights computed once for the context."""
+    from lexpol.models import ExpertMeans
+
+    torch.manual_seed(1)
+    experts = GaussianExperts(10, 39, 4, hidden=hidden)
+    actor = LexpolActor(experts, GatingNetwork(384, 10)).eval()
+    obs, ctx = torch.randn(batch, 39), torch.randn(1, 384)
+    with torch.no_grad():
+        reference_means = experts(obs)[0]
+        reference_action = actor.deterministic(obs, ctx.expand(batch, 384))
+        weights = actor.gate(ctx)
+    torch.testing.assert_close(ExpertMeans(experts)(obs), reference_means, rtol=0, atol=1e-6)
+    served = NetworkExperts(experts, [f"e{j}" for j in range(10)])
+    final, _ = served.blend(np.repeat(weights.numpy(), batch, 0), obs.numpy())
+    np.testing.assert_allclose(final, reference_action.numpy(), rtol=0, atol=1e-6)
+
+
+def test_served_expert_means_are_a_snapshot():
+    from lexpol.models import ExpertMeans
+
+    experts = GaussianExperts(2, 5, 2, hidden=(8,))
+    fast, obs = ExpertMeans(experts), torch.randn(3, 5)
+    before = fast(obs).clone()
+    with torch.no_grad():
+        for tensor in experts.parameters():
+            tensor.add_(1.0)
+    torch.testing.assert_close(fast(obs), before)
+    assert not torch.allclose(experts(obs)[0], before)

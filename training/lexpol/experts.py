@@ -19,7 +19,7 @@ import numpy as np
 import torch
 
 from lexpol.catalogue import load_catalogue
-from lexpol.models import GaussianExperts, blend
+from lexpol.models import ExpertMeans, GaussianExperts, blend
 
 __all__ = ["CodeExperts", "FrozenExperts", "NetworkExperts", "ScriptedExperts", "import_function"]
 
@@ -104,14 +104,14 @@ class NetworkExperts:
             raise ValueError(f"{len(names)} names for {experts.k} experts")
         self.net = experts.eval().requires_grad_(False)
         self.names = tuple(names)
+        self._fast_means = ExpertMeans(self.net)
 
     @property
     def k(self) -> int:
         return self.net.k
 
-    @torch.no_grad()
     def _means(self, obs: np.ndarray) -> torch.Tensor:
-        return self.net(torch.as_tensor(obs, dtype=torch.float32))[0]
+        return self._fast_means(torch.as_tensor(obs, dtype=torch.float32))
 
     def actions(self, obs: np.ndarray, which: np.ndarray | None = None) -> np.ndarray:
         per_expert = torch.tanh(self._means(obs)).numpy()

@@ -23,6 +23,7 @@ __all__ = [
     "LOG_STD_MIN",
     "ContextHead",
     "ContextNormalizer",
+    "ExpertMeans",
     "GatingNetwork",
     "GaussianExperts",
     "LexpolActor",
@@ -168,6 +169,45 @@ class GaussianExperts(nn.Module):
         raw = math.atanh(2 * (log_std - LOG_STD_MIN) / (LOG_STD_MAX - LOG_STD_MIN) - 1)
         self.net.weights[-1][..., self.act_dim:] = 0.0
         self.net.biases[-1][..., self.act_dim:] = raw
+
+
+class ExpertMeans:
+    """The pre-squash means of frozen :class:`GaussianExperts`, for serving: a snapshot of their
+    weights laid out for small batches, run without autograd or module calls.
+
+    The first layer of all ``k`` experts is one matmul over weights stacked side by side, and
+    the last layer keeps only the mean half; the hidden layers are the same ``baddbmm`` as
+    :meth:`StackedMLP.forward`. The result equals ``experts(obs)[0]`` to float rounding
+    (tested). A batch-1 action still reads every weight once, so its time is bounded below by
+    the weights' size over the memory bandwidth (``make bench`` prints both).
+
+    :param experts: the experts; later changes to their weights are not seen.
+    """
+
+    def __init__(self, experts: GaussianExperts) -> None:
+        net, act = experts.net, experts.act_dim
+        weights = [w.detach() for w in net.weights]
+        biases = [b.detach() for b in net.biases]
+        weights[-1], biases[-1] = weights[-1][..., :act], biases[-1][..., :act]  # the means
+        contiguous = torch.contiguous_format
+        first_w, first_b = weights[0], biases[0]
+        self.first_w = first_w.permute(1, 0, 2).reshape(first_w.shape[1], -1).clone(
+            memory_format=contiguous)
+        self.first_b = first_b.reshape(1, -1).clone(memory_format=contiguous)
+        self.weights = [w.clone(memory_format=contiguous) for w in weights[1:]]
+        self.biases = [b.clone(memory_format=contiguous) for b in biases[1:]]
+        self.k, self.width = experts.k, first_w.shape[2]
+        self.nbytes = sum(t.numel() * t.element_size()
+                          for t in (self.first_w, self.first_b, *self.weights, *self.biases))
+
+    @torch.inference_mode()
+    def __call__(self, obs: torch.Tensor) -> torch.Tensor:
+        """``obs (B, obs_dim)`` -> means ``(k, B, act_dim)``."""
+        h = torch.addmm(self.first_b, obs, self.first_w)
+        h = h.view(len(obs), self.k, self.width).transpose(0, 1)
+        for w, b in zip(self.weights, self.biases, strict=True):  # ReLU between layers
+            h = torch.baddbmm(b, h.relu_(), w)
+        return h
 
 
 def bounded_log_std(raw: torch.Tensor) -> torch.Tensor:
