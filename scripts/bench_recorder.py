@@ -1,17 +1,26 @@
-"""Recorder benchmark: the graph at its top lockstep rate for 60 s without the recorder, then
-60 s with it. Prints both lockstep rates (steps of the episodes summarised in the window, seen by
-a listener on /episode_summary in both runs) and their ratio (goal >= 0.9), then messages
-published versus recorded per topic (drops must be 0) and the recorder's messages/s.
+"""Recorder benchmark: one graph at its top lockstep rate, measured in alternating windows
+without and with a recorder (``lexpol record``, started before each "with" window and stopped
+cleanly after it; each start writes its own bag). Alternating puts the machine's drifts on both
+sides. Prints every window's lockstep rate (steps of the episodes summarised in the window, seen
+by a listener on /episode_summary), the ratio of the mean "with" rate to the mean "without" rate
+(goal >= 0.9), then, over the bags, messages published versus recorded (drops must be 0) and the
+recorder's messages/s.
+
 "Published" for /observation and /gated_action is exact: the simulator publishes steps 0..N of
 every episode and each /episode_summary says N; the gate answers each observation once. Only
-complete episodes (started and summarised while recording) are counted.
+episodes that ran wholly inside a "with" window are counted.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import signal
+import statistics
+import subprocess
+import sys
 import tempfile
+import threading
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -21,104 +30,137 @@ from lexpol_nodes.runtime import use_private_domain
 use_private_domain()
 
 
-def steps_per_second(graph, seconds: float, listeners: int) -> float:
-    """Bring the graph to the drawer task, then the lockstep rate over ``seconds``."""
-    import threading
+class RateListener:
+    """A node that hears /episode_summary and measures the lockstep rate over a window."""
 
-    import rclpy
-    from lexpol_msgs.msg import EpisodeSummary
-    from lexpol_nodes.qos import LATCHED
-    from lexpol_nodes.topic_tools import publish_task
-    from rclpy.executors import SingleThreadedExecutor
+    def __init__(self) -> None:
+        import rclpy
+        from lexpol_msgs.msg import EpisodeSummary
+        from lexpol_nodes.qos import LATCHED
+        from rclpy.executors import SingleThreadedExecutor
 
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    node = rclpy.create_node("bench_rec_rate", context=ctx)
-    ended: list[tuple[float, int]] = []
-    node.create_subscription(EpisodeSummary, "/episode_summary",
-                             lambda m: ended.append((time.monotonic(), m.steps + 1)), LATCHED)
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
-    threading.Thread(target=ex.spin, daemon=True).start()
-    try:
-        end = time.monotonic() + 90
-        while node.count_subscribers("/task_description") < listeners or \
-                node.count_publishers("/gated_action") == 0:
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx)
+        self.node = rclpy.create_node("bench_rec_rate", context=self.ctx)
+        self.ended: list[tuple[float, int]] = []
+        self.node.create_subscription(
+            EpisodeSummary, "/episode_summary",
+            lambda m: self.ended.append((time.monotonic(), m.steps + 1)), LATCHED)
+        self.executor = SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(self.node)
+        threading.Thread(target=self.executor.spin, daemon=True).start()
+
+    def wait_for(self, topic: str, subscribers: int, timeout: float = 90.0) -> None:
+        """Wait until ``topic`` has exactly ``subscribers`` subscribers."""
+        end = time.monotonic() + timeout
+        while (n := self.node.count_subscribers(topic)) != subscribers:
             if time.monotonic() > end:
-                raise RuntimeError("graph did not come up")
+                raise RuntimeError(f"{topic} has {n} subscribers, not {subscribers}")
             time.sleep(0.1)
-        assert publish_task("Open a drawer.")
-        time.sleep(3.0)
-        t0 = time.monotonic()
+
+    def rate(self, seconds: float) -> tuple[float, float, float]:
+        """Lockstep steps/s over the next ``seconds``, and the window's wall-clock bounds."""
+        t0, w0 = time.monotonic(), time.time()
         time.sleep(seconds)
-        t1 = time.monotonic()
-        return sum(n for t, n in ended if t0 <= t < t1) / (t1 - t0)
-    finally:
-        ex.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
+        t1, w1 = time.monotonic(), time.time()
+        steps = sum(n for t, n in list(self.ended) if t0 <= t < t1)
+        return steps / (t1 - t0), w0, w1
+
+    def close(self) -> None:
+        import rclpy
+
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.ctx)
+
+
+def count_bag(bag: Path, start_ns: int, end_ns: int) -> tuple[int, int, int, int]:
+    """Expected steps, recorded observations and actions of the episodes that started and were
+    summarised in ``[start_ns, end_ns]`` (log times), and the bag's message count."""
+    from lexpol.bags import bag_info
+    from lexpol.review import decode_bag
+
+    obs, acts, steps, first = defaultdict(set), defaultdict(set), {}, {}
+    for topic, _, t_ns, msg in decode_bag(bag, {"/observation", "/gated_action",
+                                               "/episode_summary"}):
+        if topic == "/observation":
+            obs[msg.episode_id].add(msg.step)
+            if msg.step == 0:
+                first[msg.episode_id] = t_ns
+        elif topic == "/gated_action":
+            acts[msg.episode_id].add(msg.step)
+        elif t_ns <= end_ns:
+            steps[msg.episode_id] = msg.steps
+    inside = [e for e in steps if first.get(e, -1) >= start_ns]
+    return (sum(steps[e] + 1 for e in inside), sum(len(obs[e]) for e in inside),
+            sum(len(acts[e]) for e in inside), bag_info(bag)["count"])
 
 
 def main() -> None:
     from lexpol_nodes.graph import Graph, default_bundle
-
-    from lexpol.bags import bag_info
-    from lexpol.review import decode_bag
+    from lexpol_nodes.topic_tools import publish_task
 
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--seconds", type=float, default=60.0)
+    p.add_argument("--seconds", type=float, default=20.0, help="length of each window")
+    p.add_argument("--pairs", type=int, default=4,
+                   help="(without, with) window pairs; one more 'without' window ends the run")
     args = p.parse_args()
     out = Path(tempfile.mkdtemp(prefix="lexpol-bench-rec-"))
-    print(f"load average {os.getloadavg()[0]:.2f}; {args.seconds} s without the recorder, then "
-          f"{args.seconds} s recording to {out}", flush=True)
-    plain = Graph(default_bundle(), quiet=True)
+    print(f"load average {os.getloadavg()[0]:.2f}; {args.pairs} pairs of {args.seconds:.0f} s "
+          f"windows without / with the recorder, bags in {out}", flush=True)
+    graph = Graph(default_bundle(), quiet=True)
+    listener = RateListener()
+    recorder = None
+    without, with_recorder, windows = [], [], []
     try:
-        without = steps_per_second(plain, args.seconds, listeners=1)
+        listener.wait_for("/task_description", 1)  # the context node
+        listener.wait_for("/observation", 1)  # the gate
+        assert publish_task("Open a drawer.")
+        time.sleep(3.0)
+        for i in range(args.pairs + 1):
+            rate, *_ = listener.rate(args.seconds)
+            without.append(rate)
+            print(f"window {2 * i + 1:2d}  without the recorder {rate:6.1f} steps/s", flush=True)
+            if i == args.pairs:
+                break
+            recorder = subprocess.Popen([sys.executable, "-m", "lexpol.cli", "record", "-o",
+                                         str(out / f"bench-{i}")],
+                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            listener.wait_for("/task_description", 2)  # the recorder subscribes to it last
+            time.sleep(2.0)
+            rate, w0, w1 = listener.rate(args.seconds)
+            with_recorder.append(rate)
+            windows.append((out / f"bench-{i}", int(w0 * 1e9), int(w1 * 1e9)))
+            print(f"window {2 * i + 2:2d}  with the recorder    {rate:6.1f} steps/s", flush=True)
+            recorder.send_signal(signal.SIGINT)  # a clean stop: index and metadata.yaml
+            recorder.wait(30)
+            listener.wait_for("/task_description", 1)
     finally:
-        plain.stop()
-    graph = Graph(default_bundle(), quiet=True, record={"output_dir": str(out),
-                                                        "bag_name": "bench"})
-    try:
-        with_recorder = steps_per_second(graph, args.seconds, listeners=2)
-    finally:
-        # stop the publishers first, then the recorder (clean close), so nothing is in flight
-        rec = graph.procs[graph.names.index("recorder_node")]
-        others = [p for p in graph.procs if p is not rec]
-        for proc in others:
-            proc.send_signal(2)
-        for proc in others:
-            proc.wait(20)
-        time.sleep(1.0)
-        rec.send_signal(2)
-        rec.wait(30)
-    bag = out / "bench"
-    info = bag_info(bag)
-    obs, acts, steps = defaultdict(set), defaultdict(set), {}
-    first_time = last_time = None
-    for topic, _, t_ns, msg in decode_bag(bag, {"/observation", "/gated_action",
-                                               "/episode_summary"}):
-        first_time = t_ns if first_time is None else first_time
-        last_time = t_ns
-        if topic == "/observation":
-            obs[msg.episode_id].add(msg.step)
-        elif topic == "/gated_action":
-            acts[msg.episode_id].add(msg.step)
-        else:
-            steps[msg.episode_id] = msg.steps
-    complete = [e for e in steps if 0 in obs[e]]  # started and summarised while recording
-    expected = sum(steps[e] + 1 for e in complete)
-    got_obs = sum(len(obs[e]) for e in complete)
-    got_act = sum(len(acts[e]) for e in complete)
-    duration = (last_time - first_time) / 1e9
-    print(f"lockstep steps/s: without the recorder {without:6.1f}   with it {with_recorder:6.1f}"
-          f"   ratio with/without = {with_recorder / without:.2f} (goal >= 0.9)")
-    print(f"complete episodes: {len(complete)}, bag duration {duration:.1f} s")
+        if recorder is not None and recorder.poll() is None:
+            recorder.send_signal(signal.SIGINT)
+            recorder.wait(30)
+        listener.close()
+        graph.stop()
+    base = statistics.mean(without)
+    print(f"lockstep steps/s: without the recorder mean {base:6.1f} "
+          f"(min {min(without):.1f}, max {max(without):.1f})   with it mean "
+          f"{statistics.mean(with_recorder):6.1f} (min {min(with_recorder):.1f}, max "
+          f"{max(with_recorder):.1f})   ratio with/without = "
+          f"{statistics.mean(with_recorder) / base:.2f} (goal >= 0.9)")
+    per_pair = [w / ((a + b) / 2) for w, a, b in zip(with_recorder, without, without[1:],
+                                                      strict=False)]
+    print("each 'with' window over its two neighbours: "
+          + ", ".join(f"{r:.2f}" for r in per_pair))
+    expected = got_obs = got_act = total = 0
+    for bag, w0, w1 in windows:
+        e, o, a, n = count_bag(bag, w0, w1)
+        expected, got_obs, got_act, total = expected + e, got_obs + o, got_act + a, total + n
+    recorded_s = len(windows) * args.seconds
     for topic, got in (("/observation", got_obs), ("/gated_action", got_act)):
-        print(f"{topic:14s} published {expected:7d}  recorded {got:7d}  drops {expected - got}")
-    total = info["count"]
-    print(f"all topics: {total} messages recorded, {total / duration:.0f} messages/s; "
-          f"lockstep rate {got_obs / duration:.0f} steps/s; "
-          f"bag {sum(f.stat().st_size for f in bag.iterdir()) / 1e6:.1f} MB")
+        print(f"{topic:14s} published {expected:7d}  recorded {got:7d}  drops {expected - got}"
+              "  (episodes wholly inside the recorded windows)")
+    print(f"all topics: {total} messages recorded in {len(windows)} bags, about "
+          f"{total / recorded_s:.0f} messages/s while recording")
 
 
 if __name__ == "__main__":

@@ -5,7 +5,8 @@ services and the six parameter services) on each callback, in Python: in the loc
 was a third of the simulator's and the gate's CPU time. Nodes that set ``fast_subscriptions``
 (the simulator, the gate, the recorder) spin on :class:`FastSubscriptionExecutor`, which waits
 on their subscriptions alone and serves timers and services through the ordinary executor when
-due.
+due, and at least every 50 ms (a parameter set or a service call waits that long at most; at
+5 ms that ordinary executor's pass was a third of the recorder's CPU).
 ``LEXPOL_EXECUTOR=single`` keeps the plain SingleThreadedExecutor (for comparison). rclpy's
 experimental EventsExecutor has less overhead too, but in this rclpy (7.1.6) it delivered
 neither the context node's raw subscription nor the simulator's transient-local context
@@ -61,15 +62,15 @@ class FastSubscriptionExecutor(SingleThreadedExecutor):
     Each ``spin_once`` waits on the node's subscriptions alone, through a wait set rebuilt only
     when the set of subscriptions changes, and runs the callbacks of those that have a message.
     Everything else (timers, services, parameter requests) goes through the ordinary executor
-    when a timer is due, and otherwise at least every ``service_period`` while messages flow and
-    every ``idle_wait`` when none do.
+    when a timer is due, and otherwise once ``service_period`` has passed since it last did
+    (checked after each wait, which lasts at most ``idle_wait``).
 
     :param node: the node to spin.
-    :param service_period: the longest delay of services while messages flow, in seconds.
+    :param service_period: the longest delay of services, in seconds (plus at most one wait).
     :param idle_wait: the longest single wait, in seconds.
     """
 
-    def __init__(self, node: Node, service_period: float = 0.005, idle_wait: float = 0.02,
+    def __init__(self, node: Node, service_period: float = 0.05, idle_wait: float = 0.02,
                  context=None) -> None:
         super().__init__(context=context)
         self._node = node
