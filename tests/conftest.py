@@ -6,6 +6,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("LEXPOL_CACHE", str(ROOT / ".cache" / "lexpol"))
+# bf16 tests run bf16 on every CPU (emulated where it has no bf16 in hardware: slow, but tiny)
+os.environ.setdefault("LEXPOL_BF16", "emulated")
 COMMITTED_BUNDLE = ROOT / "training" / "bundles" / "mt10-scripted-gate"
 
 

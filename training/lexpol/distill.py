@@ -26,7 +26,7 @@ import copy
 import json
 import time
 from contextlib import nullcontext
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 import torch
@@ -35,6 +35,7 @@ from tqdm import tqdm
 
 from lexpol.bundle import GatedPolicy, save_bundle
 from lexpol.catalogue import load_catalogue
+from lexpol.cpu import use_bf16
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
 from lexpol.envs import EPISODE_STEPS, make_vector_env
 from lexpol.evaluation import LearningCurve, evaluate, plot_curves
@@ -85,7 +86,7 @@ class DistillConfig:
     lr: float = 1e-3
     """Adam learning rate."""
     bf16: bool = True
-    """bf16 autocast for the fit (CPU AMX or CUDA)."""
+    """bf16 autocast for the fit (a CPU with AMX or AVX512-BF16; fp32 on others)."""
     episode_steps: int = EPISODE_STEPS
     """Episode length."""
     eval_episodes: int = 5
@@ -141,7 +142,8 @@ def fit_student(actor: LexpolActor, opt: torch.optim.Optimizer, data: DaggerData
     if cfg.loss not in LOSSES:
         raise ValueError(f"loss must be one of {tuple(LOSSES)}, not {cfg.loss!r}")
     action_loss = LOSSES[cfg.loss]
-    autocast = torch.autocast("cpu", dtype=torch.bfloat16) if cfg.bf16 else nullcontext()
+    autocast = (torch.autocast("cpu", dtype=torch.bfloat16) if use_bf16(cfg.bf16)
+                else nullcontext())
     obs = torch.from_numpy(data.obs)
     target = torch.from_numpy(data.target).clamp(-cfg.target_clip, cfg.target_clip)
     ctx_table = torch.cat(embeddings)
@@ -200,6 +202,7 @@ def train_distill(cfg: DistillConfig, progress: bool = True) -> dict:
     """Distil; write ``curve.csv``, ``curve.png``, ``checkpoint.pt``, ``summary.json`` and the
     best round's ``bundle/``. Resumes after the last completed round when a checkpoint is there.
     """
+    cfg = replace(cfg, bf16=use_bf16(cfg.bf16))  # decided once per run; the bundle records it
     out, rng = start_run(cfg.out_dir, cfg.seed, cfg.deterministic)
     catalogue = load_catalogue()
     tasks = catalogue.benchmark(cfg.benchmark)

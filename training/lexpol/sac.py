@@ -23,7 +23,7 @@ from tqdm import tqdm
 
 from lexpol.bundle import GatedPolicy, load_bundle, save_bundle
 from lexpol.catalogue import load_catalogue
-from lexpol.cpu import retain_freed_memory
+from lexpol.cpu import retain_freed_memory, use_bf16
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
 from lexpol.envs import EPISODE_STEPS, make_vector_env
 from lexpol.evaluation import LearningCurve, evaluate, plot_curves
@@ -127,7 +127,7 @@ class SACConfig:
     checkpoint_every: int = 5_000
     """Write a resumable checkpoint every this many steps per task."""
     bf16: bool = False
-    """bf16 autocast for forward passes (CPU AMX or CUDA)."""
+    """bf16 autocast for forward passes (CUDA, or a CPU with AMX or AVX512-BF16; fp32 elsewhere)."""
     device: str = "auto"
     """``auto`` (CUDA when present), ``cpu`` or ``cuda``."""
     seed: int = 0
@@ -242,6 +242,8 @@ class SAC:
             else cfg.device)
         if self.device.type == "cpu":
             retain_freed_memory()
+        self.bf16 = use_bf16(cfg.bf16, self.device.type)
+        """Whether the forward passes run under bf16 autocast (see :func:`lexpol.cpu.use_bf16`)."""
         n_tasks, ctx_dim = contexts.shape
         if actor is None:
             actor = build_actor(cfg, contexts, obs_dim, act_dim)
@@ -282,7 +284,7 @@ class SAC:
             group["fused"] = self._fused
 
     def _autocast(self):
-        if not self.cfg.bf16:
+        if not self.bf16:
             return contextlib.nullcontext()
         return torch.autocast(self.device.type, dtype=torch.bfloat16)
 
