@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 
 from lexpol.catalogue import load_catalogue, load_heldout, read_task_texts
-from lexpol.encoder import TextEncoder
+from lexpol.encoder import DEFAULT_ENCODER, WORDS_SUFFIX, TextEncoder
 from lexpol.serving import RESOLUTIONS, ContextResolver
 
 
@@ -17,9 +17,11 @@ def main() -> None:
     p.add_argument("benchmark", nargs="?", default="MT50")
     p.add_argument("--texts", metavar="TSV", help="task<TAB>text lines instead of the catalogue's "
                    "held-out phrasings")
+    p.add_argument("--encoder", default=DEFAULT_ENCODER, help=f"encoder id (default "
+                   f"{DEFAULT_ENCODER}; {DEFAULT_ENCODER}{WORDS_SUFFIX} adds the word features)")
     args = p.parse_args()
     tasks = load_catalogue().benchmark(args.benchmark)
-    encoder = TextEncoder()
+    encoder = TextEncoder(args.encoder)
     for resolution in RESOLUTIONS:
         resolver = ContextResolver(encoder, args.benchmark, resolution)
         if args.texts:
@@ -29,8 +31,9 @@ def main() -> None:
                      for text in texts]
         misses = [(t, text, got) for t, text in pairs
                   if (got := resolver.resolve(text).task) != t]
-        print(f"{args.benchmark}, {resolution}: {len(pairs) - len(misses)}/{len(pairs)} held-out "
-              f"phrasings resolve to their own task")
+        print(f"{args.benchmark}, {encoder.encoder_id}, {resolution}: "
+              f"{len(pairs) - len(misses)}/{len(pairs)} held-out phrasings resolve to their own "
+              "task")
         for task, text, got in misses:
             print(f"  {task:28s} {text!r} -> {got}")
 

@@ -32,13 +32,30 @@ def test_faucet_descriptions_are_not_swapped():
 
 
 def test_heldout_phrasings_are_never_training_texts():
+    """Set A (heldout_paraphrases.yaml), B and C (heldout_mt50_*.tsv): at least 6 lines per MT50
+    task, none a training text or a line of another set, up to case and punctuation."""
+    import re
+    from importlib import resources
+
+    from lexpol.catalogue import read_task_texts
+
+    def norm(text: str) -> str:
+        return re.sub(r"[^a-z0-9 ]", "", text.lower()).strip()
+
     cat = load_catalogue()
-    training = {t.lower() for task in cat.tasks.values() for t in task.training_texts}
-    heldout = load_heldout()
-    assert set(heldout) == set(cat.benchmark("MT50"))
-    for texts in heldout.values():
-        assert len(texts) >= 6
-        assert not {t.lower() for t in texts} & training
+    mt50 = cat.benchmark("MT50")
+    data = resources.files("lexpol.data")
+    sets = {"A": [(t, x) for t, xs in load_heldout().items() for x in xs]}
+    for name in "BC":
+        sets[name] = read_task_texts(data / f"heldout_mt50_{name.lower()}.tsv", mt50)
+    seen = {norm(t) for task in cat.tasks.values() for t in task.training_texts}
+    for name, pairs in sets.items():
+        counts = {task: sum(t == task for t, _ in pairs) for task in mt50}
+        assert min(counts.values()) >= 6 and {t for t, _ in pairs} == set(mt50), name
+        lines = {norm(x) for _, x in pairs}
+        assert len(lines) == len(pairs), f"set {name} repeats a line"
+        assert not lines & seen, f"set {name}: {sorted(lines & seen)[:3]}"
+        seen |= lines
 
 
 def test_unknown_names_are_refused_with_the_known_ones():

@@ -3,10 +3,13 @@ import pytest
 import torch
 
 from lexpol.encoder import (
+    DEFAULT_ENCODER,
+    WORDS_SUFFIX,
     EmbeddingCache,
     InvalidTaskTextError,
     TextEncoder,
     check_task_text,
+    content_words,
 )
 from lexpol.models import ContextHead
 
@@ -79,3 +82,27 @@ def test_no_gradient_reaches_the_embedding():
     emb = torch.randn(4, 384, requires_grad=True)
     ContextHead(384).forward(emb).sum().backward()
     assert emb.grad is None
+
+
+def test_content_words_drop_stop_words_but_never_everything():
+    assert content_words("Please unlatch the door's lock.") == ["unlatch", "door's", "lock"]
+    assert content_words("Put it on the ...") == ["put"]
+    assert content_words("to the") == ["to", "the"]
+    assert content_words("123") == ["123"]
+
+
+def test_word_features_are_the_sentence_and_its_words_mean(tmp_path):
+    cache = EmbeddingCache(tmp_path)
+    plain = TextEncoder(cache=cache)
+    words = TextEncoder(DEFAULT_ENCODER + WORDS_SUFFIX, cache=cache)
+    assert words.encoder_id == "all-MiniLM-L6-v2+words" and words.dim == 2 * plain.dim == 768
+    texts = ["unlatch the door lock", "lock the door"]
+    got = words.encode(texts)
+    assert got.shape == (2, 768) and got.dtype == np.float32
+    np.testing.assert_allclose(np.linalg.norm(got, axis=1), 1.0, rtol=1e-5)
+    np.testing.assert_allclose(got[:, :384] * np.sqrt(2), plain.encode(texts), atol=1e-6)
+    mean = plain.encode(["unlatch", "door", "lock"]).mean(0)
+    np.testing.assert_allclose(got[0, 384:] * np.sqrt(2), mean / np.linalg.norm(mean), atol=1e-6)
+    np.testing.assert_allclose(words.encode("lock the door"), got[1], atol=1e-6)
+    # both features share one cache: the sentences and the words are cached once each
+    assert len(list(tmp_path.rglob("*.npy"))) == 5

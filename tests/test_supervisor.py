@@ -324,3 +324,28 @@ def test_the_launch_file_starts_what_lexpol_up_starts():
         "recorder_node", "context_node", "gating_policy_node", "simulator_node"]
     assert namespace_remaps("arm1") == [("/clock", "/arm1/clock")] and namespace_remaps("") == []
     assert Graph.__init__.__code__.co_names.count("node_parameters") == 1
+
+
+def test_the_context_node_follows_the_bundle(tmp_path, mt10):
+    """The context node resolves to the bundle's tasks and encodes with the bundle's encoder."""
+    import torch
+    from lexpol_nodes.graph import node_parameters
+
+    from lexpol.bundle import GatedPolicy, save_bundle
+    from lexpol.catalogue import load_catalogue
+    from lexpol.experts import ScriptedExperts
+    from lexpol.models import GatingNetwork
+
+    def bundle(name, encoder, dim, tasks):
+        gate = GatingNetwork(dim, len(tasks))
+        gate.fit_normalizer(torch.randn(4, dim))
+        policy = GatedPolicy(ScriptedExperts(tasks), gate, encoder, tasks)
+        return str(save_bundle(policy, tmp_path / name))
+
+    mt50 = load_catalogue().benchmark("MT50")
+    assert node_parameters(bundle("a", "all-MiniLM-L6-v2", 384, mt10))["context_node"] == {
+        "use_sim_time": True}
+    words = node_parameters(bundle("b", "all-MiniLM-L6-v2+words", 768, mt50))["context_node"]
+    assert words == {"use_sim_time": True, "tasks": "MT50", "encoder": "all-MiniLM-L6-v2+words"}
+    # a bundle that cannot be read is left to the gating node to refuse
+    assert node_parameters(str(tmp_path / "missing"))["context_node"] == {"use_sim_time": True}

@@ -44,7 +44,7 @@ from lexpol.spaces import ACT_DIM, OBS_DIM, check_observation
 
 __all__ = [
     "BUNDLE_FORMAT", "COMMITTED_BUNDLES", "BundleError", "GatedAction", "GatedPolicy",
-    "bundle_tasks", "committed_bundles", "load_bundle", "resolve_bundle", "save_bundle",
+    "committed_bundles", "load_bundle", "read_manifest", "resolve_bundle", "save_bundle",
 ]
 
 BUNDLE_FORMAT = "lexpol-bundle/1"
@@ -195,12 +195,12 @@ def resolve_bundle(path_or_name: str | Path) -> Path:
                       f"({', '.join(committed_bundles()) or 'none'})")
 
 
-def bundle_tasks(path: str | Path) -> tuple[str, ...]:
-    """The tasks a bundle was trained on, read from its manifest alone (no weights, no torch
-    modules): what a server needs to know before loading it."""
+def read_manifest(path: str | Path) -> dict:
+    """A bundle's manifest alone (no weights, no torch modules): what a server needs to know
+    before loading it (its tasks, its encoder)."""
     path = resolve_bundle(path)
     try:
-        return tuple(json.loads((path / MANIFEST).read_text()).get("tasks", ()))
+        return json.loads((path / MANIFEST).read_text())
     except (OSError, json.JSONDecodeError) as e:
         raise BundleError(f"bundle {path}: {MANIFEST} is unreadable ({e})") from None
 

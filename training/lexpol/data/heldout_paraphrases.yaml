@@ -1,5 +1,6 @@
 # Held-out phrasings of the MT50 tasks (MT10 first): used only to evaluate routing, never in training.
-version: "1.0"
+# 1.1: three lines that were training texts up to the final period were reworded.
+version: "1.1"
 phrasings:
   reach-v3:
     - "go touch the target point"
@@ -290,7 +291,7 @@ phrasings:
     - "yank the peg out of the hole"
   soccer-v3:
     - "kick the ball into the goal"
-    - "push the soccer ball into the net"
+    - "nudge the soccer ball into the net"
     - "soccer"
     - "can you score a goal with the ball"
     - "get the ball into the goal"
@@ -331,14 +332,14 @@ phrasings:
     - "there is a wall, reach the goal anyway"
     - "go over the wall to the target point"
   shelf-place-v3:
-    - "put the block on the shelf"
+    - "lay the block on the shelf"
     - "place the cube onto the shelf"
     - "shelf place"
     - "can you lift the block up onto the shelf"
     - "set the block on the shelf"
     - "grab the block and put it up on the shelf"
   sweep-into-v3:
-    - "sweep the block into the hole"
+    - "sweep the block down into the hole"
     - "brush the cube into the opening"
     - "sweep into"
     - "can you push the block along until it falls into the hole"

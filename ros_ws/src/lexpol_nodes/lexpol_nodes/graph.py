@@ -37,19 +37,29 @@ STABLE_AFTER_S = 60.0
 """A node that ran this long before dying is respawned after the first back-off again."""
 
 
-def _bundle_benchmark(bundle: str) -> str | None:
-    """The benchmark name of the bundle's tasks (MT10, MT50, or the task names), if readable; a
-    bundle that cannot be read is left to the gating node to refuse, by name."""
-    from lexpol.bundle import BundleError, bundle_tasks
+def _context_parameters(bundle: str) -> dict:
+    """The context node's parameters that follow from the bundle's manifest: the benchmark its
+    texts resolve to (MT50, ...; MT10 is the node's default) and the encoder its gate reads (the
+    default one, or it with the word features). A bundle that cannot be read is left to the
+    gating node to refuse, by name."""
+    from lexpol.bundle import BundleError, read_manifest
     from lexpol.catalogue import load_catalogue
+    from lexpol.encoder import DEFAULT_ENCODER, WORDS_SUFFIX
 
     try:
-        tasks = bundle_tasks(bundle)
+        manifest = read_manifest(bundle)
     except BundleError:
-        return None
-    if not tasks or any(t.startswith("tmaze-") for t in tasks):
-        return None
-    return load_catalogue().benchmark_of(tasks)
+        return {}
+    params = {}
+    tasks = tuple(manifest.get("tasks", ()))
+    if tasks and not any(t.startswith("tmaze-") for t in tasks):
+        benchmark = load_catalogue().benchmark_of(tasks)
+        if benchmark != "MT10":
+            params["tasks"] = benchmark
+    encoder = manifest.get("encoder", {}).get("id")
+    if encoder == DEFAULT_ENCODER + WORDS_SUFFIX:  # a local model folder's id is not its path
+        params["encoder"] = encoder
+    return params
 
 
 def node_parameters(bundle: str, task: str = "reach-v3", sim_params: dict | None = None,
@@ -61,9 +71,7 @@ def node_parameters(bundle: str, task: str = "reach-v3", sim_params: dict | None
         "gating_policy_node": {"bundle": bundle, "use_sim_time": True},
         "simulator_node": {"task": task} | (sim_params or {}),
     }
-    tasks = _bundle_benchmark(bundle)
-    if tasks and tasks != "MT10":  # texts resolve to the tasks the bundle knows (MT50, ...)
-        params["context_node"]["tasks"] = tasks
+    params["context_node"] |= _context_parameters(bundle)
     if task.startswith("tmaze-"):  # the 2-D T-maze scene: its own sizes and task texts
         params["context_node"]["tasks"] = "TMAZE"
         params["gating_policy_node"] |= {"obs_dim": tmaze_env.OBS_DIM,
