@@ -187,10 +187,12 @@ def test_simulator_refuses_a_rate_or_timeout_out_of_its_range(param):
     ("mt10-lexpol-sac", "Reach the goal position.", "reach-v3"),
     ("mt10-distilled", "Reach the goal position.", "reach-v3"),
     ("mt50-distilled", "Unplug the peg sideways.", "peg-unplug-side-v3"),  # not in MT10
+    ("mt50-scripted-gate", "Unlock the door.", "door-unlock-v3"),  # the +words encoder
 ])
-def test_a_network_bundle_serves_by_name(tmp_path, bundle, text, task):
-    """A committed bundle of network experts (SAC-trained, or distilled by DAgger), named, drives
-    the arm: texts resolve to the bundle's own tasks, and every served action is the bundle's own
+def test_a_committed_bundle_serves_by_name(tmp_path, bundle, text, task):
+    """A committed bundle (network experts SAC-trained or distilled by DAgger, or the MT50 gate
+    over scripted controllers), named, drives the arm: texts resolve to the bundle's own tasks,
+    the context comes from the bundle's encoder, and every served action is the bundle's own
     action for that observation and context."""
     from lexpol.bundle import load_bundle
 
@@ -207,6 +209,7 @@ def test_a_network_bundle_serves_by_name(tmp_path, bundle, text, task):
         probe.spin_until(lambda: sum(a.context_revision == ctx.revision and not a.hold
                                      for a in probe.actions) >= 20, 60, "20 served actions")
         policy = load_bundle(bundle)
+        assert ctx.encoder_id == policy.encoder_id
         states = {(o.episode_id, o.step): np.array(o.state) for _, o in probe.observations}
         served = [a for a in probe.actions if a.context_revision == ctx.revision and not a.hold
                   and (a.episode_id, a.step) in states]

@@ -5,6 +5,8 @@
 # has the default printed by `lexpol train --defaults gate`.
 algorithm: gate
 benchmark: MT50
+# sentence plus content-word features of the frozen encoder: held-out phrasings route better
+encoder: all-MiniLM-L6-v2+words
 experts: scripted
 exploration: ucb
 paraphrases: true
