@@ -41,9 +41,11 @@ fi
 mkdir -p "$STAMPS"
 lock_hash=$(sha256sum requirements.lock | cut -d' ' -f1)
 if [ "$(cat "$STAMPS/python-deps" 2>/dev/null)" != "$lock_hash" ]; then
-  # The install needs ~6.5 GB (torch's CUDA libraries are most of it) and pip unpacks each wheel
-  # in a temporary folder first: use one beside the venv, not a possibly small /tmp, and say
-  # plainly when the disk cannot hold it instead of failing half-way with ENOSPC.
+  # The venv takes ~6.5 GB (torch's CUDA libraries are most of it). pip downloads every wheel of
+  # one call before installing any, so torch and the nvidia-* wheels (~3 GB downloaded) go one
+  # per call: at most one of them waits on disk beside the venv. Downloads unpack in a folder
+  # beside the venv, not a possibly small /tmp, and a disk too small is said plainly up front
+  # instead of failing half-way with ENOSPC.
   need_kb=$((7 * 1024 * 1024))
   free_kb=$(df -Pk "$ROOT" | awk 'NR==2 {print $4}')
   if [ "$free_kb" -lt "$need_kb" ]; then
@@ -55,7 +57,13 @@ if [ "$(cat "$STAMPS/python-deps" 2>/dev/null)" != "$lock_hash" ]; then
   mkdir -p "$VENV/.pip-tmp"
   export TMPDIR=$VENV/.pip-tmp
   "$VENV/bin/python" -m pip install -q --no-cache-dir --upgrade pip
-  "$VENV/bin/python" -m pip install -q --no-cache-dir --no-deps -r requirements.lock
+  pip_install() { "$VENV/bin/python" -m pip install -q --no-cache-dir --no-deps "$@"; }
+  pins=$(grep -E '^[A-Za-z0-9]' requirements.lock)
+  # shellcheck disable=SC2046  # one word per pin
+  pip_install $(grep -vE '^(torch|nvidia-)' <<<"$pins")
+  for pin in $(grep -E '^(torch|nvidia-)' <<<"$pins"); do
+    pip_install "$pin"
+  done
   rm -rf "$VENV/.pip-tmp"
   unset TMPDIR
   echo "$lock_hash" > "$STAMPS/python-deps"
