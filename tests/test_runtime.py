@@ -130,6 +130,49 @@ def test_fast_executor_picks_up_a_subscription_created_later(talker):
         listener.close()
 
 
+def test_a_batching_node_wakes_once_per_period_and_takes_everything_in_order(talker):
+    """With ``batch_period_s`` the listener's callbacks come in bursts at most once per period
+    (two topics interleaved in order of receipt), and take_waiting drains what came since."""
+    from lexpol_nodes.runtime import deliver, take_waiting
+
+    t, pub = talker
+    other = t.node.create_publisher(String, "chatter2", DEEP)
+    listener = Spun("batcher")
+    listener.node.batch_period_s = 0.1
+    calls: list[tuple[float, str]] = []
+    for topic in ("chatter", "chatter2"):
+        listener.node.create_subscription(
+            String, topic, lambda m: calls.append((time.monotonic(), m.data)), DEEP)
+    listener.start()
+    try:
+        wait_for(lambda: pub.get_subscription_count() >= 1 and other.get_subscription_count() >= 1,
+                 30, "discovery")
+        for publisher in (pub, other):  # matched both ways before the ordered part
+            publisher.publish(String(data="warm-up"))
+        wait_for(lambda: len(calls) == 2, 30, "the warm-up messages")
+        calls.clear()
+        start = time.monotonic()
+        for i in range(200):
+            (pub if i % 2 == 0 else other).publish(String(data=str(i)))
+            time.sleep(0.01)
+        publishing_s = time.monotonic() - start
+        wait_for(lambda: len(calls) == 200, 30, "all 200 messages")
+        assert [data for _, data in calls] == [str(i) for i in range(200)]
+        # a new wake-up: over 5 ms since the last callback (messages go out every 10 ms)
+        wakes = 1 + sum(b - a > 0.005 for (a, _), (b, _) in zip(calls, calls[1:], strict=False))
+        assert wakes <= publishing_s / 0.1 + 2, (wakes, publishing_s)
+
+        listener.stop.set()  # stop spinning: what arrives now waits in the subscriptions
+        listener.thread.join(timeout=10)
+        for i in range(200, 210):
+            pub.publish(String(data=str(i)))
+        time.sleep(0.5)
+        deliver(take_waiting(listener.node))
+        assert [data for _, data in calls[200:]] == [str(i) for i in range(200, 210)]
+    finally:
+        listener.close()
+
+
 def test_executor_choice(monkeypatch):
     node_ctx = rclpy.Context()
     rclpy.init(context=node_ctx)

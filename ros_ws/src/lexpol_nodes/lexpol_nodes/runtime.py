@@ -7,6 +7,9 @@ was a third of the simulator's and the gate's CPU time. Nodes that set ``fast_su
 on their subscriptions alone and serves timers and services through the ordinary executor when
 due, and at least every 50 ms (a parameter set or a service call waits that long at most; at
 5 ms that ordinary executor's pass was a third of the recorder's CPU).
+A node that sets ``batch_period_s`` (the recorder) wakes at most once per that period and then
+takes every message waiting on every subscription, in order of receipt: a wake-up per message
+was most of what recording cost the loop.
 ``LEXPOL_EXECUTOR=single`` keeps the plain SingleThreadedExecutor (for comparison). rclpy's
 experimental EventsExecutor has less overhead too, but in this rclpy (7.1.6) it delivered
 neither the context node's raw subscription nor the simulator's transient-local context
@@ -65,19 +68,31 @@ class FastSubscriptionExecutor(SingleThreadedExecutor):
     when a timer is due, and otherwise once ``service_period`` has passed since it last did
     (checked after each wait, which lasts at most ``idle_wait``).
 
+    With ``batch_period`` > 0 each wake takes every waiting message (see :func:`take_waiting`)
+    and the next wait starts no sooner than ``batch_period`` after this one ended; otherwise
+    each wake takes one message per ready subscription.
+
     :param node: the node to spin.
     :param service_period: the longest delay of services, in seconds (plus at most one wait).
     :param idle_wait: the longest single wait, in seconds.
+    :param batch_period: the shortest time between wake-ups, in seconds (0: none).
     """
 
     def __init__(self, node: Node, service_period: float = 0.05, idle_wait: float = 0.02,
-                 context=None) -> None:
+                 batch_period: float = 0.0, context=None) -> None:
         super().__init__(context=context)
         self._node = node
-        self._period, self._idle = service_period, idle_wait
+        self._period, self._idle, self._batch = service_period, idle_wait, batch_period
         self._served = 0.0
         self._subs: list[Subscription] = []
         self._wait_set = None
+
+    def can_execute(self, entity) -> bool:
+        """When batching, the ordinary pass leaves subscriptions to the fast path, which delivers
+        every topic's messages together in order of receipt."""
+        if self._batch > 0 and isinstance(entity, Subscription):
+            return False
+        return super().can_execute(entity)
 
     def _serve_others(self, most: int = 20) -> None:
         self._served = time.monotonic()
@@ -90,10 +105,12 @@ class FastSubscriptionExecutor(SingleThreadedExecutor):
             if handler.exception() is not None:
                 raise handler.exception()
 
-    def _next_timer_s(self) -> float:
+    def _next_timer_s(self, none_due: float | None = None) -> float:
+        """Seconds until the node's next timer is due (``none_due``, or the idle wait, if none
+        is)."""
         due = [t.time_until_next_call() for t in self._node.timers if not t.is_canceled()]
         due = [d for d in due if d is not None]
-        return min(due) / 1e9 if due else self._idle
+        return min(due) / 1e9 if due else (self._idle if none_due is None else none_due)
 
     def spin_once(self, timeout_sec: float | None = None) -> None:
         timer_s = self._next_timer_s()
@@ -109,7 +126,6 @@ class FastSubscriptionExecutor(SingleThreadedExecutor):
         if subs != self._subs:
             self._subs = subs
             self._wait_set = _rclpy.WaitSet(len(subs), 0, 0, 0, 0, 0, self._context.handle)
-        taken = []
         try:
             with ExitStack() as held:  # as rclpy does: no handle is destroyed while waited on
                 for sub in subs:
@@ -118,17 +134,52 @@ class FastSubscriptionExecutor(SingleThreadedExecutor):
                 for sub in subs:
                     self._wait_set.add_subscription(sub.handle)
                 self._wait_set.wait(int(max(0.0, min(timer_s, self._idle)) * 1e9))
-                for sub in subs:
-                    msg_info = sub.handle.take_message(sub.msg_type, sub.raw)
-                    if msg_info is not None:
-                        taken.append((sub, msg_info))
+                woke = time.monotonic()
+                taken = _take(subs, most=None if self._batch > 0 else 1)
         except InvalidHandle:  # a subscription destroyed meanwhile: the next call rebuilds
             self._subs = []
-        for sub, msg_info in taken:
-            if sub._callback_type is Subscription.CallbackType.MessageOnly:
-                sub.callback(msg_info[0])
-            else:
-                sub.callback(*msg_info)
+            return
+        deliver(taken)
+        if self._batch > 0 and taken:
+            rest = self._batch - (time.monotonic() - woke)
+            if rest > 0:
+                time.sleep(max(0.0, min(rest, self._next_timer_s(none_due=rest))))
+
+
+def _take(subs: list[Subscription], most: int | None) -> list[tuple[Subscription, tuple]]:
+    """Up to ``most`` messages (None: all) from each subscription, whose handles are held."""
+    taken = []
+    for sub in subs:
+        for _ in range(most or 1_000_000):
+            msg_info = sub.handle.take_message(sub.msg_type, sub.raw)
+            if msg_info is None:
+                break
+            taken.append((sub, msg_info))
+    if most is None:
+        taken.sort(key=lambda t: t[1][1]["received_timestamp"])
+    return taken
+
+
+def take_waiting(node: Node) -> list[tuple[Subscription, tuple]]:
+    """Every message waiting on the node's subscriptions, as ``(subscription, (message,
+    message_info))`` in order of receipt: what a batching node drains before it stops."""
+    subs = list(node.subscriptions)
+    try:
+        with ExitStack() as held:
+            for sub in subs:
+                held.enter_context(sub.handle)
+            return _take(subs, most=None)
+    except InvalidHandle:
+        return []
+
+
+def deliver(taken: list[tuple[Subscription, tuple]]) -> None:
+    """Run each taken message's subscription callback, as rclpy's executor would."""
+    for sub, msg_info in taken:
+        if sub._callback_type is Subscription.CallbackType.MessageOnly:
+            sub.callback(msg_info[0])
+        else:
+            sub.callback(*msg_info)
 
 
 def make_executor(node: Node) -> SingleThreadedExecutor:
@@ -139,7 +190,8 @@ def make_executor(node: Node) -> SingleThreadedExecutor:
     if choice not in ("fast", "single"):
         raise SystemExit(f"{EXECUTOR_ENV} must be 'fast' or 'single', not {choice!r}")
     if getattr(node, "fast_subscriptions", False) and choice == "fast":
-        return FastSubscriptionExecutor(node, context=node.context)
+        return FastSubscriptionExecutor(node, batch_period=getattr(node, "batch_period_s", 0.0),
+                                        context=node.context)
     return SingleThreadedExecutor(context=node.context)
 
 
