@@ -15,7 +15,6 @@ readable up to the last flush and ``lexpol bag repair BAG`` rebuilds the rest.
 
 import signal
 import time
-from functools import partial
 from pathlib import Path
 
 from rclpy.node import Node
@@ -25,7 +24,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from lexpol.bags import COMPRESSION, BagError, BagWriter, TopicFilter, installed_type_hash
 from lexpol_nodes.params import declare
 from lexpol_nodes.qos import GRAPH_TOPICS, TOPIC_EPISODE, message_class, rosbag2_qos
-from lexpol_nodes.runtime import deliver, run_node, take_waiting
+from lexpol_nodes.runtime import run_node
 
 DISCOVERY_PERIOD_S = 0.5
 
@@ -64,10 +63,6 @@ class RecorderNode(Node):
                          "died (files but no metadata.yaml): the torn file is rebuilt and "
                          "recording goes on in the next file (lexpol up's respawn sets it)",
                          **fixed)
-        self.batch_period_s = declare(
-            self, "batch_period_s", 0.02, "the recorder wakes at most once per this period and "
-            "writes every message waiting, stamped with its time of receipt (0: a wake-up per "
-            "message)", minimum=0.0, maximum=1.0, **fixed)
         if named is None:
             named = [] if regex or all_topics else list(GRAPH_TOPICS)
         try:
@@ -109,7 +104,8 @@ class RecorderNode(Node):
                              else ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                              else DurabilityPolicy.VOLATILE)
-        self.create_subscription(cls, topic, partial(self.on_message, topic), profile, raw=True)
+        self.create_subscription(cls, topic, lambda data, t=topic: self.on_message(t, data),
+                                 profile, raw=True)
         self.subscribed.add(topic)
 
     def discover(self) -> None:
@@ -140,14 +136,13 @@ class RecorderNode(Node):
             if topic in self.subscribed:
                 self.get_logger().info(f"recording {topic} ({type_name})")
 
-    def on_message(self, topic: str, data: bytes, info: dict) -> None:
-        self.writer.write(topic, data, info.get("received_timestamp") or None)
+    def on_message(self, topic: str, data: bytes) -> None:
+        self.writer.write(topic, data)
         self.received += 1
         if self.split == "episode" and topic == self.episode_topic:
             self.writer.split()
 
     def close(self) -> None:
-        deliver(take_waiting(self))  # what arrived since the last wake-up
         path = self.writer.close()
         self.get_logger().info(f"closed {path}: {self.received} messages in this session")
 
