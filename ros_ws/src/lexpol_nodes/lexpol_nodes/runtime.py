@@ -134,7 +134,7 @@ class FastSubscriptionExecutor(SingleThreadedExecutor):
                 for sub in subs:
                     self._wait_set.add_subscription(sub.handle)
                 self._wait_set.wait(int(max(0.0, min(timer_s, self._idle)) * 1e9))
-                woke = time.monotonic()
+                woke = time.monotonic() if self._batch > 0 else 0.0
                 taken = _take(subs, most=None if self._batch > 0 else 1)
         except InvalidHandle:  # a subscription destroyed meanwhile: the next call rebuilds
             self._subs = []
