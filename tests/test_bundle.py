@@ -190,3 +190,32 @@ def test_code_experts_of_the_wrong_size_are_refused_at_load(tmp_path):
     edit_manifest(path, lambda m: m["experts"].update(entry="no_such_module:f"))
     with pytest.raises(BundleError, match="ModuleNotFoundError"):
         load_bundle(path, allow_code=True)
+
+
+def test_residual_bundle_acts_as_its_base_plus_the_scaled_correction(tmp_path, mt10):
+    """A residual policy's action is clip(base + scale * own) on every row; saved, its base
+    travels inside it and it loads to the same actions; a base on another encoder is refused,
+    and so is a residual bundle whose base folder is gone."""
+    torch.manual_seed(0)
+    base_gate = GatingNetwork(384, 10)
+    base = GatedPolicy(ScriptedExperts(mt10), base_gate, "all-MiniLM-L6-v2", mt10)
+    own = NetworkExperts(GaussianExperts(2, 39, 4, hidden=(16,)), ["r0", "r1"])
+    policy = GatedPolicy(own, GatingNetwork(384, 2), "all-MiniLM-L6-v2", mt10, base=base,
+                         residual_scale=0.5)
+    obs = np.random.default_rng(0).uniform(-0.5, 0.5, size=(6, 39))
+    ctx = np.random.default_rng(1).normal(size=(6, 384)).astype(np.float32)
+    correction = GatedPolicy(own, policy.gate, "all-MiniLM-L6-v2").act(obs, ctx).action
+    expected = np.clip(base.act(obs, ctx).action + 0.5 * correction, -1, 1)
+    assert np.abs(correction).max() > 0.01  # the correction is not nothing
+    np.testing.assert_allclose(policy.act(obs, ctx).action, expected, atol=1e-6)
+    path = save_bundle(policy, tmp_path / "residual")
+    assert (path / "base" / "manifest.json").is_file()
+    loaded = load_bundle(path, encoder_id="all-MiniLM-L6-v2")
+    assert loaded.residual_scale == 0.5 and loaded.base.expert_names == tuple(mt10)
+    np.testing.assert_array_equal(loaded.act(obs, ctx).action, policy.act(obs, ctx).action)
+    with pytest.raises(BundleError, match="base policy's encoder 'other'"):
+        GatedPolicy(own, GatingNetwork(384, 2), "all-MiniLM-L6-v2", base=GatedPolicy(
+            ScriptedExperts(mt10), base_gate, "other"), residual_scale=0.5)
+    shutil.rmtree(path / "base")
+    with pytest.raises(BundleError, match="without its base"):
+        load_bundle(path)

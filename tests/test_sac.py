@@ -277,3 +277,34 @@ def test_init_log_std_resets_the_exploration_of_a_bundle_and_keeps_its_means(tmp
         experts.set_log_std(5.0)
     with pytest.raises(ValueError, match="init_log_std .* needs init_from"):
         train_sac(tiny_config(init_log_std=-1.0, out_dir=str(tmp_path / "bad")), progress=False)
+
+
+def test_a_residual_actor_starts_as_its_base_and_is_saved_as_a_correction_of_it(tmp_path):
+    """residual_over: the fresh actor's means start at zero, so its deterministic policy is the
+    base's (the MT10 scripted gate solves reach from the first evaluation, which an actor
+    acting alone with zero means would not); the bundle holds the base and answers the base's
+    action while the correction is zero; then the actor learns."""
+    from conftest import ROOT
+
+    from lexpol.bundle import load_bundle
+    from lexpol.sac import train_sac
+
+    base_path = ROOT / "training" / "bundles" / "mt10-scripted-gate"
+    cfg = tiny_config(benchmark="reach-v3", residual_over=str(base_path), residual_scale=0.5,
+                      init_log_std=-1.6, total_steps=100, init_steps=50, actor_delay=50,
+                      eval_every=100, checkpoint_every=100, eval_episodes=2,
+                      out_dir=str(tmp_path / "run"))
+    held = train_sac(cfg, progress=False)
+    assert held["best_mean_success"] == 1.0
+    served, base = load_bundle(tmp_path / "run" / "bundle"), load_bundle(base_path)
+    assert served.residual_scale == 0.5 and served.base.expert_names == base.expert_names
+    obs = np.random.default_rng(0).uniform(-0.5, 0.5, size=(4, 39))
+    ctx = np.random.default_rng(1).normal(size=(4, 384)).astype(np.float32)
+    np.testing.assert_allclose(served.act(obs, ctx).action, base.act(obs, ctx).action, atol=1e-6)
+    cfg.total_steps = 130
+    train_sac(cfg, progress=False)
+    state = torch.load(tmp_path / "run" / "checkpoint.pt", weights_only=False)["agent"]["actor"]
+    assert state["experts.net.weights.2"][..., :4].abs().max() > 0  # the means moved off zero
+    with pytest.raises(ValueError, match="residual_over trains a fresh lexpol actor"):
+        train_sac(tiny_config(residual_over=str(base_path), method="care",
+                              out_dir=str(tmp_path / "bad")), progress=False)

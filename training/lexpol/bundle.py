@@ -6,6 +6,11 @@ Layout::
       manifest.json         # format, sizes, encoder, expert specs, gate spec, catalogue version
       weights.safetensors   # gate.* (and experts.* for network experts)
       experts.pt            # only for the torchscript kind
+      base/                 # only for a residual policy: the bundle it corrects
+
+A residual bundle (``"residual": {"scale": s}`` in the manifest) acts
+``clip(base(obs, ctx) + s * own(obs, ctx), -1, 1)``: its own gated experts learned a correction
+of the policy in ``base/`` (SAC's ``residual_over``), which shares its encoder.
 
 Expert kinds: ``scripted`` (MetaWorld's controllers, by task name), ``network`` (Gaussian
 experts, weights in the safetensors file) and two that run a user's code, so that they load only
@@ -51,6 +56,7 @@ BUNDLE_FORMAT = "lexpol-bundle/1"
 MANIFEST = "manifest.json"
 WEIGHTS = "weights.safetensors"
 TORCHSCRIPT = "experts.pt"
+BASE = "base"
 CODE_KINDS = ("torchscript", "python")
 COMMITTED_BUNDLES = Path(__file__).resolve().parent.parent / "bundles"
 """The bundles that ship with lexpol (``training/bundles``), loadable by name."""
@@ -80,6 +86,8 @@ class GatedPolicy:
     :param encoder_id: id of the text encoder the gate was trained on.
     :param tasks: task names the policy was trained on (for reports).
     :param metadata: free-form training/provenance information stored in the manifest.
+    :param base: for a residual policy, the policy whose action this one's corrects.
+    :param residual_scale: with ``base``, the weight of this policy's action in the sum.
     """
 
     def __init__(
@@ -91,9 +99,19 @@ class GatedPolicy:
         metadata: dict[str, Any] | None = None,
         obs_dim: int = OBS_DIM,
         act_dim: int = ACT_DIM,
+        base: GatedPolicy | None = None,
+        residual_scale: float = 0.0,
     ) -> None:
         if experts.k != gate.k:
             raise BundleError(f"{experts.k} experts but the gate has {gate.k} outputs")
+        if base is not None:
+            if (base.encoder_id, base.gate.ctx_dim) != (encoder_id, gate.ctx_dim):
+                raise BundleError(f"the base policy's encoder {base.encoder_id!r} "
+                                  f"({base.gate.ctx_dim}-d) is not the residual's {encoder_id!r} "
+                                  f"({gate.ctx_dim}-d)")
+            if not 0.0 < residual_scale <= 2.0:
+                raise BundleError(f"residual scale {residual_scale} is not in (0, 2]")
+        self.base, self.residual_scale = base, float(residual_scale)
         self.experts, self.gate = experts, gate.eval()
         self.encoder_id, self.tasks = encoder_id, tasks
         self.metadata = metadata or {}
@@ -127,6 +145,8 @@ class GatedPolicy:
         else:
             weights = np.broadcast_to(np.atleast_2d(weights), (len(obs), self.gate.k))
         final, per_expert = self.experts.blend(weights, obs)
+        if self.base is not None:
+            final = np.clip(self.base.act(obs, ctx).action + self.residual_scale * final, -1, 1)
         return GatedAction(action=final, expert_actions=per_expert, weights=weights)
 
 
@@ -166,6 +186,9 @@ def save_bundle(policy: GatedPolicy, path: str | Path) -> Path:
         "tasks": list(policy.tasks),
         "metadata": policy.metadata,
     }
+    if policy.base is not None:
+        save_bundle(policy.base, path / BASE)
+        manifest["residual"] = {"scale": policy.residual_scale, "base": BASE}
     save_file(tensors, str(path / WEIGHTS))
     (path / MANIFEST).write_text(json.dumps(manifest, indent=2) + "\n")
     return path
@@ -280,8 +303,20 @@ def load_bundle(
                               f"fit ({type(e).__name__}: {e})") from None
     else:
         raise BundleError(f"bundle {path}: unknown expert kind {exp['kind']!r}")
-    return GatedPolicy(experts, gate, enc["id"], tuple(manifest.get("tasks", ())),
-                       manifest.get("metadata", {}), b_obs, b_act)
+    base, scale = None, 0.0
+    if "residual" in manifest:
+        residual = manifest["residual"]
+        base_dir = path / residual.get("base", BASE)
+        _require(base_dir.is_dir(), f"bundle {path}: a residual policy without its base "
+                 f"({base_dir} is missing)")
+        base = load_bundle(base_dir, encoder_id=enc["id"], embedding_dim=enc["embedding_dim"],
+                           obs_dim=obs_dim, act_dim=act_dim, allow_code=allow_code)
+        scale = residual.get("scale", 0.0)
+    try:
+        return GatedPolicy(experts, gate, enc["id"], tuple(manifest.get("tasks", ())),
+                           manifest.get("metadata", {}), b_obs, b_act, base, scale)
+    except BundleError as e:
+        raise BundleError(f"bundle {path}: {e}") from None
 
 
 def _load_state(module: torch.nn.Module, tensors: dict, prefix: str, path: Path) -> None:

@@ -170,6 +170,13 @@ class GaussianExperts(nn.Module):
         self.net.weights[-1][..., self.act_dim:] = 0.0
         self.net.biases[-1][..., self.act_dim:] = raw
 
+    @torch.no_grad()
+    def zero_means(self) -> None:
+        """Make every expert's mean 0 on every state (its last layer's mean half to zero): a
+        residual policy then starts as the policy it corrects."""
+        self.net.weights[-1][..., :self.act_dim] = 0.0
+        self.net.biases[-1][..., :self.act_dim] = 0.0
+
 
 class ExpertMeans:
     """The pre-squash means of frozen :class:`GaussianExperts`, for serving: a snapshot of their

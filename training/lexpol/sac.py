@@ -76,18 +76,26 @@ class SACConfig:
     """Bundle whose whole actor (network experts and gate, with its sizes) starts this one: RL
     fine-tuning, e.g. of a distilled bundle. Its actor then also explores in the first
     ``init_steps`` (instead of uniform noise)."""
+    residual_over: str | None = None
+    """Bundle whose policy the actor learns a correction of (residual RL): the env is given
+    ``clip(base(obs) + residual_scale * actor's action, -1, 1)``, the actor (a fresh ``lexpol``
+    one, sized by this config) starts with zero means, so the first rollouts are the base's own
+    plus exploration noise, and the saved bundle is a residual one with the base inside."""
+    residual_scale: float = 0.5
+    """With ``residual_over``: the weight of the actor's action in the sum (in (0, 2])."""
     actor_delay: int = 0
     """Steps per task after ``init_steps`` in which only the critics learn and the actor is held
     (with ``init_from``: a critic that knows nothing would first pull a good actor off its
     policy)."""
     init_log_std: float | None = None
-    """With ``init_from``: start every expert's log-std at this constant instead of the bundle's
-    (distillation fits only the means, so a distilled bundle's log-std is untrained and may
-    explore nothing); ``None``: keep it."""
+    """With ``init_from`` or ``residual_over``: start every expert's log-std at this constant
+    instead of the bundle's or the fresh actor's (distillation fits only the means, so a
+    distilled bundle's log-std is untrained and may explore nothing); ``None``: keep it."""
     anchor_weight: float = 0.0
-    """With ``init_from``: the actor's loss adds this x mean |Q| x the squared distance between
-    its deterministic action and the starting bundle's on the batch's states, so fine-tuning
-    stays near the policy it starts from (TD3+BC's form, whose alpha 2.5 is 0.4 here); 0: none."""
+    """With ``init_from`` or ``residual_over``: the actor's loss adds this x mean |Q| x the
+    squared distance between its deterministic action and the starting actor's on the batch's
+    states (for a residual: the correction's size), so fine-tuning stays near the policy it
+    starts from (TD3+BC's form, whose alpha 2.5 is 0.4 here); 0: none."""
     total_steps: int = 100_000
     """Environment steps per task."""
     init_steps: int = 1500
@@ -416,14 +424,27 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     if cfg.method in ONE_HOT_METHODS:  # these condition on a one-hot task id, not language
         contexts = torch.eye(len(tasks))
 
-    actor = None
-    if cfg.init_log_std is not None and not cfg.init_from:
-        raise ValueError("init_log_std sets the log-std of the bundle the actor starts from: it "
-                         "needs init_from")
-    if cfg.anchor_weight and not cfg.init_from:
-        raise ValueError("anchor_weight keeps the actor near the bundle it starts from: it needs "
-                         "init_from")
-    if cfg.init_from:
+    actor, base = None, None
+    starts_from_a_policy = bool(cfg.init_from or cfg.residual_over)
+    if cfg.init_log_std is not None and not starts_from_a_policy:
+        raise ValueError("init_log_std sets the log-std of the policy the actor starts from: it "
+                         "needs init_from or residual_over")
+    if cfg.anchor_weight and not starts_from_a_policy:
+        raise ValueError("anchor_weight keeps the actor near the policy it starts from: it needs "
+                         "init_from or residual_over")
+    if cfg.residual_over:
+        if cfg.init_from or cfg.experts_from or cfg.method != "lexpol":
+            raise ValueError("residual_over trains a fresh lexpol actor as a correction of a "
+                             "bundle; it does not go with init_from, experts_from or another "
+                             "method")
+        if not 0.0 < cfg.residual_scale <= 2.0:
+            raise ValueError(f"residual_scale {cfg.residual_scale} is not in (0, 2]")
+        base = load_bundle(cfg.residual_over, encoder_id=encoder.encoder_id)
+        actor = build_actor(cfg, contexts)
+        actor.experts.zero_means()
+        if cfg.init_log_std is not None:
+            actor.experts.set_log_std(cfg.init_log_std)
+    elif cfg.init_from:
         if cfg.experts_from or cfg.method != "lexpol":
             raise ValueError("init_from starts a lexpol actor from a bundle; it does not go with "
                              "experts_from or another method")
@@ -466,21 +487,29 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
     eval_envs = make_vector_env(cfg.benchmark, seed=cfg.seed + 1000,
                                 episode_steps=cfg.episode_steps, terminate_on_success=True)
     task_ids = np.arange(n)
+    base_contexts = contexts.numpy()
+
+    def env_action(obs: np.ndarray, action: np.ndarray) -> np.ndarray:
+        """What the envs are given for the actor's ``action``: itself, or the base's corrected."""
+        if base is None:
+            return action
+        return np.clip(base.act(obs, base_contexts).action + cfg.residual_scale * action, -1, 1)
 
     def served(mean_success: float) -> GatedPolicy:
         names = tuple(f"expert-{i}" for i in range(agent.actor.experts.k))
         return GatedPolicy(NetworkExperts(_cpu_copy(agent.actor.experts), names),
                            _cpu_copy(agent.actor.gate), encoder.encoder_id, tasks,
                            {"config": asdict(cfg), "trainer": "sac", "steps_per_task": step,
-                            "eval_mean_success": mean_success})
+                            "eval_mean_success": mean_success},
+                           base=base, residual_scale=cfg.residual_scale)
 
     ep_return = np.zeros(n)
     finished_returns: list[float] = []
 
     def run_eval() -> None:
         nonlocal best
-        result = evaluate(lambda o: agent.act(o, task_ids, deterministic=True), eval_envs,
-                          cfg.eval_episodes)
+        result = evaluate(lambda o: env_action(o, agent.act(o, task_ids, deterministic=True)),
+                          eval_envs, cfg.eval_episodes)
         curve.add(step, result)
         mean_return = float(np.mean(finished_returns)) if finished_returns else float("nan")
         with open(out / "returns.csv", "a") as f:  # training episodes since the last evaluation
@@ -506,11 +535,11 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
                disable=not progress, mininterval=0.1 if sys.stderr.isatty() else 30.0)
     progress_file = ProgressFile(out, cfg.total_steps)
     while step < cfg.total_steps:
-        if step < cfg.init_steps and not cfg.init_from:
+        if step < cfg.init_steps and not starts_from_a_policy:
             action = rng.uniform(-1, 1, size=(n, ACT_DIM)).astype(np.float32)
         else:
             action = agent.act(obs, task_ids)
-        next_obs, rew, term, trunc, infos = envs.step(action)
+        next_obs, rew, term, trunc, infos = envs.step(env_action(obs, action))
         done = term | trunc
         real_next = next_obs.copy()
         if done.any():  # SAME_STEP autoreset: the true last observation is in final_obs
