@@ -189,3 +189,53 @@ def test_executor_choice(monkeypatch):
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=node_ctx)
+
+
+NODE_WITH_A_LONG_CALLBACK = """
+import sys, time
+from lexpol_nodes.runtime import run_node
+from rclpy.node import Node
+
+log = open(sys.argv[1], "a", buffering=1)
+
+class Busy(Node):
+    def __init__(self):
+        super().__init__("busy")
+        self.fast_subscriptions = True
+        self.timer = self.create_timer(0.05, self.work)
+
+    def work(self):
+        self.timer.cancel()
+        log.write("start\\n")
+        for _ in range(100):
+            time.sleep(0.01)
+        log.write("end\\n")
+
+run_node(Busy, cleanup=lambda node: log.write("cleanup\\n"),
+         stop_between_callbacks=sys.argv[2] == "1")
+"""
+
+
+@pytest.mark.parametrize("between,sig", [(True, "SIGINT"), (True, "SIGTERM"), (False, "SIGINT")])
+def test_a_node_that_stops_between_callbacks_finishes_the_one_it_is_in(tmp_path, between, sig):
+    """run_node(stop_between_callbacks=True) (the recorder's): a signal that arrives in the
+    middle of a callback lets it finish, then the node's cleanup runs and it exits 0. The plain
+    way, Ctrl-C interrupts the callback where it is (what tore a bag writer's file)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    log = tmp_path / "log"
+    proc = subprocess.Popen([sys.executable, "-c", NODE_WITH_A_LONG_CALLBACK, str(log),
+                             "1" if between else "0"], env=os.environ.copy())
+    deadline = time.monotonic() + 30
+    while not (log.is_file() and "start" in log.read_text()):
+        assert proc.poll() is None and time.monotonic() < deadline, "the callback never started"
+        time.sleep(0.01)
+    proc.send_signal(getattr(signal, sig))
+    proc.wait(timeout=30)
+    lines = log.read_text().split()
+    assert lines == (["start", "end", "cleanup"] if between else ["start", "cleanup"])
+    if between:
+        assert proc.returncode == 0

@@ -13,7 +13,6 @@ stop (Ctrl-C, SIGTERM) writes the index and metadata.yaml; after a SIGKILL the f
 readable up to the last flush and ``lexpol bag repair BAG`` rebuilds the rest.
 """
 
-import signal
 import time
 from pathlib import Path
 
@@ -147,13 +146,10 @@ class RecorderNode(Node):
         self.get_logger().info(f"closed {path}: {self.received} messages in this session")
 
 
-def _stop(*_) -> None:
-    raise KeyboardInterrupt
-
-
 def main(args=None) -> None:
-    signal.signal(signal.SIGTERM, _stop)  # SIGTERM closes the bag like Ctrl-C does
-    run_node(RecorderNode, cleanup=lambda node: node.close(), args=args)
+    # SIGINT and SIGTERM close the bag between two messages, never inside a write.
+    run_node(RecorderNode, cleanup=lambda node: node.close(), args=args,
+             stop_between_callbacks=True)
 
 
 if __name__ == "__main__":

@@ -28,6 +28,7 @@ from rclpy.exceptions import InvalidHandle
 from rclpy.executors import SingleThreadedExecutor, TimeoutException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from rclpy.subscription import Subscription
 
 EXECUTOR_ENV = "LEXPOL_EXECUTOR"
@@ -196,9 +197,22 @@ def make_executor(node: Node) -> SingleThreadedExecutor:
 
 
 def run_node(make: Callable[[], Node], cleanup: Callable[[Node], None] | None = None,
-             args=None) -> None:
+             args=None, stop_between_callbacks: bool = False) -> None:
+    """Spin the node ``make`` builds until Ctrl-C (SIGINT) or SIGTERM, then ``cleanup`` it.
+
+    :param stop_between_callbacks: SIGINT and SIGTERM only ask the spin loop to stop, so the
+        stop comes between two callbacks; otherwise Ctrl-C raises ``KeyboardInterrupt`` wherever
+        the node is, which can leave a callback's work half done (a bag writer's file torn
+        mid-record, then finished by ``cleanup``).
+    """
     die_with_supervisor()
-    rclpy.init(args=args)
+    stop: list[int] = []
+    if stop_between_callbacks:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, lambda signum, _frame: stop.append(signum))
+    else:
+        rclpy.init(args=args)
     try:
         node = make()
     except SystemExit as e:  # a refused configuration: say why, exit non-zero
@@ -206,7 +220,10 @@ def run_node(make: Callable[[], Node], cleanup: Callable[[Node], None] | None = 
         rclpy.try_shutdown()
         raise
     try:
-        rclpy.spin(node, make_executor(node))
+        executor = make_executor(node)
+        executor.add_node(node)
+        while not stop and executor.context.ok():
+            executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         pass
     finally:
