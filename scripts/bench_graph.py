@@ -20,7 +20,7 @@ import threading
 import time
 
 import numpy as np
-from lexpol_nodes.runtime import EXECUTOR_ENV, use_private_domain
+from lexpol_nodes.runtime import EXECUTOR_ENV, BackgroundNode, use_private_domain
 
 use_private_domain()
 
@@ -51,20 +51,17 @@ def in_process(bundle: str, seconds: float) -> float:
 
 def through_ros(bundle: str, seconds: float,
                 sim_params: dict | None = None) -> tuple[float, np.ndarray, int]:
-    import rclpy
     from lexpol_msgs.msg import GatedAction, Observation
     from lexpol_nodes.graph import Graph
     from lexpol_nodes.qos import TOPIC_ACTION, TOPIC_OBSERVATION
     from lexpol_nodes.topic_tools import publish_task
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
     graph = Graph(bundle, sim_params=sim_params, quiet=True)
     try:
         deep = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
-        ctx = rclpy.Context()
-        rclpy.init(context=ctx)
-        node = rclpy.create_node("bench", context=ctx)
+        probe = BackgroundNode("bench")
+        node = probe.node
         obs_keys: list[tuple[int, int]] = []
         latencies: list[float] = []
         seen_at: dict[tuple[int, int], float] = {}
@@ -82,9 +79,7 @@ def through_ros(bundle: str, seconds: float,
 
         node.create_subscription(Observation, TOPIC_OBSERVATION, on_observation, deep)
         node.create_subscription(GatedAction, TOPIC_ACTION, on_action, deep)
-        ex = SingleThreadedExecutor(context=ctx)
-        ex.add_node(node)
-        threading.Thread(target=ex.spin, daemon=True).start()
+        probe.start()
         end = time.monotonic() + 90
         while node.count_publishers(TOPIC_ACTION) == 0 or \
                 node.count_subscribers("/task_description") == 0:
@@ -98,9 +93,7 @@ def through_ros(bundle: str, seconds: float,
         time.sleep(seconds)
         recording.clear()
         elapsed = time.monotonic() - t0
-        ex.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
+        probe.close()
         return len(set(obs_keys)) / elapsed, np.array(latencies), len(obs_keys)
     finally:
         graph.stop()

@@ -17,7 +17,7 @@ import threading
 import time
 
 import numpy as np
-from lexpol_nodes.runtime import use_private_domain
+from lexpol_nodes.runtime import BackgroundNode, use_private_domain
 
 use_private_domain()
 
@@ -27,7 +27,6 @@ BAD = [b"", b"   \t  ", b"x" * 50_000, b"\xff\xfeopen the drawer"]
 
 
 def main() -> int:
-    import rclpy
     from lexpol_msgs.msg import GatedAction, Observation, TaskContext
     from lexpol_nodes.graph import Graph, default_bundle
     from lexpol_nodes.qos import (
@@ -40,7 +39,6 @@ def main() -> int:
         serialize_string,
     )
     from lexpol_nodes.topic_tools import context_matched
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from std_msgs.msg import String
 
@@ -54,9 +52,8 @@ def main() -> int:
           f"{args.before} s before it", flush=True)
 
     graph = Graph(args.bundle, quiet=True)
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    node = rclpy.create_node("bench_storm", context=ctx)
+    probe = BackgroundNode("bench_storm")
+    node = probe.node
     lock = threading.Lock()
     seen_at: dict[tuple[int, int], float] = {}
     answers: list[tuple[float, float | None]] = []  # (time, latency) of each non-hold action
@@ -77,9 +74,7 @@ def main() -> int:
     node.create_subscription(GatedAction, TOPIC_ACTION, on_action, deep)
     node.create_subscription(TaskContext, TOPIC_CONTEXT, contexts.append, LATCHED)
     pub = node.create_publisher(String, TOPIC_TASK, STREAM)
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
-    threading.Thread(target=ex.spin, daemon=True).start()
+    probe.start()
 
     def rate(t0: float, t1: float) -> float:
         with lock:
@@ -113,9 +108,7 @@ def main() -> int:
         alive = graph.alive()
         last = contexts[-1].text if contexts else None
     finally:
-        ex.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
+        probe.close()
         graph.stop()
     print(f"gated actions/s: before {before:7.1f}   during the storm {during:7.1f}   ratio "
           f"during/before = {during / before:.2f} (goal >= 0.5); {sent} strings sent")

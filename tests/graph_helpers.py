@@ -5,14 +5,12 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import threading
 import time
 
-from lexpol_nodes.runtime import use_private_domain
+from lexpol_nodes.runtime import BackgroundNode, use_private_domain
 
 use_private_domain(override=True)  # one DDS domain per test run, before any rclpy use
 
-import rclpy  # noqa: E402
 from conftest import ROOT  # noqa: E402
 from lexpol_msgs.msg import EpisodeSummary, GatedAction, Observation, TaskContext  # noqa: E402
 from lexpol_nodes.qos import (  # noqa: E402
@@ -35,12 +33,10 @@ class Probe:
     """A test-side node that records what the graph publishes."""
 
     def __init__(self, namespace: str = "") -> None:
-        from rclpy.executors import SingleThreadedExecutor
         from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx)
-        self.node = rclpy.create_node("probe", context=self.ctx, namespace=f"/{namespace}")
+        self.spun = BackgroundNode("probe", namespace=f"/{namespace}")
+        self.node = self.spun.node
         deep = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE)  # drop nothing
         self.contexts: list[tuple[float, TaskContext]] = []
         self.observations: list[tuple[float, Observation]] = []
@@ -54,17 +50,7 @@ class Probe:
         n.create_subscription(GatedAction, TOPIC_ACTION, self.actions.append, deep)
         n.create_subscription(EpisodeSummary, TOPIC_EPISODE, self.episodes.append, LATCHED)
         self.obs_pub = n.create_publisher(Observation, TOPIC_OBSERVATION, STREAM)
-        # spin in the background so blocking test steps (subprocesses) lose no message
-        self.executor = SingleThreadedExecutor(context=self.ctx)
-        self.executor.add_node(n)
-        self.thread = threading.Thread(target=self._spin, daemon=True)
-        self.thread.start()
-
-    def _spin(self) -> None:
-        try:
-            self.executor.spin()
-        except Exception:  # shutdown while spinning
-            pass
+        self.spun.start()  # in the background, so blocking test steps lose no message
 
     @staticmethod
     def spin_until(cond, timeout: float, what: str) -> None:
@@ -75,7 +61,4 @@ class Probe:
             time.sleep(0.02)
 
     def close(self) -> None:
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.ctx)
-        self.thread.join(timeout=5)
+        self.spun.close()

@@ -16,16 +16,19 @@ neither the context node's raw subscription nor the simulator's transient-local 
 subscription.
 """
 
+from __future__ import annotations
+
 import ctypes
 import os
 import signal
+import threading
 import time
 from collections.abc import Callable
 from contextlib import ExitStack
 
 import rclpy
 from rclpy.exceptions import InvalidHandle
-from rclpy.executors import SingleThreadedExecutor, TimeoutException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor, TimeoutException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -231,3 +234,44 @@ def run_node(make: Callable[[], Node], cleanup: Callable[[Node], None] | None = 
             cleanup(node)
         node.destroy_node()
         rclpy.try_shutdown()
+
+
+class BackgroundNode:
+    """A node in a context of its own, spun by a SingleThreadedExecutor in a daemon thread: a
+    probe for benchmarks and tests, whose main thread sleeps or waits on processes meanwhile.
+    ``close`` stops the thread and joins it before the executor, node and context go (an
+    executor shut down under a thread still in ``spin`` once spun on hot, holding up the
+    benchmark's exit).
+
+    :param name: the node's name.
+    :param namespace: the node's namespace (``""``: none).
+    """
+
+    def __init__(self, name: str, namespace: str = "") -> None:
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node(name, context=self.context, namespace=namespace or None)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+
+    def start(self) -> BackgroundNode:
+        """Start spinning (create the subscriptions first, so that nothing is missed)."""
+        self._thread.start()
+        return self
+
+    def _spin(self) -> None:
+        while not self._stop.is_set() and self.context.ok():
+            try:
+                self.executor.spin_once(timeout_sec=0.05)
+            except (ExternalShutdownException, InvalidHandle):
+                return
+
+    def close(self) -> None:
+        self._stop.set()
+        if self._thread.is_alive():
+            self._thread.join(timeout=10)
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
