@@ -46,6 +46,8 @@ def main() -> int:
     p.add_argument("--seconds", type=float, default=45.0, help="length of the storm")
     p.add_argument("--before", type=float, default=15.0, help="measuring window before it")
     p.add_argument("--rate", type=float, default=20.0, help="task strings per second")
+    p.add_argument("--settle", type=float, default=15.0,
+                   help="how long after the storm the last valid string may take to be in force")
     p.add_argument("--bundle", default=default_bundle())
     args = p.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f}; storm {args.seconds} s at {args.rate} Hz, "
@@ -101,7 +103,12 @@ def main() -> int:
             sent += 1
             time.sleep(max(0.0, t1 + sent / args.rate - time.perf_counter()))
         t2 = time.perf_counter()
-        time.sleep(2.0)  # the last strings reach the context node
+        # the context node works through what queued during the storm (a loaded machine needs
+        # more than the 2 s an idle one does); the last valid string must end up in force
+        while not (contexts and contexts[-1].text == last_valid) and \
+                time.perf_counter() - t2 < args.settle:
+            time.sleep(0.05)
+        settled = time.perf_counter() - t2
         before, during = rate(t0, t1), rate(t1, t2)
         with lock:
             lat = np.array([d for t, d in answers if t1 <= t < t2 and d is not None]) * 1e3
@@ -118,7 +125,7 @@ def main() -> int:
               f"{p50:.2f} ms, p99 {p99:.2f} ms (goal p99 <= 2 ms)")
     print(f"nodes alive: {alive}")
     print(f"last context: {last!r}; the last valid string sent: {last_valid!r}; "
-          f"in force: {last == last_valid}")
+          f"in force: {last == last_valid} ({settled:.1f} s after the storm)")
     return 0 if alive and last == last_valid and during > 0 else 1
 
 
