@@ -70,7 +70,7 @@ def test_every_method_builds_and_one_hot_methods_see_no_language():
 @pytest.mark.parametrize("method", METHODS)
 def test_each_method_learns_the_easy_tmaze_task(method):
     """Smoke budget: 5k SAC steps on "go to the red goal" (the T-maze experts need ~4k)."""
-    cfg = TMazeConfig(eval_every=5000)
+    cfg = TMazeConfig(eval_every=5000, batch=64)
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
     ctx = torch.eye(1) if method in ONE_HOT_METHODS else torch.randn(1, 384)

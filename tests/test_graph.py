@@ -184,8 +184,11 @@ def test_simulator_refuses_a_rate_or_timeout_out_of_its_range(param):
 
 
 @pytest.mark.parametrize("bundle, text, task", [
-    ("mt10-lexpol-sac", "Reach the goal position.", "reach-v3"),
-    ("mt10-distilled", "Reach the goal position.", "reach-v3"),
+    # the two MT10 network bundles take the code path of mt50-distilled: opt-in (-m slow)
+    pytest.param("mt10-lexpol-sac", "Reach the goal position.", "reach-v3",
+                 marks=pytest.mark.slow),
+    pytest.param("mt10-distilled", "Reach the goal position.", "reach-v3",
+                 marks=pytest.mark.slow),
     ("mt50-distilled", "Unplug the peg sideways.", "peg-unplug-side-v3"),  # not in MT10
     ("mt50-scripted-gate", "Unlock the door.", "door-unlock-v3"),  # the +words encoder
 ])
