@@ -16,6 +16,8 @@ def recorder_command(args: argparse.Namespace) -> list[str]:
     if args.output:
         out = Path(args.output)
         params |= {"output_dir": str(out.parent), "bag_name": out.name}
+    if args.batch_period is not None:
+        params["batch_period_s"] = float(args.batch_period)
     if args.regex:
         params["regex"] = args.regex
     if args.exclude_regex:
@@ -47,6 +49,9 @@ def add_parser(sub) -> None:
     r.add_argument("--max-bag-duration", type=float, default=0.0, metavar="SECONDS",
                    help="start the next file after this long (0: never)")
     r.add_argument("--compression", default="zstd", choices=["zstd", "lz4", "none"])
+    r.add_argument("--batch-period", type=float, default=None, metavar="SECONDS",
+                   help="wake at most every SECONDS and write every message waiting (the "
+                        "node's batch_period_s, default 0.02; 0: a wake-up per message)")
     r.add_argument("--namespace", default="", metavar="NS",
                    help="resolve relative topic names under /NS (a namespaced graph)")
     r.set_defaults(func=cmd_record)

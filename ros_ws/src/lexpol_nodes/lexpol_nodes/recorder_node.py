@@ -14,6 +14,7 @@ readable up to the last flush and ``lexpol bag repair BAG`` rebuilds the rest.
 """
 
 import time
+from functools import partial
 from pathlib import Path
 
 from rclpy.node import Node
@@ -23,7 +24,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from lexpol.bags import COMPRESSION, BagError, BagWriter, TopicFilter, installed_type_hash
 from lexpol_nodes.params import declare
 from lexpol_nodes.qos import GRAPH_TOPICS, TOPIC_EPISODE, message_class, rosbag2_qos
-from lexpol_nodes.runtime import run_node
+from lexpol_nodes.runtime import deliver, run_node, take_waiting
 
 DISCOVERY_PERIOD_S = 0.5
 
@@ -62,13 +63,21 @@ class RecorderNode(Node):
                          "died (files but no metadata.yaml): the torn file is rebuilt and "
                          "recording goes on in the next file (lexpol up's respawn sets it)",
                          **fixed)
+        self.batch_period_s = declare(
+            self, "batch_period_s", 0.02, "the recorder wakes at most once per this period and "
+            "writes every message waiting, stamped with its time of receipt (0: a wake-up per "
+            "message)", minimum=0.0, maximum=1.0, **fixed)
         if named is None:
             named = [] if regex or all_topics else list(GRAPH_TOPICS)
         try:
             self.filter = TopicFilter(frozenset(self.resolve_topic_name(t) for t in named if t),
                                       regex, exclude, all_topics)
             name = bag_name or time.strftime("lexpol_%Y%m%d_%H%M%S")
-            self.writer = BagWriter(output_dir / name, compression, flush, max_size,
+            # A message waits up to one batch period to be written, and writes come once per
+            # period: the writer flushes two periods sooner, so that flush_period_s stays the
+            # longest a received message can be off disk.
+            writer_flush = max(0.005, flush - 2 * self.batch_period_s)
+            self.writer = BagWriter(output_dir / name, compression, writer_flush, max_size,
                                     max_duration, resume=resume)
         except BagError as e:
             raise SystemExit(f"recorder: {e}") from None
@@ -103,8 +112,7 @@ class RecorderNode(Node):
                              else ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                              else DurabilityPolicy.VOLATILE)
-        self.create_subscription(cls, topic, lambda data, t=topic: self.on_message(t, data),
-                                 profile, raw=True)
+        self.create_subscription(cls, topic, partial(self.on_message, topic), profile, raw=True)
         self.subscribed.add(topic)
 
     def discover(self) -> None:
@@ -135,13 +143,14 @@ class RecorderNode(Node):
             if topic in self.subscribed:
                 self.get_logger().info(f"recording {topic} ({type_name})")
 
-    def on_message(self, topic: str, data: bytes) -> None:
-        self.writer.write(topic, data)
+    def on_message(self, topic: str, data: bytes, info: dict) -> None:
+        self.writer.write(topic, data, info.get("received_timestamp") or None)
         self.received += 1
         if self.split == "episode" and topic == self.episode_topic:
             self.writer.split()
 
     def close(self) -> None:
+        deliver(take_waiting(self))  # what arrived since the last wake-up
         path = self.writer.close()
         self.get_logger().info(f"closed {path}: {self.received} messages in this session")
 
