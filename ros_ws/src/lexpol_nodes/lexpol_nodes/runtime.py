@@ -7,7 +7,7 @@ was a third of the simulator's and the gate's CPU time. Nodes that set ``fast_su
 on their subscriptions alone and serves timers and services through the ordinary executor when
 due, and at least every 50 ms (a parameter set or a service call waits that long at most; at
 5 ms that ordinary executor's pass was a third of the recorder's CPU).
-A node that sets ``batch_period_s`` (none of the graph's does yet: see the graph page) wakes
+A node that sets ``batch_period_s`` (the recorder: 20 ms) wakes
 at most once per that period and then takes every message waiting on every subscription, in
 order of receipt.
 ``LEXPOL_EXECUTOR=single`` keeps the plain SingleThreadedExecutor (for comparison). rclpy's
