@@ -98,6 +98,8 @@ def test_the_ceiling_drives_each_task_with_its_own_expert_and_needs_task_named_e
     ceiling = report["ceiling"]
     assert list(ceiling["per_task"]) == ["drawer-open-v3"] and ceiling["mean"] == 1.0
     assert ceiling["gate_over_ceiling"] == report["success_canonical"]["mean"]
+    assert report["success_canonical"]["per_task"] == {
+        "drawer-open-v3": report["success_canonical"]["mean"]}  # one task: its mean is the mean
     with pytest.raises(BundleError, match="needs an expert named by each task"):
         evaluate_bundle("mt10-distilled", benchmark="drawer-open-v3", episodes=1, ceiling=True,
                         log=lambda line: None)

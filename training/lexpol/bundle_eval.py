@@ -69,7 +69,7 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
     if heldout:
         phrasing_sets["heldout"] = {t: list(v) for t, v in load_heldout().items() if t in tasks}
     for label, phrasings in phrasing_sets.items():
-        scores = []
+        scores, by_task = [], {t: [] for t in tasks}
         n_phr = min(len(v) for v in phrasings.values())
         for seed in seeds:
             envs = make_vector_env(bench, seed=seed, terminate_on_success=True)
@@ -77,12 +77,16 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
                 ctx = encoder.encode([phrasings[t][j] for t in tasks])
                 result = evaluate(lambda o, c=ctx: policy.act(o, c).action, envs, episodes)
                 scores.append(result.mean)
+                for t, v in result.per_task.items():
+                    by_task[t].append(v)
                 log(f"[{label}] seed {seed} phrasing {j}: mean success {result.mean:.3f}  "
                     + " ".join(f"{t.removesuffix('-v3')}={s:.1f}"
                                for t, s in result.per_task.items()))
             envs.close()
         m, se = mean_stderr(scores)
-        report[f"success_{label}"] = {"mean": m, "stderr": se, "runs": scores}
+        report[f"success_{label}"] = {"mean": m, "stderr": se, "runs": scores,
+                                      "per_task": {t: float(np.mean(v))
+                                                   for t, v in by_task.items()}}
         log(f"[{label}] mean success {m:.3f} +- {se:.3f} over {len(scores)} evaluations "
             f"({episodes} episodes per task each)")
     if ceiling:
