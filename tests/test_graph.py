@@ -191,10 +191,11 @@ def test_simulator_refuses_a_rate_or_timeout_out_of_its_range(param):
                  marks=pytest.mark.slow),
     ("mt50-distilled", "Unplug the peg sideways.", "peg-unplug-side-v3"),  # not in MT10
     ("mt50-scripted-gate", "Unlock the door.", "door-unlock-v3"),  # the +words encoder
+    ("mt50-residual-weakest", "take the nut off the peg", "disassemble-v3"),  # base + correction
 ])
 def test_a_committed_bundle_serves_by_name(tmp_path, bundle, text, task):
-    """A committed bundle (network experts SAC-trained or distilled by DAgger, or the MT50 gate
-    over scripted controllers), named, drives the arm: texts resolve to the bundle's own tasks,
+    """A committed bundle (network experts SAC-trained or distilled by DAgger, the MT50 gate
+    over scripted controllers, or a residual correction of that gate), named, drives the arm: texts resolve to the bundle's own tasks,
     the context comes from the bundle's encoder, and every served action is the bundle's own
     action for that observation and context."""
     from lexpol.bundle import load_bundle
