@@ -195,9 +195,9 @@ def test_simulator_refuses_a_rate_or_timeout_out_of_its_range(param):
 ])
 def test_a_committed_bundle_serves_by_name(tmp_path, bundle, text, task):
     """A committed bundle (network experts SAC-trained or distilled by DAgger, the MT50 gate
-    over scripted controllers, or a residual correction of that gate), named, drives the arm: texts resolve to the bundle's own tasks,
-    the context comes from the bundle's encoder, and every served action is the bundle's own
-    action for that observation and context."""
+    over scripted controllers, or a residual correction of that gate), named, drives the arm:
+    texts resolve to the bundle's own tasks, the context comes from the bundle's encoder, and
+    every served action is the bundle's own action for that observation and context."""
     from lexpol.bundle import load_bundle
 
     graph = Graph(bundle, "reach-v3", log_dir=tmp_path)
