@@ -6,7 +6,7 @@ ROS := source scripts/ros_env.sh &&
 export MUJOCO_GL ?= egl
 export LEXPOL_CACHE ?= $(CURDIR)/.cache/lexpol
 
-.PHONY: setup demo test lint mt10-gate mt50-gate mt10-distilled mt50-distilled mt10-100k bf16-check repro bench bench-graph bench-recorder bench-storm clean
+.PHONY: setup demo test lint mt10-gate mt50-gate mt10-distilled mt50-distilled mt50-residual mt10-100k bf16-check repro bench bench-graph bench-recorder bench-storm clean
 
 setup:
 	bash scripts/setup.sh
@@ -42,6 +42,14 @@ mt10-distilled: setup
 mt50-distilled: setup
 	.venv/bin/lexpol distill training/lexpol/configs/mt50-distilled.yaml --bundle training/bundles/mt50-distilled
 	.venv/bin/lexpol eval training/bundles/mt50-distilled --seeds 100 101 102 --gate-plot training/results/mt50-distilled/gate.png --report training/results/mt50-distilled/report.json
+
+## Residual SAC over the MT50 scripted gate on the four tasks with the weakest teachers (~80 min
+## on one thread), then before/after on unseen env seeds.
+MT50_WEAKEST := bin-picking-v3,disassemble-v3,push-back-v3,shelf-place-v3
+mt50-residual: setup
+	.venv/bin/lexpol train training/lexpol/configs/mt50-residual-weakest.yaml --threads 1 --bundle training/bundles/mt50-residual-weakest
+	.venv/bin/lexpol eval training/bundles/mt50-scripted-gate --benchmark $(MT50_WEAKEST) --seeds 100 101 102 103 104 --episodes 10 --ceiling --report training/results/mt50-residual-weakest/eval-teacher-and-gate.json
+	.venv/bin/lexpol eval training/bundles/mt50-residual-weakest --benchmark $(MT50_WEAKEST) --seeds 100 101 102 103 104 --episodes 10 --report training/results/mt50-residual-weakest/eval-after.json
 
 ## The paper's MT10 100k comparison: every method and seed, resumable (days of CPU). Runs live in
 ## $$LEXPOL_RUNS (else runs/); each completed run's small files go to training/results/mt10-100k.
