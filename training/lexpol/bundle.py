@@ -49,7 +49,8 @@ from lexpol.spaces import ACT_DIM, OBS_DIM, check_observation
 
 __all__ = [
     "BUNDLE_FORMAT", "COMMITTED_BUNDLES", "BundleError", "GatedAction", "GatedPolicy",
-    "committed_bundles", "load_bundle", "read_manifest", "resolve_bundle", "save_bundle",
+    "check_residual_scale", "committed_bundles", "load_bundle", "read_manifest",
+    "residual_action", "resolve_bundle", "save_bundle",
 ]
 
 BUNDLE_FORMAT = "lexpol-bundle/1"
@@ -109,8 +110,7 @@ class GatedPolicy:
                 raise BundleError(f"the base policy's encoder {base.encoder_id!r} "
                                   f"({base.gate.ctx_dim}-d) is not the residual's {encoder_id!r} "
                                   f"({gate.ctx_dim}-d)")
-            if not 0.0 < residual_scale <= 2.0:
-                raise BundleError(f"residual scale {residual_scale} is not in (0, 2]")
+            check_residual_scale(residual_scale)
         self.base, self.residual_scale = base, float(residual_scale)
         self.experts, self.gate = experts, gate.eval()
         self.encoder_id, self.tasks = encoder_id, tasks
@@ -146,8 +146,20 @@ class GatedPolicy:
             weights = np.broadcast_to(np.atleast_2d(weights), (len(obs), self.gate.k))
         final, per_expert = self.experts.blend(weights, obs)
         if self.base is not None:
-            final = np.clip(self.base.act(obs, ctx).action + self.residual_scale * final, -1, 1)
+            final = residual_action(self.base, self.residual_scale, obs, ctx, final)
         return GatedAction(action=final, expert_actions=per_expert, weights=weights)
+
+
+def check_residual_scale(scale: float) -> None:
+    """Refuse a residual policy's scale outside (0, 2]."""
+    if not 0.0 < scale <= 2.0:
+        raise BundleError(f"residual scale {scale} is not in (0, 2]")
+
+
+def residual_action(base: GatedPolicy, scale: float, obs: np.ndarray, ctx: np.ndarray,
+                    correction: np.ndarray) -> np.ndarray:
+    """A residual policy's action: ``clip(base's action + scale x correction, -1, 1)``."""
+    return np.clip(base.act(obs, ctx).action + scale * correction, -1.0, 1.0)
 
 
 def save_bundle(policy: GatedPolicy, path: str | Path) -> Path:

@@ -21,7 +21,13 @@ import torch
 from torch.nn import functional as F
 from tqdm import tqdm
 
-from lexpol.bundle import GatedPolicy, load_bundle, save_bundle
+from lexpol.bundle import (
+    GatedPolicy,
+    check_residual_scale,
+    load_bundle,
+    residual_action,
+    save_bundle,
+)
 from lexpol.catalogue import load_catalogue
 from lexpol.cpu import retain_freed_memory, use_bf16
 from lexpol.encoder import DEFAULT_ENCODER, TextEncoder
@@ -437,8 +443,7 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
             raise ValueError("residual_over trains a fresh lexpol actor as a correction of a "
                              "bundle; it does not go with init_from, experts_from or another "
                              "method")
-        if not 0.0 < cfg.residual_scale <= 2.0:
-            raise ValueError(f"residual_scale {cfg.residual_scale} is not in (0, 2]")
+        check_residual_scale(cfg.residual_scale)  # before any training, not at the first save
         base = load_bundle(cfg.residual_over, encoder_id=encoder.encoder_id)
         actor = build_actor(cfg, contexts)
         actor.experts.zero_means()
@@ -493,7 +498,7 @@ def train_sac(cfg: SACConfig, progress: bool = True) -> dict:
         """What the envs are given for the actor's ``action``: itself, or the base's corrected."""
         if base is None:
             return action
-        return np.clip(base.act(obs, base_contexts).action + cfg.residual_scale * action, -1, 1)
+        return residual_action(base, cfg.residual_scale, obs, base_contexts, action)
 
     def served(mean_success: float) -> GatedPolicy:
         names = tuple(f"expert-{i}" for i in range(agent.actor.experts.k))
