@@ -3,9 +3,11 @@
 # Catalogue 1.1 added 3-8 paraphrases to each MetaWorld task (the last ones of each list): shorter,
 # casual and synonym phrasings. None repeats a held-out phrasing (heldout_paraphrases.yaml,
 # heldout_mt50_b.tsv) up to case and punctuation, nor has cosine >= 0.95 to one under the encoder.
+# Catalogue 1.2 added 136 more to the MetaWorld tasks (up to 8 at the end of each list; verb and object
+# synonyms), decontaminated the same way against the held-out sets A, B and C.
 # version MAJOR.MINOR: a minor step only adds or rewords texts, so a bundle made under 1.x loads
 # under any 1.y; renaming, reordering or removing tasks or benchmarks is a major step.
-version: "1.1"
+version: "1.2"
 benchmarks:
   MT10: [reach-v3, push-v3, pick-place-v3, door-open-v3, drawer-open-v3, drawer-close-v3, button-press-topdown-v3, peg-insert-side-v3, window-open-v3, window-close-v3]
   TMAZE: [tmaze-blue, tmaze-red, tmaze-red-then-blue]
@@ -32,6 +34,8 @@ tasks:
       - "Position the end effector at the goal."
       - "Move there and stop at the goal."
       - "Reach out and touch the target location."
+      - "Touch the goal point with the gripper."
+      - "Move your hand to the target."
   push-v3:
     scripted_policy: SawyerPushV3Policy
     description: Push the puck to a goal.
@@ -51,6 +55,9 @@ tasks:
       - "Keep the puck on the table and push it to the target."
       - "Shove the small disc to the marked spot."
       - "Push the hockey puck forward."
+      - "Shove the disc over to the goal."
+      - "Push the puck along the table to the target."
+      - "Move the puck to the goal by pushing it."
   pick-place-v3:
     scripted_policy: SawyerPickPlaceV3Policy
     description: Pick and place a puck to a goal.
@@ -71,6 +78,7 @@ tasks:
       - "Can you pick up the puck and drop it at the goal?"
       - "Grab the disc and set it down on the marked spot."
       - "Raise the puck and place it at the target position."
+      - "Grab the disc and set it down at the target spot."
   door-open-v3:
     scripted_policy: SawyerDoorOpenV3Policy
     description: Open a door with a revolving joint.
@@ -110,6 +118,8 @@ tasks:
       - "Grab the drawer handle and pull it toward you."
       - "Extend the drawer."
       - "Make the drawer open."
+      - "Pull out the drawer by its handle."
+      - "Draw the drawer open."
   drawer-close-v3:
     scripted_policy: SawyerDrawerCloseV3Policy
     description: Push and close a drawer.
@@ -130,6 +140,8 @@ tasks:
       - "Push the drawer handle away from you."
       - "Retract the drawer."
       - "Make the drawer closed."
+      - "Close the open drawer."
+      - "Push the drawer back in all the way."
   button-press-topdown-v3:
     scripted_policy: SawyerButtonPressTopdownV3Policy
     description: Press a button from the top.
@@ -151,6 +163,10 @@ tasks:
       - "Tap the button by moving straight down."
       - "Depress the button from the top."
       - "Top button press."
+      - "Press down on the button from overhead."
+      - "Tap the top of the button."
+      - "Press the button straight down."
+      - "Push the upward-facing button."
   peg-insert-side-v3:
     scripted_policy: SawyerPegInsertionSideV3Policy
     description: Insert a peg sideways.
@@ -168,6 +184,8 @@ tasks:
       - "Can you insert the peg from the side?"
       - "Grab the peg and plug it into the side hole."
       - "Fit the peg into the opening from the side."
+      - "Insert the pin sideways into the hole."
+      - "Slide the peg into the socket."
   window-open-v3:
     scripted_policy: SawyerWindowOpenV3Policy
     description: Push and open a window.
@@ -188,6 +206,7 @@ tasks:
       - "Open up that window all the way."
       - "Move the window to the open position."
       - "Make the window open."
+      - "Slide the window pane to open it."
   window-close-v3:
     scripted_policy: SawyerWindowCloseV3Policy
     description: Push and close a window.
@@ -207,6 +226,8 @@ tasks:
       - "Close up that window all the way."
       - "Move the window to the closed position."
       - "Make the window closed."
+      - "Push the window closed sideways."
+      - "Slide the window pane to close it."
   # ---------------------------------------------------------------- rest of MT50 (11-16 paraphrases each)
   assembly-v3:
     scripted_policy: SawyerAssemblyV3Policy
@@ -225,6 +246,10 @@ tasks:
       - "Lift the nut and lower it around the peg."
       - "Place the washer on the peg."
       - "Slide the ring nut down onto the post."
+      - "Place the nut on the post."
+      - "Put the washer onto the pin."
+      - "Thread the nut onto the rod."
+      - "Mount the ring on the peg."
   basketball-v3:
     scripted_policy: SawyerBasketballV3Policy
     description: Dunk the basketball into the basket.
@@ -245,6 +270,12 @@ tasks:
       - "Throw the ball into the net of the hoop."
       - "Make a basket."
       - "Score a basket with the basketball."
+      - "Drop the ball in the hoop."
+      - "Slam dunk the ball."
+      - "Score a basket."
+      - "Lift the ball and place it in the net."
+      - "Shoot a hoop."
+      - "Ball into the hoop."
   bin-picking-v3:
     scripted_policy: SawyerBinPickingV3Policy
     description: Grasp the puck from one bin and place it into another bin.
@@ -265,6 +296,9 @@ tasks:
       - "Lift the puck out of its bin and drop it into the next bin."
       - "Take the puck from the first box to the second box."
       - "Bin to bin puck transfer."
+      - "Pick the disc from one box and put it in the other box."
+      - "Move the puck to the other container."
+      - "Carry the puck across into the second bin."
   box-close-v3:
     scripted_policy: SawyerBoxCloseV3Policy
     description: Grasp the cover and close the box with it.
@@ -282,6 +316,11 @@ tasks:
       - "Can you put the cover on the box?"
       - "Pick up the lid and set it on the box."
       - "Shut the box by placing its cover on top."
+      - "Close the box with its lid."
+      - "Grab the lid and set it on the box."
+      - "Shut the box."
+      - "Place the cover on top of the container."
+      - "Lid on box."
   button-press-topdown-wall-v3:
     scripted_policy: SawyerButtonPressTopdownWallV3Policy
     description: Bypass a wall and press a button from the top.
@@ -298,6 +337,9 @@ tasks:
       - "Button from the top, wall in the way."
       - "Can you press the button down behind the wall?"
       - "Push the button down, avoiding the wall."
+      - "Go around the barrier and push the button from the top."
+      - "Top-down press of the walled-off button."
+      - "Get over the obstacle and press the button from above."
   button-press-v3:
     scripted_policy: SawyerButtonPressV3Policy
     description: Press a button from the front.
@@ -317,6 +359,12 @@ tasks:
       - "Poke the button horizontally."
       - "Press in the button."
       - "Push the front-facing button in."
+      - "Push the button from the front."
+      - "Press the forward-facing button."
+      - "Push the button in from the side facing you."
+      - "Poke the button on the front panel."
+      - "Press the button on the box from the front."
+      - "Push the front button in."
   button-press-wall-v3:
     scripted_policy: SawyerButtonPressWallV3Policy
     description: Bypass a wall and press a button from the front.
@@ -334,6 +382,10 @@ tasks:
       - "Can you push the button in behind the wall?"
       - "Front button press past a wall."
       - "Push the button in, avoiding the wall."
+      - "Press the front button behind the barrier."
+      - "Get around the obstacle and push the button in."
+      - "Go past the wall and push the forward-facing button."
+      - "Press the button horizontally, avoiding the wall."
   coffee-button-v3:
     scripted_policy: SawyerCoffeeButtonV3Policy
     description: Push a button on the coffee machine.
@@ -351,6 +403,8 @@ tasks:
       - "Can you start the coffee maker?"
       - "Push the start button of the coffee machine."
       - "Press the button to brew coffee."
+      - "Turn on the coffee maker."
+      - "Push the espresso machine button."
   coffee-pull-v3:
     scripted_policy: SawyerCoffeePullV3Policy
     description: Pull a mug from a coffee machine.
@@ -371,6 +425,11 @@ tasks:
       - "Drag the mug out to the goal."
       - "Get the mug out of the coffee machine."
       - "Pull the cup away from the spout."
+      - "Take the cup away from the coffee maker."
+      - "Draw the mug back from the machine."
+      - "Slide the cup out of the coffee maker."
+      - "Retrieve the mug from the coffee machine."
+      - "Move the coffee cup away from the machine toward you."
   coffee-push-v3:
     scripted_policy: SawyerCoffeePushV3Policy
     description: Push a mug under a coffee machine.
@@ -390,6 +449,10 @@ tasks:
       - "Shove the mug over to the coffee machine."
       - "Get the mug into the coffee machine."
       - "Push the cup under the spout."
+      - "Slide the cup under the coffee maker's spout."
+      - "Put the mug in place under the coffee machine."
+      - "Move the cup into the coffee maker."
+      - "Shove the mug under the dispenser."
   dial-turn-v3:
     scripted_policy: SawyerDialTurnV3Policy
     description: Rotate a dial 180 degrees.
@@ -410,6 +473,10 @@ tasks:
       - "Twist the knob a half rotation."
       - "Rotate the knob until it faces the opposite way."
       - "Dial rotation."
+      - "Turn the knob halfway around."
+      - "Spin the dial a half turn."
+      - "Rotate the knob 180 degrees."
+      - "Turn the dial to the opposite side."
   disassemble-v3:
     scripted_policy: SawyerDisassembleV3Policy
     description: Pick a nut out of a peg.
@@ -428,6 +495,10 @@ tasks:
       - "Pull the washer up and away from the post."
       - "Unstack the nut from the peg."
       - "Take the ring nut off the pole."
+      - "Pull the washer up off the pin."
+      - "Get the nut off the peg."
+      - "Unmount the ring from the peg."
+      - "Take the nut and peg apart."
   door-close-v3:
     scripted_policy: SawyerDoorCloseV3Policy
     description: Close a door with a revolving joint.
@@ -447,6 +518,11 @@ tasks:
       - "Push the hinged door until it closes."
       - "Swing shut the revolving door."
       - "Make the door closed."
+      - "Swing the door back shut."
+      - "Shut the hinged door."
+      - "Push the door closed all the way."
+      - "Close the open door."
+      - "Push the door back until it latches shut."
   door-lock-v3:
     scripted_policy: SawyerDoorLockV3Policy
     description: Lock the door by rotating the lock clockwise.
@@ -464,6 +540,13 @@ tasks:
       - "Turn the door's lock clockwise."
       - "Set the door lock to locked."
       - "Lock the door by turning its lock."
+      - "Secure the door by turning the lock down."
+      - "Turn the lock knob to the locked position."
+      - "Twist the door's lock shut."
+      - "Latch the door lock."
+      - "Put the door lock on."
+      - "Make sure the door is locked."
+      - "Rotate the lock so the door is secured."
   door-unlock-v3:
     scripted_policy: SawyerDoorUnlockV3Policy
     description: Unlock the door by rotating the lock counter-clockwise.
@@ -481,6 +564,14 @@ tasks:
       - "Turn the door's lock counter-clockwise."
       - "Set the door lock to unlocked."
       - "Unlock the door by turning its lock."
+      - "Release the lock on the door."
+      - "Unlatch the door."
+      - "Turn the lock knob to the unlocked position."
+      - "Twist the door's lock open."
+      - "Take the lock off the door."
+      - "Undo the door's lock."
+      - "Free the door lock by turning it up."
+      - "Disengage the lock."
   hand-insert-v3:
     scripted_policy: SawyerHandInsertV3Policy
     description: Pick up a block and insert it into a hole in the table.
@@ -516,6 +607,10 @@ tasks:
       - "Swing the tap handle to turn the water on."
       - "Start the faucet."
       - "Turn the faucet on."
+      - "Run the water."
+      - "Rotate the tap handle to open it."
+      - "Turn the water on at the faucet."
+      - "Open the tap by twisting it left."
   faucet-close-v3:
     scripted_policy: SawyerFaucetCloseV3Policy
     description: Turn the faucet off by rotating it clockwise.
@@ -533,6 +628,9 @@ tasks:
       - "Swing the tap handle to turn the water off."
       - "Stop the faucet."
       - "Turn the faucet off."
+      - "Shut the faucet off."
+      - "Rotate the tap handle to close it."
+      - "Twist the tap closed to the right."
   hammer-v3:
     scripted_policy: SawyerHammerV3Policy
     description: Hammer a nail into the wall.
@@ -549,6 +647,7 @@ tasks:
       - "Can you pound the nail into the wall?"
       - "Nail: hammer it in."
       - "Strike the nail with the hammer."
+      - "Hammer the peg into the board."
   handle-press-side-v3:
     scripted_policy: SawyerHandlePressSideV3Policy
     description: Press a handle down from the side.
@@ -584,6 +683,7 @@ tasks:
       - "Push the handle downward."
       - "Press the handle all the way."
       - "Handle down."
+      - "Push down the handle from above."
   handle-pull-side-v3:
     scripted_policy: SawyerHandlePullSideV3Policy
     description: Pull a handle up from the side.
@@ -601,6 +701,8 @@ tasks:
       - "Pull the sideways handle upward."
       - "Lift the handle mounted sideways."
       - "Side handle up."
+      - "Raise the handle, approaching from the side."
+      - "Pull up on the sideways handle."
   handle-pull-v3:
     scripted_policy: SawyerHandlePullV3Policy
     description: Pull a handle up.
@@ -618,6 +720,7 @@ tasks:
       - "Pull the handle upward."
       - "Lift the handle all the way."
       - "Handle up."
+      - "Pull the handle upward from the front."
   lever-pull-v3:
     scripted_policy: SawyerLeverPullV3Policy
     description: Pull a lever up 90 degrees.
@@ -635,6 +738,8 @@ tasks:
       - "Lift the lever arm up."
       - "Can you pull the lever?"
       - "Rotate the lever up to vertical."
+      - "Flip the lever up."
+      - "Pull up on the lever until it is vertical."
   pick-place-wall-v3:
     scripted_policy: SawyerPickPlaceWallV3Policy
     description: Pick up a puck, bypass a wall and place the puck at a goal.
@@ -654,6 +759,9 @@ tasks:
       - "Grab the puck, avoid the wall, set it at the goal."
       - "Move the puck over the wall by carrying it."
       - "Pick and place past a wall."
+      - "Carry the puck past the barrier to the target."
+      - "Pick up the disc and place it behind the wall at the goal."
+      - "Pick and place the puck around the obstacle."
   pick-out-of-hole-v3:
     scripted_policy: SawyerPickOutOfHoleV3Policy
     description: Pick up a puck from a hole.
@@ -671,6 +779,7 @@ tasks:
       - "Reach down into the hole and pick up the puck."
       - "Remove the puck from the hole."
       - "Pick the puck from the hole to the goal."
+      - "Retrieve the puck from the pit."
   plate-slide-v3:
     scripted_policy: SawyerPlateSlideV3Policy
     description: Slide a plate into a cabinet.
@@ -688,6 +797,8 @@ tasks:
       - "Push the plate away from you into the cabinet."
       - "Slot the plate into the cabinet."
       - "Plate in."
+      - "Shove the dish into the cabinet from the front."
+      - "Put the plate into the cabinet by sliding it away from you."
   plate-slide-side-v3:
     scripted_policy: SawyerPlateSlideSideV3Policy
     description: Slide a plate sideways into a cabinet.
@@ -705,6 +816,8 @@ tasks:
       - "Push the plate in from the side."
       - "Slot the plate into the cabinet sideways."
       - "Plate in sideways."
+      - "Slide the plate in laterally."
+      - "Move the plate sideways until it is in the cabinet."
   plate-slide-back-v3:
     scripted_policy: SawyerPlateSlideBackV3Policy
     description: Slide a plate out of a cabinet back toward the robot.
@@ -723,6 +836,7 @@ tasks:
       - "Pull the plate toward you from the cabinet."
       - "Remove the plate from the cabinet."
       - "Plate out."
+      - "Slide the dish back out of the cabinet."
   plate-slide-back-side-v3:
     scripted_policy: SawyerPlateSlideBackSideV3Policy
     description: Slide a plate sideways out of a cabinet.
@@ -738,6 +852,8 @@ tasks:
       - "Plate out of the side cabinet."
       - "Remove the plate sideways from the cabinet."
       - "Plate out sideways."
+      - "Take the plate out of the cabinet sideways."
+      - "Move the plate laterally out of the cabinet."
   peg-unplug-side-v3:
     scripted_policy: SawyerPegUnplugSideV3Policy
     description: Unplug a peg sideways.
@@ -758,6 +874,9 @@ tasks:
       - "Grab the peg and pull it out horizontally."
       - "Extract the peg from the hole."
       - "Pull out the plugged peg."
+      - "Remove the pin from the side hole."
+      - "Take the peg out of its socket."
+      - "Pull the plug out sideways."
   soccer-v3:
     scripted_policy: SawyerSoccerV3Policy
     description: Kick a soccer ball into the goal.
@@ -777,6 +896,8 @@ tasks:
       - "Shoot the soccer ball at the net."
       - "Put the football in the goal."
       - "Kick the soccer ball."
+      - "Push the football into the goal."
+      - "Shoot the soccer ball into the net."
   stick-push-v3:
     scripted_policy: SawyerStickPushV3Policy
     description: Grasp a stick and push a container with it.
@@ -793,6 +914,9 @@ tasks:
       - "Can you push the container using the stick?"
       - "Pick up the stick and push the bottle to the goal."
       - "Stick: push the container."
+      - "Take the stick and shove the box away."
+      - "Grab the tool and push the thermos with it."
+      - "Push the container away using a stick."
   stick-pull-v3:
     scripted_policy: SawyerStickPullV3Policy
     description: Grasp a stick and pull a container with it.
@@ -809,6 +933,9 @@ tasks:
       - "Can you pull the container using the stick?"
       - "Pick up the stick and pull the bottle to the goal."
       - "Stick: pull the container."
+      - "Take the stick and drag the box back."
+      - "Grab the tool and pull the thermos with it."
+      - "Pull the container in using a stick."
   push-wall-v3:
     scripted_policy: SawyerPushWallV3Policy
     description: Bypass a wall and push a puck to a goal.
@@ -826,6 +953,9 @@ tasks:
       - "Push the puck to the goal, avoiding the wall."
       - "Can you push the puck around the wall?"
       - "Push past a wall."
+      - "Slide the puck past the barrier to the target."
+      - "Push the disc around the obstacle to the goal."
+      - "Go around the wall and push the puck to the target."
   push-back-v3:
     scripted_policy: SawyerPushBackV3Policy
     description: Pull a block back toward the robot to a goal.
@@ -845,6 +975,7 @@ tasks:
       - "Bring the block back to the target."
       - "Pull the cube back to the goal."
       - "Move the block back toward the robot."
+      - "Pull the cube backward to the target."
   reach-wall-v3:
     scripted_policy: SawyerReachWallV3Policy
     description: Bypass a wall and reach a goal position.
@@ -862,6 +993,9 @@ tasks:
       - "Get the hand to the goal, avoiding the wall."
       - "Reach over a wall."
       - "Go past the wall to the goal position."
+      - "Move the gripper around the barrier to the target."
+      - "Reach past the obstacle to the goal."
+      - "Get your hand to the target on the other side of the wall."
   shelf-place-v3:
     scripted_policy: SawyerShelfPlaceV3Policy
     description: Pick and place a block onto a shelf.
@@ -878,6 +1012,7 @@ tasks:
       - "Can you set the block on the shelf?"
       - "Move the block up to the shelf."
       - "Shelf the block."
+      - "Lift the block and put it on the shelf."
   sweep-into-v3:
     scripted_policy: SawyerSweepIntoV3Policy
     description: Sweep a block into a hole in the table.
@@ -897,6 +1032,7 @@ tasks:
       - "Brush the block along the table into the hole."
       - "Sweep the cube into the opening."
       - "Sweep into the hole."
+      - "Slide the block into the opening in the table."
   sweep-v3:
     scripted_policy: SawyerSweepV3Policy
     description: Sweep a block off the table.
@@ -915,6 +1051,8 @@ tasks:
       - "Can you sweep the block off?"
       - "Brush the block off the edge of the table."
       - "Sweep off the table."
+      - "Push the cube off the table's edge."
+      - "Knock the block off the table."
   # ---------------------------------------------------------------- T-maze (lexpol.tmaze)
   tmaze-blue:
     scripted_policy: null
