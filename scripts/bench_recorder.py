@@ -172,5 +172,6 @@ def main() -> None:
         print("rate with the recorder, batch " + ", ".join(
             f"{first:g} / {b:g} = {means[first] / means[b]:.2f}" for b in periods[1:]))
 
+
 if __name__ == "__main__":
     main()

@@ -37,5 +37,6 @@ def main() -> None:
         for task, text, got in misses:
             print(f"  {task:28s} {text!r} -> {got}")
 
+
 if __name__ == "__main__":
     main()

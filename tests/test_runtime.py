@@ -4,12 +4,12 @@ over real DDS (one private domain per run)."""
 
 from __future__ import annotations
 
-import threading
 import time
 
 import pytest
 from lexpol_nodes.runtime import (
     EXECUTOR_ENV,
+    BackgroundNode,
     FastSubscriptionExecutor,
     make_executor,
     use_private_domain,
@@ -27,37 +27,6 @@ from std_msgs.msg import String  # noqa: E402
 DEEP = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 
 
-class Spun:
-    """A node in its own context, spun in a thread by the executor ``make_executor`` picks."""
-
-    def __init__(self, name: str, fast: bool = True) -> None:
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx)
-        self.node = rclpy.create_node(name, context=self.ctx)
-        self.node.fast_subscriptions = fast
-        self.received: list[str] = []
-        self.ticks = 0
-
-    def start(self):
-        self.executor = make_executor(self.node)
-        self.executor.add_node(self.node)
-        self.stop = threading.Event()
-        self.thread = threading.Thread(target=self._spin, daemon=True)
-        self.thread.start()
-        return self.executor
-
-    def _spin(self) -> None:
-        while not self.stop.is_set():
-            self.executor.spin_once(timeout_sec=0.05)
-
-    def close(self) -> None:
-        self.stop.set()
-        self.thread.join(timeout=10)
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.ctx)
-
-
 def wait_for(cond, timeout: float, what: str) -> None:
     end = time.monotonic() + timeout
     while not cond():
@@ -67,7 +36,7 @@ def wait_for(cond, timeout: float, what: str) -> None:
 
 @pytest.fixture
 def talker():
-    t = Spun("talker", fast=False)
+    t = BackgroundNode("talker")
     pub = t.node.create_publisher(String, "chatter", DEEP)
     t.start()
     yield t, pub
@@ -76,26 +45,23 @@ def talker():
 
 def test_fast_executor_delivers_in_order_fires_timers_and_answers_parameters(talker):
     t, pub = talker
-    listener = Spun("listener")
+    listener = BackgroundNode("listener", fast_subscriptions=True)
     listener.node.declare_parameter("gain", 1.0)
-    listener.node.create_subscription(String, "chatter",
-                                      lambda m: listener.received.append(m.data), DEEP)
-
-    def tick() -> None:
-        listener.ticks += 1
-
-    listener.node.create_timer(0.01, tick)
-    assert isinstance(listener.start(), FastSubscriptionExecutor)
+    received: list[str] = []
+    ticks: list[float] = []
+    listener.node.create_subscription(String, "chatter", lambda m: received.append(m.data), DEEP)
+    listener.node.create_timer(0.01, lambda: ticks.append(time.monotonic()))
+    assert isinstance(listener.start().executor, FastSubscriptionExecutor)
     try:
         wait_for(lambda: pub.get_subscription_count() >= 1, 30, "discovery")
         t0 = time.monotonic()
         for i in range(300):
             pub.publish(String(data=str(i)))
             time.sleep(0.001)
-        wait_for(lambda: len(listener.received) == 300, 30, "all 300 messages")
-        assert listener.received == [str(i) for i in range(300)]
+        wait_for(lambda: len(received) == 300, 30, "all 300 messages")
+        assert received == [str(i) for i in range(300)]
         # a 100 Hz timer keeps firing while messages flow (its callbacks go the ordinary way)
-        assert listener.ticks >= 0.5 * 100 * (time.monotonic() - t0)
+        assert len(ticks) >= 0.5 * 100 * (time.monotonic() - t0)
 
         client = AsyncParameterClient(t.node, "listener")
         assert client.wait_for_services(timeout_sec=30)
@@ -111,12 +77,13 @@ def test_fast_executor_picks_up_a_subscription_created_later(talker):
     """A node with no subscription at first (the recorder before discovery) waits the ordinary
     way, then takes the fast path for one created in a timer callback."""
     t, pub = talker
-    listener = Spun("late_listener")
+    listener = BackgroundNode("late_listener", fast_subscriptions=True)
+    received: list[str] = []
 
     def subscribe() -> None:
         if not list(listener.node.subscriptions):
             listener.node.create_subscription(
-                String, "chatter", lambda m: listener.received.append(m.data), DEEP)
+                String, "chatter", lambda m: received.append(m.data), DEEP)
 
     listener.node.create_timer(0.2, subscribe)
     listener.start()
@@ -124,8 +91,8 @@ def test_fast_executor_picks_up_a_subscription_created_later(talker):
         wait_for(lambda: pub.get_subscription_count() >= 1, 30, "the late subscription")
         for i in range(50):
             pub.publish(String(data=str(i)))
-        wait_for(lambda: len(listener.received) == 50, 30, "all 50 messages")
-        assert listener.received == [str(i) for i in range(50)]
+        wait_for(lambda: len(received) == 50, 30, "all 50 messages")
+        assert received == [str(i) for i in range(50)]
     finally:
         listener.close()
 
@@ -137,7 +104,7 @@ def test_a_batching_node_wakes_once_per_period_and_takes_everything_in_order(tal
 
     t, pub = talker
     other = t.node.create_publisher(String, "chatter2", DEEP)
-    listener = Spun("batcher")
+    listener = BackgroundNode("batcher", fast_subscriptions=True)
     listener.node.batch_period_s = 0.1
     calls: list[tuple[float, str]] = []
     for topic in ("chatter", "chatter2"):
@@ -162,8 +129,7 @@ def test_a_batching_node_wakes_once_per_period_and_takes_everything_in_order(tal
         wakes = 1 + sum(b - a > 0.005 for (a, _), (b, _) in zip(calls, calls[1:], strict=False))
         assert wakes <= publishing_s / 0.1 + 2, (wakes, publishing_s)
 
-        listener.stop.set()  # stop spinning: what arrives now waits in the subscriptions
-        listener.thread.join(timeout=10)
+        listener.pause()  # what arrives now waits in the subscriptions
         for i in range(200, 210):
             pub.publish(String(data=str(i)))
         time.sleep(0.5)

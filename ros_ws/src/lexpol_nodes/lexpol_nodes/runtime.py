@@ -19,6 +19,8 @@ subscription.
 from __future__ import annotations
 
 import ctypes
+import functools
+import itertools
 import os
 import signal
 import threading
@@ -154,11 +156,8 @@ def _take(subs: list[Subscription], most: int | None) -> list[tuple[Subscription
     """Up to ``most`` messages (None: all) from each subscription, whose handles are held."""
     taken = []
     for sub in subs:
-        for _ in range(most or 1_000_000):
-            msg_info = sub.handle.take_message(sub.msg_type, sub.raw)
-            if msg_info is None:
-                break
-            taken.append((sub, msg_info))
+        take = functools.partial(sub.handle.take_message, sub.msg_type, sub.raw)
+        taken += [(sub, info) for info in itertools.islice(iter(take, None), most)]
     if most is None:
         taken.sort(key=lambda t: t[1][1]["received_timestamp"])
     return taken
@@ -237,27 +236,32 @@ def run_node(make: Callable[[], Node], cleanup: Callable[[Node], None] | None = 
 
 
 class BackgroundNode:
-    """A node in a context of its own, spun by a SingleThreadedExecutor in a daemon thread: a
-    probe for benchmarks and tests, whose main thread sleeps or waits on processes meanwhile.
-    ``close`` stops the thread and joins it before the executor, node and context go (an
-    executor shut down under a thread still in ``spin`` once spun on hot, holding up the
-    benchmark's exit).
+    """A node in a context of its own, spun in a daemon thread: a probe for benchmarks and
+    tests, whose main thread sleeps or waits on processes meanwhile. It spins on the executor
+    :func:`make_executor` picks, made at :meth:`start` (the fast one serves the subscriptions the
+    node has by then). ``close`` stops the thread and joins it before the executor, node and
+    context go (an executor shut down under a thread still in ``spin`` once spun on hot, holding
+    up the benchmark's exit).
 
     :param name: the node's name.
     :param namespace: the node's namespace (``""``: none).
+    :param fast_subscriptions: spin on :class:`FastSubscriptionExecutor` (else a
+        SingleThreadedExecutor).
     """
 
-    def __init__(self, name: str, namespace: str = "") -> None:
+    def __init__(self, name: str, namespace: str = "", fast_subscriptions: bool = False) -> None:
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
         self.node = rclpy.create_node(name, context=self.context, namespace=namespace or None)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
+        self.node.fast_subscriptions = fast_subscriptions
+        self.executor: SingleThreadedExecutor | None = None
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._spin, daemon=True)
 
     def start(self) -> BackgroundNode:
         """Start spinning (create the subscriptions first, so that nothing is missed)."""
+        self.executor = make_executor(self.node)
+        self.executor.add_node(self.node)
         self._thread.start()
         return self
 
@@ -268,10 +272,15 @@ class BackgroundNode:
             except (ExternalShutdownException, InvalidHandle):
                 return
 
-    def close(self) -> None:
+    def pause(self) -> None:
+        """Stop spinning: messages arriving from now on wait in the subscriptions."""
         self._stop.set()
         if self._thread.is_alive():
             self._thread.join(timeout=10)
-        self.executor.shutdown()
+
+    def close(self) -> None:
+        self.pause()
+        if self.executor is not None:
+            self.executor.shutdown()
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
