@@ -67,7 +67,7 @@ bench: setup
 	$(PY) scripts/bench_core.py
 
 bench-graph: setup
-	$(ROS) python scripts/bench_graph.py --executors fast single
+	$(ROS) python scripts/bench_graph.py --executors fast single --pairs 3
 
 ## Task strings at 20 Hz (half of them bad) for 45 s through the graph: actions/s before and during.
 bench-storm: setup

@@ -8,6 +8,9 @@
 With ``--executors fast single`` (``make bench-graph``) the ROS side runs twice, its nodes on
 lexpol's FastSubscriptionExecutor and on rclpy's SingleThreadedExecutor; with ``--clock-rates 100
 0`` once per simulator clock_rate_hz. With two ROS runs the ratio of their rates is printed.
+With ``--pairs N`` each ROS run is paired with an in-process run just before it, N times over,
+and each pair's ratio and their median are printed: on a machine whose speed drifts, a ratio of
+neighbours in time says more than one of two runs minutes apart.
 Same scene (drawer-open, committed MT10 bundle), same episode handling. Run with the ROS env
 sourced. The load average is printed: other work skews both sides.
 """
@@ -109,25 +112,39 @@ def main() -> None:
                    help="the nodes' executor (LEXPOL_EXECUTOR) for each ROS run")
     p.add_argument("--clock-rates", nargs="+", type=float, default=[100.0], metavar="HZ",
                    help="the simulator's clock_rate_hz for each ROS run (0: /clock every step)")
+    p.add_argument("--pairs", type=int, default=1, metavar="N",
+                   help="in-process and ROS windows alternated N times per ROS run (median "
+                   "ratio printed)")
     args = p.parse_args()
+    if args.pairs < 1:
+        p.error("--pairs must be at least 1")
     print(f"load average {os.getloadavg()[0]:.2f}; scene from {TEXT!r}; window {args.seconds} s")
-    local = in_process(args.bundle, args.seconds)
     rates = {}
     for executor in args.executors:
         os.environ[EXECUTOR_ENV] = executor  # the graph's nodes inherit it
         for clock in args.clock_rates:
             label = f"{executor} executor, /clock {'every step' if clock == 0 else f'{clock:g} Hz'}"
-            ros, lat, n = through_ros(args.bundle, args.seconds, {"clock_rate_hz": clock})
-            rates[label] = ros
-            print(f"[{label}] lockstep steps/s: through ROS {ros:7.1f}   in-process {local:7.1f}"
-                  f"   ratio ROS/in-process = {ros / local:.2f} (goal >= 0.5)")
+            ratios, ros_rates, lat = [], [], []
+            for _ in range(args.pairs):
+                local = in_process(args.bundle, args.seconds)
+                ros, pair_lat, _ = through_ros(args.bundle, args.seconds, {"clock_rate_hz": clock})
+                ratios.append(ros / local)
+                ros_rates.append(ros)
+                lat.append(pair_lat)
+                print(f"[{label}] lockstep steps/s: through ROS {ros:7.1f}   in-process "
+                      f"{local:7.1f}   ratio ROS/in-process = {ros / local:.2f} (goal >= 0.5)")
+            if args.pairs > 1:
+                print(f"[{label}] median ratio over {args.pairs} pairs = "
+                      f"{np.median(ratios):.2f} (goal >= 0.5); per pair "
+                      + ", ".join(f"{r:.2f}" for r in ratios))
+            rates[label] = float(np.median(ros_rates))
+            lat = np.concatenate(lat)
             p50, p99 = np.percentile(lat * 1e3, [50, 99])
             print(f"[{label}] observation-to-action latency over {len(lat)} actions: "
                   f"p50 {p50:.2f} ms, p99 {p99:.2f} ms (goal p99 <= 2 ms)")
     if len(rates) == 2:
         (a, ra), (b, rb) = rates.items()
         print(f"lockstep rate [{a}] / [{b}] = {ra / rb:.2f}")
-
 
 if __name__ == "__main__":
     main()
