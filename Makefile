@@ -43,13 +43,18 @@ mt50-distilled: setup
 	.venv/bin/lexpol distill training/lexpol/configs/mt50-distilled.yaml --bundle training/bundles/mt50-distilled
 	.venv/bin/lexpol eval training/bundles/mt50-distilled --seeds 100 101 102 --gate-plot training/results/mt50-distilled/gate.png --report training/results/mt50-distilled/report.json
 
-## Residual SAC over the MT50 scripted gate on the four tasks with the weakest teachers (~80 min
-## on one thread), then before/after on unseen env seeds.
+## Residual SAC on the four MT50 tasks with the weakest teachers, over the MT50 scripted gate (~80
+## min on one thread) and over each task's own controller (~60 min), each with before/after on
+## unseen env seeds.
 MT50_WEAKEST := bin-picking-v3,disassemble-v3,push-back-v3,shelf-place-v3
 mt50-residual: setup
 	.venv/bin/lexpol train training/lexpol/configs/mt50-residual-weakest.yaml --threads 1 --bundle training/bundles/mt50-residual-weakest
-	.venv/bin/lexpol eval training/bundles/mt50-scripted-gate --benchmark $(MT50_WEAKEST) --seeds 100 101 102 103 104 --episodes 10 --ceiling --report training/results/mt50-residual-weakest/eval-teacher-and-gate.json
+	.venv/bin/lexpol eval training/bundles/mt50-residual-weakest/base --benchmark $(MT50_WEAKEST) --seeds 100 101 102 103 104 --episodes 10 --ceiling --report training/results/mt50-residual-weakest/eval-teacher-and-gate.json
 	.venv/bin/lexpol eval training/bundles/mt50-residual-weakest --benchmark $(MT50_WEAKEST) --seeds 100 101 102 103 104 --episodes 10 --report training/results/mt50-residual-weakest/eval-after.json
+	.venv/bin/lexpol train training/lexpol/configs/mt50-own-weakest.yaml --bundle training/bundles/mt50-own-weakest
+	.venv/bin/lexpol train training/lexpol/configs/mt50-residual-own-weakest.yaml --threads 1
+	.venv/bin/lexpol eval runs/mt50-residual-own-weakest/bundle/base --benchmark $(MT50_WEAKEST) --seeds 100 101 102 103 104 --episodes 10 --ceiling --report training/results/mt50-residual-own-weakest/eval-teacher.json
+	.venv/bin/lexpol eval runs/mt50-residual-own-weakest/bundle --benchmark $(MT50_WEAKEST) --seeds 100 101 102 103 104 --episodes 10 --report training/results/mt50-residual-own-weakest/eval-after.json
 
 ## The paper's MT10 100k comparison: every method and seed, resumable (days of CPU). Runs live in
 ## $$LEXPOL_RUNS (else runs/); each completed run's small files go to training/results/mt10-100k.
