@@ -146,5 +146,6 @@ def main() -> None:
         (a, ra), (b, rb) = rates.items()
         print(f"lockstep rate [{a}] / [{b}] = {ra / rb:.2f}")
 
+
 if __name__ == "__main__":
     main()
