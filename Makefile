@@ -52,7 +52,9 @@ mt50-residual: setup
 	.venv/bin/lexpol eval training/bundles/mt50-residual-weakest/base --benchmark $(MT50_WEAKEST) --seeds 100 101 102 103 104 --episodes 10 --ceiling --report training/results/mt50-residual-weakest/eval-teacher-and-gate.json
 	.venv/bin/lexpol eval training/bundles/mt50-residual-weakest --benchmark $(MT50_WEAKEST) --seeds 100 101 102 103 104 --episodes 10 --report training/results/mt50-residual-weakest/eval-after.json
 	.venv/bin/lexpol train training/lexpol/configs/mt50-own-weakest.yaml --bundle training/bundles/mt50-own-weakest
+	cp runs/mt50-own-weakest/bandit.csv runs/mt50-own-weakest/curve.csv runs/mt50-own-weakest/curve.png runs/mt50-own-weakest/summary.json training/results/mt50-own-weakest/
 	.venv/bin/lexpol train training/lexpol/configs/mt50-residual-own-weakest.yaml --threads 1
+	cp runs/mt50-residual-own-weakest/curve.csv runs/mt50-residual-own-weakest/curve.png runs/mt50-residual-own-weakest/summary.json training/results/mt50-residual-own-weakest/
 	.venv/bin/lexpol eval runs/mt50-residual-own-weakest/bundle/base --benchmark $(MT50_WEAKEST) --seeds 100 101 102 103 104 --episodes 10 --ceiling --report training/results/mt50-residual-own-weakest/eval-teacher.json
 	.venv/bin/lexpol eval runs/mt50-residual-own-weakest/bundle --benchmark $(MT50_WEAKEST) --seeds 100 101 102 103 104 --episodes 10 --report training/results/mt50-residual-own-weakest/eval-after.json
 
