@@ -60,5 +60,13 @@ class Probe:
                 raise AssertionError(f"timed out after {timeout} s waiting for {what}")
             time.sleep(0.02)
 
+    def endpoints(self, kind: str, topic: str) -> set[bytes]:
+        """The ids of the ``kind`` ("readers" or "writers") of ``topic`` this probe has
+        discovered. A SIGKILLed node's stay in discovery until their lease runs out, so its
+        respawn shows as an id not seen before the kill, not as a count."""
+        info = {"readers": self.node.get_subscriptions_info_by_topic,
+                "writers": self.node.get_publishers_info_by_topic}[kind](topic)
+        return {bytes(i.endpoint_gid) for i in info}
+
     def close(self) -> None:
         self.spun.close()

@@ -456,6 +456,7 @@ def test_a_respawned_recorder_continues_its_bag_and_loses_nothing_flushed(tmp_pa
     closed bag holds every observation older than the flush period before the kill."""
     graph, probe = _recording_graph(tmp_path, "crash")
     try:
+        readers = probe.endpoints("readers", "/observation")
         recorder, t_ready, t_kill = _sigkill_the_recorder_mid_episode(graph, probe)
 
         def respawned() -> bool:
@@ -463,8 +464,8 @@ def test_a_respawned_recorder_continues_its_bag_and_loses_nothing_flushed(tmp_pa
             return graph.procs[graph.names.index("recorder_node")] is not recorder
 
         probe.spin_until(respawned, 10, "the recorder's respawn")
-        probe.spin_until(lambda: probe.node.count_subscribers("/observation") >= 3, 60,
-                         "the respawned recorder")
+        probe.spin_until(lambda: probe.endpoints("readers", "/observation") - readers, 60,
+                         "the respawned recorder's reader")
         time.sleep(1.0)  # this probe sees the recorder's reader before the simulator matches it
         n = len(probe.observations)
         probe.spin_until(lambda: len(probe.observations) > n + 200, 30, "more observations")

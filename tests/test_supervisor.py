@@ -117,12 +117,15 @@ def test_a_killed_context_or_simulator_is_respawned_and_the_graph_serves_on(supe
     probe.spin_until(lambda: any(o.task == "drawer-open-v3" and o.step > 5
                                  for _, o in probe.observations), 60, "the drawer episode")
     killed = _children(proc.pid)[victim]
+    # the victim's new endpoint: the context node reads task strings, the simulator writes
+    # observations (the killed one's endpoint stays discovered a while, so a count would pass)
+    kind, topic = {"context_node": ("readers", "/task_description"),
+                   "simulator_node": ("writers", "/observation")}[victim]
+    before = probe.endpoints(kind, topic)
     os.kill(killed, signal.SIGKILL)
     probe.spin_until(lambda: f"{victim} respawned" in log.read_text(), 30, "the respawn")
     probe.spin_until(lambda: _children(proc.pid).get(victim, killed) != killed
-                     and probe.node.count_subscribers("/task_description") > 0
-                     and probe.node.count_publishers("/observation") > 0, 90,
-                     f"the new {victim}")
+                     and probe.endpoints(kind, topic) - before, 90, f"the new {victim}")
     n = len(probe.observations)
     publish_from_another_process("Shut the window.")
     probe.spin_until(lambda: any(o.task == "window-close-v3" and o.step > 5
