@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from lexpol.catalogue import UnknownTaskError
-from lexpol.envs import make_single_env, make_vector_env, step_success
+from lexpol.envs import make_single_env, make_vector_env, rewind, rewind_point, step_success
 from lexpol.experts import ScriptedExperts
 from lexpol.spaces import InvalidObservationError, check_observation
 
@@ -26,6 +26,29 @@ def test_success_is_read_on_the_autoreset_step():
             break
     assert finished.all()
     envs.close()
+
+
+def test_a_rewound_env_replays_its_episodes_step_for_step():
+    """After rewind, the scripted controllers see the same goals and states as a fresh env of
+    the seed (through an auto-reset), though other episodes ran in between."""
+    envs = make_vector_env("push-v3,reach-v3", seed=3)
+    experts = ScriptedExperts(["push-v3", "reach-v3"])
+    start = rewind_point(envs)
+
+    def roll() -> np.ndarray:
+        obs, _ = envs.reset()
+        seen = [obs]
+        for _ in range(160):  # past the 150-step auto-reset into the next episode
+            obs = envs.step(experts.actions(obs, which=np.array([0, 1])))[0]
+            seen.append(obs)
+        return np.array(seen)
+
+    first, later = roll(), roll()
+    rewind(envs, start)
+    again = roll()
+    envs.close()
+    assert not np.array_equal(first[0], later[0])  # without rewind: other goals
+    np.testing.assert_array_equal(first, again)
 
 
 def test_episodes_are_150_steps_and_goals_can_be_fixed():

@@ -14,7 +14,7 @@ import numpy as np
 from lexpol.bundle import BundleError, GatedPolicy, load_bundle
 from lexpol.catalogue import load_catalogue, load_heldout, read_task_texts
 from lexpol.encoder import TextEncoder
-from lexpol.envs import make_vector_env, vector_task_names
+from lexpol.envs import make_vector_env, rewind, rewind_point, vector_task_names
 from lexpol.evaluation import evaluate, mean_stderr
 from lexpol.routing import (
     expert_task_matrix,
@@ -73,7 +73,9 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
         n_phr = min(len(v) for v in phrasings.values())
         for seed in seeds:
             envs = make_vector_env(bench, seed=seed, terminate_on_success=True)
+            start = rewind_point(envs)
             for j in range(n_phr):
+                rewind(envs, start)  # every phrasing on the canonical texts' episodes
                 ctx = encoder.encode([phrasings[t][j] for t in tasks])
                 result = evaluate(lambda o, c=ctx: policy.act(o, c).action, envs, episodes)
                 scores.append(result.mean)
@@ -152,6 +154,9 @@ def evaluate_texts(path: str | Path, texts: str | Path, seeds: Sequence[int] = (
     """Success of every ``task<TAB>text`` line of ``texts``: its task driven by that text, on
     the bundle's task set (one vector env per seed). Lines are evaluated in rounds: round ``j``
     gives every task its ``j``-th line (tasks without one run their canonical text, not counted).
+    Every round runs the episodes a fresh env of that seed starts with, those the canonical
+    evaluation (``lexpol eval`` without ``--texts``) runs: a line's success differs from its
+    task's canonical success only by the text.
     """
     policy, encoder = load_served(path)
     catalogue = load_catalogue()
@@ -164,7 +169,9 @@ def evaluate_texts(path: str | Path, texts: str | Path, seeds: Sequence[int] = (
     success = [[] for _ in pairs]
     for seed in seeds:
         envs = make_vector_env(catalogue.benchmark_of(tasks), seed=seed, terminate_on_success=True)
+        start = rewind_point(envs)
         for j in range(rounds):
+            rewind(envs, start)
             lines = [by_task[t][j] if j < len(by_task[t]) else None for t in tasks]
             ctx = encoder.encode([pairs[i][1] if i is not None else catalogue.task(t).description
                                   for t, i in zip(tasks, lines, strict=True)])

@@ -20,6 +20,8 @@ __all__ = [
     "EPISODE_STEPS",
     "make_single_env",
     "make_vector_env",
+    "rewind",
+    "rewind_point",
     "step_success",
     "vector_task_names",
 ]
@@ -35,6 +37,18 @@ seed at all (``None if not seed``), so every process would draw other goals."""
 # every step; the observations are fine, the declared space is not (don't normalise with it).
 warnings.filterwarnings("ignore", message=".*Box observation space maximum and minimum.*")
 warnings.filterwarnings("ignore", message=".*is not within the observation space.*")
+
+
+def rewind_point(envs: gym.vector.VectorEnv) -> tuple:
+    """Every sub-env's random state (MetaWorld's env checkpoint). After :func:`rewind` to it,
+    the next reset and every episode after it are the ones that followed this point, step for
+    step: two policies evaluated from one point see the same goals and initial states."""
+    return tuple(envs.call("get_checkpoint"))
+
+
+def rewind(envs: gym.vector.VectorEnv, point: tuple) -> None:
+    """Restore the random state :func:`rewind_point` took (see there)."""
+    envs.call("load_checkpoint", list(point))
 
 
 def _register() -> None:
