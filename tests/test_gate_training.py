@@ -36,12 +36,14 @@ def test_gate_weight_moves_onto_a_solving_expert(tmp_path, mt10, encoder):
     assert (tmp_path / "run" / "curve.csv").is_file() and (tmp_path / "run" / "curve.png").is_file()
 
 
-def test_ucb_tries_every_expert_then_routes_each_task_to_a_solver(tmp_path, mt10, encoder):
+@pytest.mark.parametrize("fit", [{"fit": "adam"}, {"fit": "l2", "gate_hidden": ()}],
+                         ids=["adam", "l2"])
+def test_ucb_tries_every_expert_then_routes_each_task_to_a_solver(tmp_path, mt10, encoder, fit):
     # pick-place: only its own controller solves it (push's gets 0.6); reach: three do.
     tasks = ["pick-place-v3", "reach-v3"]
     cfg = GateTrainConfig(benchmark=",".join(tasks), expert_tasks=mt10, exploration="ucb",
                           episodes_per_task=20, batch_episodes=2, eval_every=1000,
-                          eval_episodes=1, out_dir=str(tmp_path / "run"))
+                          eval_episodes=1, out_dir=str(tmp_path / "run"), **fit)
     train_gate(cfg, progress=False)
     rows = [line.split(",") for line in (tmp_path / "run" / "bandit.csv").read_text().split()[1:]]
     for task in tasks:
@@ -76,3 +78,8 @@ def test_bandit_tries_untried_experts_first_and_breaks_ties_by_trials():
 def test_unknown_exploration_is_refused_by_name(tmp_path):
     with pytest.raises(ValueError, match="exploration must be"):
         train_gate(GateTrainConfig(exploration="greedy", out_dir=str(tmp_path)), progress=False)
+    with pytest.raises(ValueError, match="fit must be 'adam' or 'l2', not 'sgd'"):
+        train_gate(GateTrainConfig(fit="sgd", out_dir=str(tmp_path)), progress=False)
+    with pytest.raises(ValueError, match=r"gate_hidden: \[\].*gate_hidden \[50, 50\]"):
+        train_gate(GateTrainConfig(fit="l2", exploration="ucb", out_dir=str(tmp_path)),
+                   progress=False)

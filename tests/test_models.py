@@ -43,6 +43,35 @@ def test_gate_with_state_requires_state():
         gate(torch.randn(2, 384))
 
 
+def test_linear_gate_fit_is_the_penalised_regression_times_sharpen():
+    """fit_linear: the penalised optimum (its gradient vanishes) on standardised contexts, every
+    training context on its label, logits scaled by sharpen; MLP gates are refused."""
+    from lexpol.models import fit_softmax_regression
+
+    g = torch.Generator().manual_seed(0)
+    centres = 3 * torch.randn(4, 16, generator=g)
+    label = torch.arange(4).repeat_interleave(10)
+    ctx = centres[label] + 0.5 * torch.randn(40, 16, generator=g)
+    gates = []
+    for sharpen in (1.0, 30.0):
+        gate = GatingNetwork(16, 4, hidden=())
+        gate.fit_normalizer(ctx)
+        gate.fit_linear(ctx, label, l2=1e-3, sharpen=sharpen)
+        gates.append(gate)
+    z = gates[0].normalize_context(ctx)
+    torch.testing.assert_close(gates[1].logits(ctx), 30 * gates[0].logits(ctx), rtol=1e-5,
+                               atol=1e-4)
+    weights = gates[1](ctx)
+    assert (weights.argmax(1) == label).all() and weights.max(1).values.min() > 0.99
+    assert gates[0](ctx).max(1).values.mean() < weights.max(1).values.mean()
+    w, b = (x.requires_grad_() for x in fit_softmax_regression(z, label, 4, 1e-3))
+    loss = torch.nn.functional.cross_entropy(z @ w + b, label) + 1e-3 * (w ** 2).sum()
+    grads = torch.autograd.grad(loss, (w, b))
+    assert max(float(x.abs().max()) for x in grads) < 1e-3
+    with pytest.raises(ValueError, match=r"needs a linear gate.*gate_hidden is \[50, 50\]"):
+        GatingNetwork(16, 4).fit_linear(ctx, label, 1e-3, 30.0)
+
+
 def test_stacked_mlp_matches_its_members():
     torch.manual_seed(0)
     net = StackedMLP(5, 39, (64, 64), 8)

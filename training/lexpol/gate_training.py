@@ -24,6 +24,17 @@ batch as the targets moved sent 0.92 of the held-out phrasings to an expert that
 their task; the same final targets fit afresh, 0.98). The per-task return statistics are
 written as ``bandit.csv`` (an estimate of the expert-by-task matrix).
 
+How the gate is fit to those targets (``fit``): ``adam`` trains the gating MLP by cross-entropy
+for a fixed number of steps; ``l2`` makes the gate linear, fits it as a penalised logistic
+regression (the resolver's classifier, with experts for classes) and multiplies its logits by
+``sharpen``. Held-out phrasings are off the training texts, and there an unpenalised MLP's
+weights are often a blend of two controllers or a confident wrong pick; the penalty gives the
+smoother boundaries the resolver's classifier has, and the sharpening puts the weight back on
+one controller (a blend of two scripted controllers is rarely either's behaviour). On MT50's four
+held-out sets, with the same bandit targets, the share of lines with >= 0.95 of the weight on
+experts that solve their task was 0.937-0.960 for the MLP (mean of three initialisations) and
+0.977-0.990 for the linear fit (deterministic: convex, from zeros).
+
 Why not SAC for this: scripted experts have no action likelihood, so a SAC gate has to invent
 one (a global log-std around the blended action) and its gradient into the gate then goes
 through a critic that must first learn ten tasks; probes of that (and of a discrete-SAC gate)
@@ -84,9 +95,17 @@ class GateTrainConfig:
     (a per-task bandit; the gate is fit to each task's best expert). See the module doc."""
     ucb_c: float = 0.3
     """``ucb``: weight of the exploration term (returns lie in [0, 1])."""
+    fit: str = "adam"
+    """``ucb``: how the gate is fit to the targets before each evaluation: ``adam`` (``fit_steps``
+    full-batch cross-entropy steps from its initial weights) or ``l2`` (a linear gate,
+    ``gate_hidden: []``: penalised logistic regression to convergence, logits times ``sharpen``;
+    see the module doc)."""
     fit_steps: int = 2000
-    """``ucb``: full-batch cross-entropy steps of the gate, from its initial weights, before each
-    evaluation."""
+    """``ucb`` with ``fit: adam``: full-batch cross-entropy steps of the gate."""
+    fit_l2: float = 1e-3
+    """``fit: l2``: weight of the squared-weight penalty."""
+    sharpen: float = 30.0
+    """``fit: l2``: factor on the fitted logits (an inverse softmax temperature)."""
     entropy_coef: float = 0.02
     """``reinforce``: weight of the gate-entropy bonus."""
     speed_bonus: float = 0.5
@@ -125,6 +144,13 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
     """
     if cfg.exploration not in ("reinforce", "ucb"):
         raise ValueError(f"exploration must be 'reinforce' or 'ucb', not {cfg.exploration!r}")
+    if cfg.fit not in ("adam", "l2"):
+        raise ValueError(f"fit must be 'adam' or 'l2', not {cfg.fit!r}")
+    if cfg.fit == "l2" and (cfg.exploration != "ucb" or cfg.gate_hidden or cfg.head):
+        raise ValueError("fit: l2 fits a linear gate to the bandit's targets: it needs "
+                         "exploration: ucb, gate_hidden: [] and no head (got exploration "
+                         f"{cfg.exploration!r}, gate_hidden {list(cfg.gate_hidden)}, "
+                         f"head {cfg.head})")
     out, rng = start_run(cfg.out_dir, cfg.seed, cfg.deterministic)
     catalogue = load_catalogue()
     tasks = catalogue.benchmark(cfg.benchmark)
@@ -167,7 +193,7 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
         nonlocal best
         if cfg.exploration == "ucb":
             gate.load_state_dict(initial_gate)
-            _fit_to_best(gate, embeddings, bandit, cfg.fit_steps, cfg.lr)
+            _fit_to_best(gate, embeddings, bandit, cfg)
         served = policy()
         result = evaluate(lambda o: served.act(o, canonical).action, eval_envs,
                           cfg.eval_episodes)
@@ -325,17 +351,20 @@ class ExpertBandit:
 
 
 def _fit_to_best(gate: GatingNetwork, embeddings: list[torch.Tensor], bandit: ExpertBandit,
-                 steps: int, lr: float) -> None:
-    """Full-batch cross-entropy steps (fresh Adam) of the gate towards each task's best expert,
-    on all its texts."""
-    opt = torch.optim.Adam(gate.parameters(), lr=lr)
+                 cfg: GateTrainConfig) -> None:
+    """Fit the gate towards each task's best expert, on all its texts: ``cfg.fit_steps``
+    full-batch cross-entropy steps (fresh Adam), or with ``fit: l2`` the penalised linear fit."""
     best = bandit.best()
     known = np.flatnonzero(best >= 0)
     if not len(known):  # before the first finished episode: the initial gate
         return
     ctx = torch.cat([embeddings[t] for t in known])
     target = torch.cat([torch.full((len(embeddings[t]),), int(best[t])) for t in known])
-    for _ in range(steps):
+    if cfg.fit == "l2":
+        gate.fit_linear(ctx, target, cfg.fit_l2, cfg.sharpen)
+        return
+    opt = torch.optim.Adam(gate.parameters(), lr=cfg.lr)
+    for _ in range(cfg.fit_steps):
         loss = torch.nn.functional.cross_entropy(gate.logits(ctx), target)
         opt.zero_grad()
         loss.backward()

@@ -31,6 +31,7 @@ __all__ = [
     "TwinCritic",
     "blend",
     "bounded_log_std",
+    "fit_softmax_regression",
     "mlp",
     "sample_squashed",
     "squashed_gaussian_log_prob",
@@ -48,6 +49,26 @@ def mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
         in_dim = width
     layers.append(nn.Linear(in_dim, out_dim))
     return nn.Sequential(*layers)
+
+
+def fit_softmax_regression(x: torch.Tensor, y: torch.Tensor, n_classes: int,
+                           l2: float) -> tuple[torch.Tensor, torch.Tensor]:
+    """Multinomial logistic regression: weights ``(dim, n_classes)`` and biases ``(n_classes,)``
+    minimising the cross-entropy of ``x @ w + b`` on labels ``y`` plus ``l2`` times the summed
+    squared weights (biases free), from zeros by L-BFGS; convex, so one answer per data."""
+    w = torch.zeros(x.shape[1], n_classes, requires_grad=True)
+    b = torch.zeros(n_classes, requires_grad=True)
+    opt = torch.optim.LBFGS([w, b], max_iter=300, line_search_fn="strong_wolfe")
+
+    def closure() -> torch.Tensor:
+        opt.zero_grad()
+        loss = F.cross_entropy(x @ w + b, y) + l2 * (w ** 2).sum()
+        loss.backward()
+        return loss
+
+    with torch.enable_grad():
+        opt.step(closure)
+    return w.detach(), b.detach()
 
 
 class ContextNormalizer:
@@ -287,6 +308,21 @@ class GatingNetwork(ContextNormalizer, nn.Module):
                 raise ValueError("this gate takes the state as input: pass obs")
             z = torch.cat([z, obs], dim=-1)
         return self.mlp(z)
+
+    @torch.no_grad()
+    def fit_linear(self, ctx: torch.Tensor, target: torch.Tensor, l2: float,
+                   sharpen: float) -> None:
+        """Fit a linear gate (no hidden layers, head or state) to expert labels ``target`` on
+        contexts ``ctx`` by :func:`fit_softmax_regression` on the standardised contexts, then
+        scale its logits by ``sharpen`` (an inverse softmax temperature: the penalty keeps the
+        fitted logits small, the scale makes the weights near one-hot again)."""
+        if self.hidden or self.head is not None or self.state_dim:
+            raise ValueError("fit_linear needs a linear gate: no hidden layers "
+                             f"(gate_hidden is {list(self.hidden)}), no head, no state input")
+        w, b = fit_softmax_regression(self.normalize_context(ctx), target, self.k, l2)
+        layer = self.mlp[0]
+        layer.weight.copy_(sharpen * w.T)
+        layer.bias.copy_(sharpen * b)
 
     def forward(self, ctx: torch.Tensor, obs: torch.Tensor | None = None) -> torch.Tensor:
         """Softmax weights over the experts, ``(B, k)``, summing to 1."""

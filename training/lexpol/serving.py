@@ -10,12 +10,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
-import torch.nn.functional as F
 
 from lexpol.catalogue import load_catalogue
 from lexpol.encoder import TextEncoder, check_task_text
 from lexpol.envs import EPISODE_STEPS, make_single_env
 from lexpol.frames import Frame, camera_frames, camera_intrinsics
+from lexpol.models import fit_softmax_regression
 
 __all__ = ["RESOLUTIONS", "ContextResolver", "EpisodeRunner", "ResolvedContext", "StepRecord",
            "TaskClassifier"]
@@ -99,20 +99,8 @@ class TaskClassifier:
     def __init__(self, x: np.ndarray, y: np.ndarray, n_tasks: int, l2: float = 1e-3) -> None:
         self.mean, self.std = x.mean(0), x.std(0) + 1e-6
         feats = torch.as_tensor((x - self.mean) / self.std, dtype=torch.float32)
-        labels = torch.as_tensor(y)
-        w = torch.zeros(x.shape[1], n_tasks, requires_grad=True)
-        b = torch.zeros(n_tasks, requires_grad=True)
-        opt = torch.optim.LBFGS([w, b], max_iter=300, line_search_fn="strong_wolfe")
-
-        def closure() -> torch.Tensor:
-            opt.zero_grad()
-            loss = F.cross_entropy(feats @ w + b, labels) + l2 * (w ** 2).sum()
-            loss.backward()
-            return loss
-
-        with torch.enable_grad():
-            opt.step(closure)
-        self.w, self.b = w.detach().numpy(), b.detach().numpy()
+        w, b = fit_softmax_regression(feats, torch.as_tensor(y), n_tasks, l2)
+        self.w, self.b = w.numpy(), b.numpy()
 
     def probabilities(self, emb: np.ndarray) -> np.ndarray:
         """Probability of each task for one embedding ``(dim,)``."""

@@ -9,6 +9,10 @@ benchmark: MT50
 encoder: all-MiniLM-L6-v2+words
 experts: scripted
 exploration: ucb
+# a linear gate fit as a penalised logistic regression, logits x30: held-out phrasings land on one
+# solving controller more often than with the 2x50 MLP (see the gate_training module doc)
+gate_hidden: []
+fit: l2
 paraphrases: true
 episodes_per_task: 150
 eval_every: 50
