@@ -1,5 +1,6 @@
 """A short real gate training over frozen MT10 scripted experts (real MuJoCo, real encoder)."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -8,7 +9,7 @@ from conftest import COMMITTED_BUNDLE
 
 from lexpol.bundle import load_bundle
 from lexpol.catalogue import load_catalogue
-from lexpol.gate_training import ExpertBandit, GateTrainConfig, train_gate
+from lexpol.gate_training import ExpertBandit, GateTrainConfig, refit_gate, train_gate
 
 # Which expert solves which task: measured by `lexpol eval --routing` for the committed bundle.
 MATRIX = json.loads((COMMITTED_BUNDLE / "report.json").read_text())["matrix"]
@@ -56,6 +57,15 @@ def test_ucb_tries_every_expert_then_routes_each_task_to_a_solver(tmp_path, mt10
     for row, task in zip(weights, tasks, strict=True):
         assert solves[MATRIX["tasks"].index(task), row.argmax()], (task, np.round(row, 2))
         assert row.max() > 0.8, (task, np.round(row, 2))
+    if fit["fit"] == "adam":  # the run's bandit statistics, refit as a linear gate
+        linear = dataclasses.replace(cfg, fit="l2", gate_hidden=())
+        refit = refit_gate(linear, tmp_path / "run" / "checkpoint.pt")
+        again = refit.gate_weights(encoder.encode([cat.task(t).description for t in tasks]))
+        assert refit.gate.hidden == () and refit.metadata["episodes_per_task"] == 20
+        assert (again.argmax(1) == weights.argmax(1)).all() and again.max(1).min() > 0.99
+        with pytest.raises(ValueError, match="2 tasks x 10 experts, not 2 x 5"):
+            refit_gate(dataclasses.replace(linear, expert_tasks=tuple(mt10[:5])),
+                       tmp_path / "run" / "checkpoint.pt")
 
 
 def test_bandit_tries_untried_experts_first_and_breaks_ties_by_trials():

@@ -63,7 +63,7 @@ from lexpol.experts import FrozenExperts, ScriptedExperts
 from lexpol.models import GatingNetwork
 from lexpol.run_folder import save_checkpoint, start_run
 
-__all__ = ["ExpertBandit", "GateTrainConfig", "train_gate"]
+__all__ = ["ExpertBandit", "GateTrainConfig", "refit_gate", "train_gate"]
 
 
 @dataclass
@@ -152,18 +152,12 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
                          f"{cfg.exploration!r}, gate_hidden {list(cfg.gate_hidden)}, "
                          f"head {cfg.head})")
     out, rng = start_run(cfg.out_dir, cfg.seed, cfg.deterministic)
-    catalogue = load_catalogue()
-    tasks = catalogue.benchmark(cfg.benchmark)
+    tasks = load_catalogue().benchmark(cfg.benchmark)
     experts = _frozen_experts(cfg, tasks)
 
-    encoder = TextEncoder(cfg.encoder)
-    texts = [catalogue.task(t).training_texts if cfg.paraphrases
-             else (catalogue.task(t).description,) for t in tasks]
-    embeddings = [torch.as_tensor(encoder.encode(list(ts))) for ts in texts]
+    encoder, texts, embeddings = _training_texts(cfg, tasks)
     canonical = torch.stack([e[0] for e in embeddings])
-
-    gate = GatingNetwork(encoder.dim, experts.k, cfg.gate_hidden, 0, cfg.head)
-    gate.fit_normalizer(torch.cat(embeddings))
+    gate = _new_gate(cfg, encoder, embeddings, experts.k)
     initial_gate = {k: v.clone() for k, v in gate.state_dict().items()}
     opt = torch.optim.Adam(gate.parameters(), lr=cfg.lr)
     bandit = ExpertBandit(len(tasks), experts.k, cfg.ucb_c)
@@ -277,6 +271,51 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
     envs.close()
     eval_envs.close()
     return summary
+
+
+def _training_texts(cfg: GateTrainConfig, tasks: tuple[str, ...]
+                    ) -> tuple[TextEncoder, list[tuple[str, ...]], list[torch.Tensor]]:
+    """The encoder, each task's training texts (canonical first) and their embeddings."""
+    catalogue = load_catalogue()
+    encoder = TextEncoder(cfg.encoder)
+    texts = [catalogue.task(t).training_texts if cfg.paraphrases
+             else (catalogue.task(t).description,) for t in tasks]
+    return encoder, texts, [torch.as_tensor(encoder.encode(list(ts))) for ts in texts]
+
+
+def _new_gate(cfg: GateTrainConfig, encoder: TextEncoder, embeddings: list[torch.Tensor],
+              k: int) -> GatingNetwork:
+    gate = GatingNetwork(encoder.dim, k, cfg.gate_hidden, 0, cfg.head)
+    gate.fit_normalizer(torch.cat(embeddings))
+    return gate
+
+
+def refit_gate(cfg: GateTrainConfig, checkpoint: str | Path) -> GatedPolicy:
+    """The policy a ``ucb`` run's last evaluation would serve with ``cfg``'s gate and fit: a
+    fresh gate fit to the best experts of the bandit statistics in ``checkpoint`` (another run's
+    ``checkpoint.pt``, trained with the same tasks, experts and texts). The bandit chooses its
+    experts without the gate, so a run trained with ``cfg`` from the start reaches the same
+    statistics and its final gate is this one."""
+    if cfg.exploration != "ucb":
+        raise ValueError("refit_gate needs exploration: ucb (the gate is fit to the bandit's "
+                         f"targets), not {cfg.exploration!r}")
+    tasks = load_catalogue().benchmark(cfg.benchmark)
+    experts = _frozen_experts(cfg, tasks)
+    state = torch.load(checkpoint, weights_only=False)
+    if "bandit" not in state:
+        raise ValueError(f"{checkpoint} holds no bandit statistics (not a ucb run)")
+    bandit = ExpertBandit(len(tasks), experts.k, cfg.ucb_c)
+    bandit.count, bandit.total = state["bandit"]
+    if bandit.count.shape != (len(tasks), experts.k):
+        raise ValueError(f"{checkpoint}: bandit statistics for {bandit.count.shape[0]} tasks x "
+                         f"{bandit.count.shape[1]} experts, not {len(tasks)} x {experts.k}")
+    encoder, _, embeddings = _training_texts(cfg, tasks)
+    gate = _new_gate(cfg, encoder, embeddings, experts.k)
+    _fit_to_best(gate, embeddings, bandit, cfg)
+    return GatedPolicy(experts, gate, encoder.encoder_id, tasks,
+                       {"config": asdict(cfg), "trainer": "gate-reinforce",
+                        "refit_from": str(checkpoint),
+                        "episodes_per_task": int(state["episodes_done"].min())})
 
 
 def _reinforce_step(gate: GatingNetwork, opt: torch.optim.Optimizer,
