@@ -142,15 +142,7 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
 
     Resumes from ``out_dir/checkpoint.pt`` when one is there. Returns a summary dict.
     """
-    if cfg.exploration not in ("reinforce", "ucb"):
-        raise ValueError(f"exploration must be 'reinforce' or 'ucb', not {cfg.exploration!r}")
-    if cfg.fit not in ("adam", "l2"):
-        raise ValueError(f"fit must be 'adam' or 'l2', not {cfg.fit!r}")
-    if cfg.fit == "l2" and (cfg.exploration != "ucb" or cfg.gate_hidden or cfg.head):
-        raise ValueError("fit: l2 fits a linear gate to the bandit's targets: it needs "
-                         "exploration: ucb, gate_hidden: [] and no head (got exploration "
-                         f"{cfg.exploration!r}, gate_hidden {list(cfg.gate_hidden)}, "
-                         f"head {cfg.head})")
+    _check_config(cfg)
     out, rng = start_run(cfg.out_dir, cfg.seed, cfg.deterministic)
     tasks = load_catalogue().benchmark(cfg.benchmark)
     experts = _frozen_experts(cfg, tasks)
@@ -273,6 +265,18 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
     return summary
 
 
+def _check_config(cfg: GateTrainConfig) -> None:
+    if cfg.exploration not in ("reinforce", "ucb"):
+        raise ValueError(f"exploration must be 'reinforce' or 'ucb', not {cfg.exploration!r}")
+    if cfg.fit not in ("adam", "l2"):
+        raise ValueError(f"fit must be 'adam' or 'l2', not {cfg.fit!r}")
+    if cfg.fit == "l2" and (cfg.exploration != "ucb" or cfg.gate_hidden or cfg.head):
+        raise ValueError("fit: l2 fits a linear gate to the bandit's targets: it needs "
+                         "exploration: ucb, gate_hidden: [] and no head (got exploration "
+                         f"{cfg.exploration!r}, gate_hidden {list(cfg.gate_hidden)}, "
+                         f"head {cfg.head})")
+
+
 def _training_texts(cfg: GateTrainConfig, tasks: tuple[str, ...]
                     ) -> tuple[TextEncoder, list[tuple[str, ...]], list[torch.Tensor]]:
     """The encoder, each task's training texts (canonical first) and their embeddings."""
@@ -296,6 +300,7 @@ def refit_gate(cfg: GateTrainConfig, checkpoint: str | Path) -> GatedPolicy:
     ``checkpoint.pt``, trained with the same tasks, experts and texts). The bandit chooses its
     experts without the gate, so a run trained with ``cfg`` from the start reaches the same
     statistics and its final gate is this one."""
+    _check_config(cfg)
     if cfg.exploration != "ucb":
         raise ValueError("refit_gate needs exploration: ucb (the gate is fit to the bandit's "
                          f"targets), not {cfg.exploration!r}")
