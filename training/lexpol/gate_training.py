@@ -184,7 +184,9 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
         result = evaluate(lambda o: served.act(o, canonical).action, eval_envs,
                           cfg.eval_episodes)
         curve.add(int(episodes_done.min()), result)
-        if result.mean > best:  # the protocol reports the best evaluation; keep that gate
+        # The protocol reports the best evaluation; keep that gate, and of tied ones the latest,
+        # which was fit to more episodes.
+        if result.mean >= best:
             best = result.mean
             save_bundle(served, out / "bundle")
         curve.write_csv(out / "curve.csv")
@@ -258,7 +260,8 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
     summary = {"best_mean_success": best, "final_mean_success": curve.results[-1].mean,
                "episodes_per_task": int(episodes_done.min()),
                "minutes": round((time.monotonic() - t0) / 60, 2),
-               "per_task_at_best": max(curve.results, key=lambda r: r.mean).per_task}
+               "per_task_at_best": next(r for r in reversed(curve.results)
+                                        if r.mean == best).per_task}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     envs.close()
     eval_envs.close()
