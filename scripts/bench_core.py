@@ -17,7 +17,9 @@
    the retained freed memory that SAC sets (:func:`lexpol.cpu.retain_freed_memory`), each in
    its own child process, the two alternated, and
 7. the simulator's scene switch (``EpisodeRunner.reset(task)``) to a scene it has not opened
-   against one it keeps cached (ratio).
+   against one it keeps cached (ratio), and
+8. the MT50 scripted gate's batch-1 action running all 50 controllers against running only
+   those with a nonzero gate weight, as served (ratio).
 Timings are medians over repeats; the two sides of each ratio run interleaved in the same
 process, so machine noise hits both. The load average is printed: other work on this 2-core
 machine halves absolute numbers, ratios less so.
@@ -240,6 +242,13 @@ def main() -> None:
         print(f"   new scene {cold * 1e3:7.1f} ms   cached scene {warm * 1e3:6.2f} ms   "
               f"new/cached = {cold / warm:.0f}x")
 
+    if 8 not in args.skip:
+        print("\n8. MT50 scripted gate (committed bundle), batch-1 served action, median per "
+              "action")
+        every, nonzero = scripted_blend_times(args.repeats)
+        print(f"   every controller run {every * 1e6:7.1f} us   only the nonzero-weight ones "
+              f"{nonzero * 1e6:6.1f} us   every/nonzero = {every / nonzero:.1f}x")
+
 
 def scene_switch_times(rounds: int = 3) -> tuple[float, float]:
     """Median seconds of a switch with no cache (every scene built again) and with the cache."""
@@ -259,6 +268,39 @@ def scene_switch_times(rounds: int = 3) -> tuple[float, float]:
     uncached.close()
     cached.close()
     return statistics.median(times["uncached"]), statistics.median(times["cached"])
+
+
+def scripted_blend_times(repeats: int) -> tuple[float, float]:
+    """Median seconds per batch-1 action of the MT50 scripted gate's blend, running all 50
+    controllers and running only those with a nonzero weight (what the gating node does),
+    interleaved; the two final actions are checked equal."""
+    from pathlib import Path
+
+    from lexpol.bundle import load_bundle
+    from lexpol.catalogue import load_catalogue
+    from lexpol.encoder import TextEncoder
+    from lexpol.envs import make_single_env
+
+    policy = load_bundle(Path(__file__).parents[1] / "training/bundles/mt50-scripted-gate")
+    text = load_catalogue().task("drawer-open-v3").description
+    weights = policy.gate_weights(TextEncoder(policy.encoder_id).encode([text]))
+    env = make_single_env("drawer-open-v3", seed=0)
+    obs = env.reset(seed=0)[0][None]
+    env.close()
+    experts = policy.experts
+
+    def every() -> np.ndarray:
+        return np.einsum("bk,kbd->bd", weights, experts.actions(obs))
+
+    def nonzero() -> np.ndarray:
+        return experts.blend(weights, obs)[0]
+
+    np.testing.assert_array_equal(every(), nonzero())
+    times = {"every": [], "nonzero": []}
+    for _ in range(repeats):
+        for name, fn in (("every", every), ("nonzero", nonzero)):
+            times[name].append(median_time(fn, 3, 20))
+    return statistics.median(times["every"]), statistics.median(times["nonzero"])
 
 
 def update_gflop(agent: SAC, batch: dict) -> float:

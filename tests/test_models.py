@@ -112,6 +112,26 @@ def test_one_hot_gate_reproduces_scripted_expert_exactly(mt10):
     env.close()
 
 
+def test_experts_with_zero_weight_are_not_run_and_the_blend_is_unchanged(mt10):
+    from lexpol.envs import make_single_env
+
+    env = make_single_env("door-open-v3", seed=4)
+    obs, _ = env.reset(seed=4)
+    experts = ScriptedExperts(mt10)
+    obs2 = np.stack([obs, env.step(np.zeros(4))[0]])
+    everything = experts.actions(obs2)
+    rng = np.random.default_rng(0)
+    w = rng.dirichlet(np.ones(experts.k), size=2)
+    w[:, [1, 4, 7]] = 0.0  # zero on both rows: not run
+    w[0, 2] = 0.0  # zero on one row only: still run
+    final, per_expert = experts.blend(w, obs2)
+    np.testing.assert_array_equal(final, np.einsum("bk,kbd->bd", w, everything))
+    assert np.isnan(per_expert[[1, 4, 7]]).all()
+    run = [i for i in range(experts.k) if i not in (1, 4, 7)]
+    np.testing.assert_array_equal(per_expert[run], everything[run])
+    env.close()
+
+
 def test_blended_log_prob_matches_numerical_density():
     """The actor's log-prob equals log of the numerically differentiated CDF of tanh(u)."""
     torch.manual_seed(1)
