@@ -11,7 +11,7 @@ lexpol's FastSubscriptionExecutor and on rclpy's SingleThreadedExecutor; with ``
 With ``--pairs N`` each ROS run is paired with an in-process run just before it, N times over,
 and each pair's ratio and their median are printed: on a machine whose speed drifts, a ratio of
 neighbours in time says more than one of two runs minutes apart.
-Same scene (drawer-open, committed MT10 bundle), same episode handling. Run with the ROS env
+Same scene (drawer-open; the committed MT10 bundle unless ``--bundle``), same episode handling. Run with the ROS env
 sourced. The load average is printed: other work skews both sides.
 """
 
@@ -35,8 +35,11 @@ def in_process(bundle: str, seconds: float) -> float:
     from lexpol.encoder import TextEncoder
     from lexpol.serving import ContextResolver, EpisodeRunner
 
-    policy = load_bundle(bundle)
-    ctx = ContextResolver(TextEncoder()).resolve(TEXT)
+    from lexpol.catalogue import load_catalogue
+
+    policy = load_bundle(bundle)  # the encoder and tasks its graph's context node gets
+    ctx = ContextResolver(TextEncoder(policy.encoder_id),
+                          load_catalogue().benchmark_of(policy.tasks)).resolve(TEXT)
     runner = EpisodeRunner(ctx.task)
     weights = policy.gate_weights(ctx.embedding)  # cached per context, as the gating node does
     rec, steps = runner.reset(), 0
