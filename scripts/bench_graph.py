@@ -11,8 +11,8 @@ lexpol's FastSubscriptionExecutor and on rclpy's SingleThreadedExecutor; with ``
 With ``--pairs N`` each ROS run is paired with an in-process run just before it, N times over,
 and each pair's ratio and their median are printed: on a machine whose speed drifts, a ratio of
 neighbours in time says more than one of two runs minutes apart.
-Same scene (drawer-open; the committed MT10 bundle unless ``--bundle``), same episode handling. Run with the ROS env
-sourced. The load average is printed: other work skews both sides.
+Same scene (drawer-open; the committed MT10 bundle unless ``--bundle``), same episode handling.
+Run with the ROS env sourced. The load average is printed: other work skews both sides.
 """
 
 from __future__ import annotations
@@ -32,10 +32,9 @@ TEXT = "Open a drawer."
 
 def in_process(bundle: str, seconds: float) -> float:
     from lexpol.bundle import load_bundle
+    from lexpol.catalogue import load_catalogue
     from lexpol.encoder import TextEncoder
     from lexpol.serving import ContextResolver, EpisodeRunner
-
-    from lexpol.catalogue import load_catalogue
 
     policy = load_bundle(bundle)  # the encoder and tasks its graph's context node gets
     ctx = ContextResolver(TextEncoder(policy.encoder_id),
