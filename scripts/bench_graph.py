@@ -4,7 +4,8 @@
    and their ratio (goal >= 0.5);
 2. p50/p99 observation-to-action latency: when this probe received each GatedAction minus when it
    received the Observation it answers (the gated policy plus one DDS hop; stamps are sim time,
-   so wall-clock latency is measured here).
+   so wall-clock latency is measured here), and the tail: p90, the share of actions over 2 ms,
+   and how many of those answer an episode's first observation.
 With ``--executors fast single`` (``make bench-graph``) the ROS side runs twice, its nodes on
 lexpol's FastSubscriptionExecutor and on rclpy's SingleThreadedExecutor; with ``--clock-rates 100
 0`` once per simulator clock_rate_hz. With two ROS runs the ratio of their rates is printed.
@@ -55,7 +56,9 @@ def in_process(bundle: str, seconds: float) -> float:
 
 
 def through_ros(bundle: str, seconds: float,
-                sim_params: dict | None = None) -> tuple[float, np.ndarray, int]:
+                sim_params: dict | None = None) -> tuple[float, np.ndarray, np.ndarray]:
+    """Lockstep steps/s through the graph, each action's latency (s) and the episode step of the
+    observation it answers."""
     from lexpol_msgs.msg import GatedAction, Observation
     from lexpol_nodes.graph import Graph
     from lexpol_nodes.qos import TOPIC_ACTION, TOPIC_OBSERVATION
@@ -69,6 +72,7 @@ def through_ros(bundle: str, seconds: float,
         node = probe.node
         obs_keys: list[tuple[int, int]] = []
         latencies: list[float] = []
+        steps: list[int] = []
         seen_at: dict[tuple[int, int], float] = {}
         recording = threading.Event()
 
@@ -81,6 +85,7 @@ def through_ros(bundle: str, seconds: float,
                 obs_keys.append(key)
                 if key in seen_at:
                     latencies.append(time.perf_counter() - seen_at[key])
+                    steps.append(m.step)
 
         node.create_subscription(Observation, TOPIC_OBSERVATION, on_observation, deep)
         node.create_subscription(GatedAction, TOPIC_ACTION, on_action, deep)
@@ -99,7 +104,7 @@ def through_ros(bundle: str, seconds: float,
         recording.clear()
         elapsed = time.monotonic() - t0
         probe.close()
-        return len(set(obs_keys)) / elapsed, np.array(latencies), len(obs_keys)
+        return len(set(obs_keys)) / elapsed, np.array(latencies), np.array(steps)
     finally:
         graph.stop()
 
@@ -126,13 +131,15 @@ def main() -> None:
         os.environ[EXECUTOR_ENV] = executor  # the graph's nodes inherit it
         for clock in args.clock_rates:
             label = f"{executor} executor, /clock {'every step' if clock == 0 else f'{clock:g} Hz'}"
-            ratios, ros_rates, lat = [], [], []
+            ratios, ros_rates, lat, steps = [], [], [], []
             for _ in range(args.pairs):
                 local = in_process(args.bundle, args.seconds)
-                ros, pair_lat, _ = through_ros(args.bundle, args.seconds, {"clock_rate_hz": clock})
+                ros, pair_lat, pair_steps = through_ros(args.bundle, args.seconds,
+                                                        {"clock_rate_hz": clock})
                 ratios.append(ros / local)
                 ros_rates.append(ros)
                 lat.append(pair_lat)
+                steps.append(pair_steps)
                 print(f"[{label}] lockstep steps/s: through ROS {ros:7.1f}   in-process "
                       f"{local:7.1f}   ratio ROS/in-process = {ros / local:.2f} (goal >= 0.5)")
             if args.pairs > 1:
@@ -144,6 +151,12 @@ def main() -> None:
             p50, p99 = np.percentile(lat * 1e3, [50, 99])
             print(f"[{label}] observation-to-action latency over {len(lat)} actions: "
                   f"p50 {p50:.2f} ms, p99 {p99:.2f} ms (goal p99 <= 2 ms)")
+            steps = np.concatenate(steps)
+            slow = lat > 2e-3
+            first = (steps[slow] == 0).mean() if slow.any() else 0.0
+            print(f"[{label}] the tail: p90 {np.percentile(lat * 1e3, 90):.2f} ms; "
+                  f"{slow.mean():.2%} of actions over 2 ms, {first:.1%} of those at an "
+                  f"episode's first step (of all actions: {(steps == 0).mean():.1%})")
     if len(rates) == 2:
         (a, ra), (b, rb) = rates.items()
         print(f"lockstep rate [{a}] / [{b}] = {ra / rb:.2f}")
