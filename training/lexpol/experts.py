@@ -49,32 +49,21 @@ class FrozenExperts(Protocol):
 
 
 class ActionSpaceBlend:
-    """``blend`` for experts that have actions but no distribution (scripted, code): the
-    gate-weighted sum of their actions, ``a = sum_i w_i a_i``.
-
-    An expert whose weight is exactly 0 on every row adds nothing to that sum, so it is not run
-    and its actions come back NaN (not computed). A sharp gate's softmax underflows to exact
-    zeros: the MT50 scripted gate puts all its weight on one of the 50 controllers, so a served
-    step runs one controller, with the same final action as running all 50.
-    """
-
-    def expert_actions(self, experts: np.ndarray, obs: np.ndarray) -> np.ndarray:
-        """Actions ``(len(experts), B, act_dim)`` of the experts indexed by ``experts``."""
-        return self.actions(obs)[experts]
+    """``blend`` for experts that have actions but no distribution (code experts): the
+    gate-weighted sum of their actions, ``a = sum_i w_i a_i``."""
 
     def blend(self, weights: np.ndarray, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        used = np.flatnonzero((weights != 0).any(0))
-        if len(used) == self.k:
-            per_expert = self.actions(obs)
-            return np.einsum("bk,kbd->bd", weights, per_expert), per_expert
-        acts = self.expert_actions(used, obs)
-        per_expert = np.full((self.k, *acts.shape[1:]), np.nan, acts.dtype)
-        per_expert[used] = acts
-        return np.einsum("bk,kbd->bd", weights[:, used], acts), per_expert
+        per_expert = self.actions(obs)
+        return np.einsum("bk,kbd->bd", weights, per_expert), per_expert
 
 
-class ScriptedExperts(ActionSpaceBlend):
+class ScriptedExperts:
     """MetaWorld's scripted controllers as frozen experts, named by their task.
+
+    ``blend`` runs only the controllers with a nonzero weight on some row: one whose weight is
+    exactly 0 adds nothing to ``sum_i w_i a_i``, and its actions come back NaN (not computed). A
+    sharp gate's softmax underflows to exact zeros: the MT50 scripted gate puts all its weight on
+    one of the 50 controllers, so a served step runs one, with the same final action as all 50.
 
     :param tasks: task names whose scripted controller becomes an expert, in order.
     """
@@ -103,10 +92,17 @@ class ScriptedExperts(ActionSpaceBlend):
             return np.stack(
                 [self._policies[e].get_action(o.copy()) for e, o in zip(which, obs, strict=True)]
             ).clip(-1.0, 1.0)
-        return self.expert_actions(np.arange(self.k), obs)
+        return self._run(np.arange(self.k), obs)
 
-    def expert_actions(self, experts: np.ndarray, obs: np.ndarray) -> np.ndarray:
-        obs = np.asarray(obs, dtype=np.float64)
+    def blend(self, weights: np.ndarray, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        used = np.flatnonzero((weights != 0).any(0))
+        acts = self._run(used, np.asarray(obs, dtype=np.float64))
+        per_expert = np.full((self.k, *acts.shape[1:]), np.nan)
+        per_expert[used] = acts
+        return np.einsum("bk,kbd->bd", weights[:, used], acts), per_expert
+
+    def _run(self, experts: np.ndarray, obs: np.ndarray) -> np.ndarray:
+        """Actions ``(len(experts), B, act_dim)`` of the controllers indexed by ``experts``."""
         return np.stack(
             [np.stack([self._policies[e].get_action(o.copy()) for o in obs]) for e in experts]
         ).clip(-1.0, 1.0)
