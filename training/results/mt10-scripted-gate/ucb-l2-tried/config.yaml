@@ -1,0 +1,13 @@
+algorithm: gate
+benchmark: MT10
+encoder: all-MiniLM-L6-v2+words
+experts: scripted
+exploration: ucb
+gate_hidden: []
+fit: l2
+paraphrases: true
+episodes_per_task: 100
+eval_every: 50
+seed: 0
+time_limit_min: 30.0
+out_dir: runs/mt10-gate-ucb
