@@ -7,7 +7,7 @@ by :func:`load_heldout`, never by training code.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -57,6 +57,10 @@ class TaskCatalogue:
     version: str
     tasks: dict[str, Task]
     benchmarks: dict[str, tuple[str, ...]]
+    opposites: dict[str, str] = field(default_factory=dict)
+    """Each task of a near-opposite pair (goals that undo each other: lock/unlock, open/close,
+    push/pull, in/out), mapped to the other one; a text resolved to the wrong one of a pair sends
+    the arm the wrong way."""
 
     def task(self, name: str) -> Task:
         """Return the task called ``name`` or raise :class:`UnknownTaskError`."""
@@ -108,7 +112,15 @@ def load_catalogue() -> TaskCatalogue:
         missing = [n for n in names if n not in tasks]
         if missing:
             raise ValueError(f"benchmark {bench} lists tasks missing from the catalogue: {missing}")
-    return TaskCatalogue(version=str(raw["version"]), tasks=tasks, benchmarks=benchmarks)
+    opposites: dict[str, str] = {}
+    for pair in raw.get("near_opposites", []):
+        unknown = [n for n in pair if n not in tasks]
+        if len(pair) != 2 or unknown or set(pair) & set(opposites):
+            raise ValueError(f"near_opposites: {pair} is not a pair of two catalogue tasks each "
+                             "in one pair only")
+        opposites[pair[0]], opposites[pair[1]] = pair[1], pair[0]
+    return TaskCatalogue(version=str(raw["version"]), tasks=tasks, benchmarks=benchmarks,
+                         opposites=opposites)
 
 
 @cache
