@@ -58,6 +58,14 @@ def test_heldout_phrasings_are_never_training_texts():
         seen |= lines
 
 
+def test_near_opposites_pair_mt50_tasks_both_ways():
+    cat = load_catalogue()
+    mt50 = set(cat.benchmark("MT50"))
+    assert len(cat.opposites) == 28 and set(cat.opposites) <= mt50
+    assert all(cat.opposites[b] == a != b for a, b in cat.opposites.items())
+    assert cat.opposites["door-lock-v3"] == "door-unlock-v3"
+
+
 def test_unknown_names_are_refused_with_the_known_ones():
     cat = load_catalogue()
     with pytest.raises(UnknownTaskError, match="unknown task 'fly-v3'.*reach-v3"):

@@ -6,7 +6,7 @@ import pytest
 from lexpol.catalogue import UnknownTaskError, load_catalogue, load_heldout
 from lexpol.encoder import InvalidTaskTextError
 from lexpol.experts import ScriptedExperts
-from lexpol.serving import ContextResolver, EpisodeRunner, OppositePairs, pair_words
+from lexpol.serving import ContextResolver, EpisodeRunner
 
 
 def test_heldout_phrasings_resolve_to_their_own_task(encoder, capsys):
@@ -36,38 +36,6 @@ def test_the_classifier_resolves_mt50_heldout_phrasings_better_than_the_nearest_
     assert hits["classifier"] > hits["nearest"] and hits["classifier"] >= 0.9 * 300, hits
     with pytest.raises(ValueError, match="resolution must be one of"):
         ContextResolver(encoder, "MT10", "closest")
-
-
-def test_opposite_pairs_decide_by_the_words_the_two_tasks_differ_in():
-    texts = {"open": ["open the drawer", "pull the drawer open", "slide the drawer out"],
-             "close": ["close the drawer", "push the drawer shut", "slide the drawer in"],
-             "reach": ["reach the goal"]}
-    pairs = OppositePairs(texts, {"open": "close", "close": "open", "lock": "unlock"})
-    assert pairs.opposite("open") == "close" and pairs.opposite("reach") is None
-    assert pairs.opposite("lock") is None  # a pair with a task the resolver does not know
-    assert pairs.log_odds("open", "close", "shut it") > 0 > pairs.log_odds("open", "close",
-                                                                          "pull it out")
-    assert pairs.log_odds("close", "open", "shut it") == pytest.approx(
-        -pairs.log_odds("open", "close", "shut it"))
-    assert {"unlock", "door", "the_door", "on"} <= pair_words("Unlocked the door, on it")
-
-
-def test_the_resolver_decides_near_opposites_by_their_words_as_well():
-    """A held-out phrasing of set B that the classifier alone (on the MT50 bundles' +words
-    features) sends to the opposite task: its words ("out of") decide the pair with the
-    tie-break; texts of no pair are unaffected."""
-    from lexpol.encoder import TextEncoder
-
-    encoder = TextEncoder("all-MiniLM-L6-v2+words")
-    cat = load_catalogue()
-    assert len(cat.opposites) == 28 and all(cat.opposites[b] == a for a, b in cat.opposites.items())
-    plain = ContextResolver(encoder, "MT50", opposites=False)
-    paired = ContextResolver(encoder, "MT50")
-    text = "slide the dish out of the cabinet"
-    assert plain.resolve(text).task == "plate-slide-v3"
-    got = paired.resolve(text)
-    assert got.task == "plate-slide-back-v3" and 0.5 < got.confidence <= 1
-    assert paired.resolve("score with the ball").task == plain.resolve("score with the ball").task
 
 
 def test_episode_runner_counts_steps_and_success():

@@ -59,8 +59,8 @@ class TaskCatalogue:
     benchmarks: dict[str, tuple[str, ...]]
     opposites: dict[str, str] = field(default_factory=dict)
     """Each task of a near-opposite pair (goals that undo each other: lock/unlock, open/close,
-    push/pull, in/out), mapped to the other one; a text resolved to the wrong one of a pair sends
-    the arm the wrong way."""
+    push/pull, in/out), mapped to the other one; a text resolved or routed to the wrong one of a
+    pair sends the arm the wrong way."""
 
     def task(self, name: str) -> Task:
         """Return the task called ``name`` or raise :class:`UnknownTaskError`."""

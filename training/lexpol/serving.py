@@ -5,9 +5,7 @@ The ROS nodes in ``ros_ws/src/lexpol_nodes`` only wire topics, parameters and ti
 
 from __future__ import annotations
 
-import re
 from collections import OrderedDict
-from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,8 +17,8 @@ from lexpol.envs import EPISODE_STEPS, make_single_env
 from lexpol.frames import Frame, camera_frames, camera_intrinsics
 from lexpol.models import fit_softmax_regression
 
-__all__ = ["RESOLUTIONS", "ContextResolver", "EpisodeRunner", "OppositePairs", "ResolvedContext",
-           "StepRecord", "TaskClassifier", "pair_words"]
+__all__ = ["RESOLUTIONS", "ContextResolver", "EpisodeRunner", "ResolvedContext", "StepRecord",
+           "TaskClassifier"]
 
 
 @dataclass(frozen=True)
@@ -49,17 +47,15 @@ class ContextResolver:
     the task of the most similar training text. Frozen MiniLM puts opposites close (cosine 0.97
     for window-open/-close), and the nearest text often is the opposite's; on MT50's held-out
     phrasings the classifier resolves more to their own task (``scripts/resolve_heldout.py``
-    prints both). With ``opposites`` the classifier's choice between the two tasks of a
-    catalogue near-opposite pair is made with :class:`OppositePairs` as well.
+    prints both).
 
     :param encoder: the frozen text encoder.
     :param tasks: benchmark or task names the texts may resolve to (``MT10``, ``MT50``, ...).
     :param resolution: ``classifier`` or ``nearest``.
-    :param opposites: (classifier) decide between near-opposites by their words as well.
     """
 
     def __init__(self, encoder: TextEncoder, tasks: str = "MT10",
-                 resolution: str = "classifier", opposites: bool = True) -> None:
+                 resolution: str = "classifier") -> None:
         if resolution not in RESOLUTIONS:
             raise ValueError(f"resolution must be one of {RESOLUTIONS}, not {resolution!r}")
         catalogue = load_catalogue()
@@ -73,13 +69,8 @@ class ContextResolver:
                 owners.append(i)
         self._index = encoder.encode(texts)
         self._owners = np.array(owners)
-        self._pairs: OppositePairs | None = None
         if resolution == "classifier":
             self._classifier = TaskClassifier(self._index, self._owners, len(self.tasks))
-            if opposites:
-                self._pairs = OppositePairs(
-                    {name: catalogue.task(name).training_texts for name in self.tasks},
-                    catalogue.opposites)
 
     def resolve(self, text: str | bytes) -> ResolvedContext:
         """Encode ``text``; raises :class:`~lexpol.encoder.InvalidTaskTextError` on bad text."""
@@ -87,20 +78,9 @@ class ContextResolver:
         emb = self.encoder.encode(clean)
         sims = self._index @ emb
         if self.resolution == "classifier":
-            logits = self._classifier.logits(emb)
-            probs = np.exp(logits - logits.max())
-            probs /= probs.sum()
+            probs = self._classifier.probabilities(emb)
             task = int(probs.argmax())
             confidence = float(probs[task])
-            other = self._pairs.opposite(self.tasks[task]) if self._pairs else None
-            if other is not None:
-                j = self.tasks.index(other)
-                log_odds = logits[j] - logits[task] + self._pairs.log_odds(
-                    self.tasks[task], other, clean)
-                mass = probs[task] + probs[j]  # the pair's share, split by the combined odds
-                if log_odds > 0:
-                    task, log_odds = j, -log_odds
-                confidence = float(mass / (1.0 + np.exp(log_odds)))
         else:
             task, confidence = int(self._owners[sims.argmax()]), 1.0
         similarity = float(sims[self._owners == task].max())
@@ -122,75 +102,11 @@ class TaskClassifier:
         w, b = fit_softmax_regression(feats, torch.as_tensor(y), n_tasks, l2)
         self.w, self.b = w.numpy(), b.numpy()
 
-    def logits(self, emb: np.ndarray) -> np.ndarray:
-        """Log-odds (up to a constant) of each task for one embedding ``(dim,)``."""
-        return ((emb - self.mean) / self.std) @ self.w + self.b
-
     def probabilities(self, emb: np.ndarray) -> np.ndarray:
         """Probability of each task for one embedding ``(dim,)``."""
-        logits = self.logits(emb)
+        logits = ((emb - self.mean) / self.std) @ self.w + self.b
         e = np.exp(logits - logits.max())
         return e / e.sum()
-
-
-def pair_words(text: str) -> frozenset[str]:
-    """The features :class:`OppositePairs` reads: every word of ``text`` lower-cased, stop words
-    kept (on/off, in/out, up/down decide many pairs), with a plural or -ed/-ing ending cut
-    ("unlocked" -> "unlock"), and each two neighbouring words joined by ``_``."""
-    words = [_cut_ending(w) for w in re.findall(r"[a-z]+", text.lower())]
-    return frozenset(words) | {f"{a}_{b}" for a, b in zip(words, words[1:], strict=False)}
-
-
-def _cut_ending(word: str) -> str:
-    for ending in ("ing", "ed", "s"):
-        if word.endswith(ending) and len(word) - len(ending) >= 3:
-            return word[:-len(ending)]
-    return word
-
-
-class OppositePairs:
-    """A word classifier for each near-opposite pair: decides between two tasks whose goals undo
-    each other.
-
-    The frozen sentence embedding puts such pairs close (cosine 0.95-0.97) and a phrasing that
-    names the scene's starting state ("open the closed drawer") pulls it toward the opposite
-    task. For each pair this fits a binary logistic regression on :func:`pair_words` presence
-    features of the two tasks' training texts only, so each task's texts are the other's hard
-    negatives; its log-odds are added to the main classifier's between the two (a product of the
-    two models).
-
-    :param texts: training texts of each task the resolver knows.
-    :param opposites: the catalogue's pairs, each task mapped to its opposite.
-    :param l2: weight of the squared-weight penalty.
-    """
-
-    def __init__(self, texts: Mapping[str, Sequence[str]], opposites: Mapping[str, str],
-                 l2: float = 0.05) -> None:
-        self._opposite = {a: b for a, b in opposites.items() if a in texts and b in texts}
-        self._models: dict[tuple[str, str], tuple[dict[str, int], np.ndarray, float]] = {}
-        for a, b in self._opposite.items():
-            if (b, a) in self._models:
-                continue
-            samples = [(pair_words(x), 0) for x in texts[a]] + [(pair_words(x), 1)
-                                                                 for x in texts[b]]
-            vocab = {w: i for i, w in enumerate(sorted(set().union(*(f for f, _ in samples))))}
-            x = torch.zeros(len(samples), len(vocab))
-            for row, (feats, _) in enumerate(samples):
-                x[row, [vocab[w] for w in feats]] = 1.0
-            y = torch.tensor([label for _, label in samples])
-            w, bias = fit_softmax_regression(x, y, 2, l2)
-            self._models[(a, b)] = (vocab, (w[:, 1] - w[:, 0]).numpy(), float(bias[1] - bias[0]))
-
-    def opposite(self, task: str) -> str | None:
-        """The task whose goal undoes ``task``'s, if both are known."""
-        return self._opposite.get(task)
-
-    def log_odds(self, task: str, other: str, text: str) -> float:
-        """Log-odds that ``text`` asks for ``other`` rather than ``task`` (its opposite)."""
-        if (task, other) not in self._models:
-            return -self.log_odds(other, task, text)
-        vocab, w, bias = self._models[(task, other)]
-        return float(sum(w[vocab[f]] for f in pair_words(text) if f in vocab) + bias)
 
 
 @dataclass(frozen=True)

@@ -5,20 +5,16 @@
 # heldout_mt50_b.tsv) up to case and punctuation, nor has cosine >= 0.95 to one under the encoder.
 # Catalogue 1.2 added 136 more to the MetaWorld tasks (up to 8 at the end of each list; verb and object
 # synonyms), decontaminated the same way against the held-out sets A, B and C.
-# Catalogue 1.3 added 90 more to 40 MetaWorld tasks (the last ones of their lists): for each pair of
-# near-opposites, phrasings that name the scene's starting state beside the goal ("open the closed
-# drawer", "the door is locked; unlock it"), on both sides of the pair, and phrasings of the kinds
-# sets B-E were missed on (pick-out-of-hole, button press from the front or top, past a wall);
-# decontaminated the same way against the held-out sets A-F.
 # version MAJOR.MINOR: a minor step only adds or rewords texts, so a bundle made under 1.x loads
 # under any 1.y; renaming, reordering or removing tasks or benchmarks is a major step.
-version: "1.3"
+version: "1.2"
 benchmarks:
   MT10: [reach-v3, push-v3, pick-place-v3, door-open-v3, drawer-open-v3, drawer-close-v3, button-press-topdown-v3, peg-insert-side-v3, window-open-v3, window-close-v3]
   TMAZE: [tmaze-blue, tmaze-red, tmaze-red-then-blue]
   MT50: [assembly-v3, basketball-v3, bin-picking-v3, box-close-v3, button-press-topdown-v3, button-press-topdown-wall-v3, button-press-v3, button-press-wall-v3, coffee-button-v3, coffee-pull-v3, coffee-push-v3, dial-turn-v3, disassemble-v3, door-close-v3, door-lock-v3, door-open-v3, door-unlock-v3, hand-insert-v3, drawer-close-v3, drawer-open-v3, faucet-open-v3, faucet-close-v3, hammer-v3, handle-press-side-v3, handle-press-v3, handle-pull-side-v3, handle-pull-v3, lever-pull-v3, pick-place-wall-v3, pick-out-of-hole-v3, pick-place-v3, plate-slide-v3, plate-slide-side-v3, plate-slide-back-v3, plate-slide-back-side-v3, peg-insert-side-v3, peg-unplug-side-v3, soccer-v3, stick-push-v3, stick-pull-v3, push-v3, push-wall-v3, push-back-v3, reach-v3, reach-wall-v3, shelf-place-v3, sweep-into-v3, sweep-v3, window-open-v3, window-close-v3]
-# Pairs of tasks whose goals undo each other: the context node's resolver decides between the two
-# of a pair by their words as well (lexpol.serving.OppositePairs).
+# Pairs of tasks whose goals undo each other (TaskCatalogue.opposites): a text resolved or routed to
+# the wrong one of a pair sends the arm the wrong way (scripts/resolve_heldout.py counts those).
+# No bundle reads them.
 near_opposites:
   - [door-lock-v3, door-unlock-v3]
   - [door-open-v3, door-close-v3]
@@ -80,7 +76,6 @@ tasks:
       - "Shove the disc over to the goal."
       - "Push the puck along the table to the target."
       - "Move the puck to the goal by pushing it."
-      - "Push the puck away from you to the goal."
   pick-place-v3:
     scripted_policy: SawyerPickPlaceV3Policy
     description: Pick and place a puck to a goal.
@@ -123,12 +118,6 @@ tasks:
       - "Grab the door handle and pull it open."
       - "Swing open the revolving door."
       - "Make the door open."
-      - "Open the closed door."
-      - "The door is closed; swing it open."
-      - "Get the shut door to open."
-      - "Pull open the door that is closed."
-      - "Take hold of the closed door and open it wide."
-      - "Swing the closed door away from its frame."
   drawer-open-v3:
     scripted_policy: SawyerDrawerOpenV3Policy
     description: Open a drawer.
@@ -149,10 +138,6 @@ tasks:
       - "Make the drawer open."
       - "Pull out the drawer by its handle."
       - "Draw the drawer open."
-      - "Open the closed drawer."
-      - "Pull open the drawer that is shut."
-      - "Get the closed drawer open."
-      - "Pull the shut drawer out toward you."
   drawer-close-v3:
     scripted_policy: SawyerDrawerCloseV3Policy
     description: Push and close a drawer.
@@ -175,11 +160,6 @@ tasks:
       - "Make the drawer closed."
       - "Close the open drawer."
       - "Push the drawer back in all the way."
-      - "Shut the open drawer."
-      - "The drawer is open; push it closed."
-      - "Push the pulled-out drawer in."
-      - "Close the drawer that was left open."
-      - "Push the open drawer back until it is shut."
   button-press-topdown-v3:
     scripted_policy: SawyerButtonPressTopdownV3Policy
     description: Press a button from the top.
@@ -205,9 +185,6 @@ tasks:
       - "Tap the top of the button."
       - "Press the button straight down."
       - "Push the upward-facing button."
-      - "Press the button that faces upward."
-      - "Push the button down vertically."
-      - "Press the upward-facing button from above."
   peg-insert-side-v3:
     scripted_policy: SawyerPegInsertionSideV3Policy
     description: Insert a peg sideways.
@@ -227,7 +204,6 @@ tasks:
       - "Fit the peg into the opening from the side."
       - "Insert the pin sideways into the hole."
       - "Slide the peg into the socket."
-      - "The peg is out; insert it sideways into the hole."
   window-open-v3:
     scripted_policy: SawyerWindowOpenV3Policy
     description: Push and open a window.
@@ -249,8 +225,6 @@ tasks:
       - "Move the window to the open position."
       - "Make the window open."
       - "Slide the window pane to open it."
-      - "The window is closed; slide it open."
-      - "Slide the shut window open."
   window-close-v3:
     scripted_policy: SawyerWindowCloseV3Policy
     description: Push and close a window.
@@ -272,9 +246,6 @@ tasks:
       - "Make the window closed."
       - "Push the window closed sideways."
       - "Slide the window pane to close it."
-      - "Slide the open window shut."
-      - "The window is open; push it closed."
-      - "Close the window that was left open."
   # ---------------------------------------------------------------- rest of MT50 (11-16 paraphrases each)
   assembly-v3:
     scripted_policy: SawyerAssemblyV3Policy
@@ -297,10 +268,6 @@ tasks:
       - "Put the washer onto the pin."
       - "Thread the nut onto the rod."
       - "Mount the ring on the peg."
-      - "The nut lies beside the peg; put it on."
-      - "Place the ring onto the empty peg."
-      - "Slide the loose nut down onto the peg."
-      - "Put the ring on the bare post."
   basketball-v3:
     scripted_policy: SawyerBasketballV3Policy
     description: Dunk the basketball into the basket.
@@ -350,8 +317,6 @@ tasks:
       - "Pick the disc from one box and put it in the other box."
       - "Move the puck to the other container."
       - "Carry the puck across into the second bin."
-      - "Lift the puck from its bin into the bin next to it."
-      - "Put the puck in the bin beside its own."
   box-close-v3:
     scripted_policy: SawyerBoxCloseV3Policy
     description: Grasp the cover and close the box with it.
@@ -393,7 +358,6 @@ tasks:
       - "Go around the barrier and push the button from the top."
       - "Top-down press of the walled-off button."
       - "Get over the obstacle and press the button from above."
-      - "Pass the wall and push the button down from the top."
   button-press-v3:
     scripted_policy: SawyerButtonPressV3Policy
     description: Press a button from the front.
@@ -419,10 +383,6 @@ tasks:
       - "Poke the button on the front panel."
       - "Press the button on the box from the front."
       - "Push the front button in."
-      - "Press the button head on."
-      - "Hit the front button straight on."
-      - "Press the button horizontally from the front."
-      - "Push the forward-facing button in."
   button-press-wall-v3:
     scripted_policy: SawyerButtonPressWallV3Policy
     description: Bypass a wall and press a button from the front.
@@ -444,8 +404,6 @@ tasks:
       - "Get around the obstacle and push the button in."
       - "Go past the wall and push the forward-facing button."
       - "Press the button horizontally, avoiding the wall."
-      - "With a wall in front, hit the button head on."
-      - "Go around the barrier and push the front button."
   coffee-button-v3:
     scripted_policy: SawyerCoffeeButtonV3Policy
     description: Push a button on the coffee machine.
@@ -490,8 +448,6 @@ tasks:
       - "Slide the cup out of the coffee maker."
       - "Retrieve the mug from the coffee machine."
       - "Move the coffee cup away from the machine toward you."
-      - "The mug is under the machine; pull it out."
-      - "Take the mug from under the nozzle."
   coffee-push-v3:
     scripted_policy: SawyerCoffeePushV3Policy
     description: Push a mug under a coffee machine.
@@ -515,8 +471,6 @@ tasks:
       - "Put the mug in place under the coffee machine."
       - "Move the cup into the coffee maker."
       - "Shove the mug under the dispenser."
-      - "The mug is away from the machine; push it under."
-      - "Push the mug in front of the machine under its nozzle."
   dial-turn-v3:
     scripted_policy: SawyerDialTurnV3Policy
     description: Rotate a dial 180 degrees.
@@ -563,11 +517,6 @@ tasks:
       - "Get the nut off the peg."
       - "Unmount the ring from the peg."
       - "Take the nut and peg apart."
-      - "The ring is on the peg; lift it off."
-      - "Take the mounted ring off the peg."
-      - "Pull the seated nut up off its peg."
-      - "Lift the nut resting on the peg away from it."
-      - "Free the ring from the post it sits on."
   door-close-v3:
     scripted_policy: SawyerDoorCloseV3Policy
     description: Close a door with a revolving joint.
@@ -592,11 +541,6 @@ tasks:
       - "Push the door closed all the way."
       - "Close the open door."
       - "Push the door back until it latches shut."
-      - "Close the door that stands open."
-      - "The door is open; swing it closed."
-      - "Get the open door shut."
-      - "Push the opened door back until it shuts."
-      - "Shut the door that was left open."
   door-lock-v3:
     scripted_policy: SawyerDoorLockV3Policy
     description: Lock the door by rotating the lock clockwise.
@@ -621,11 +565,6 @@ tasks:
       - "Put the door lock on."
       - "Make sure the door is locked."
       - "Rotate the lock so the door is secured."
-      - "The door is unlocked; lock it."
-      - "Lock the unlocked door."
-      - "Bolt the door shut with its lock."
-      - "Rotate the door's lock until it is locked."
-      - "Set the lock so the door cannot be opened."
   door-unlock-v3:
     scripted_policy: SawyerDoorUnlockV3Policy
     description: Unlock the door by rotating the lock counter-clockwise.
@@ -651,9 +590,6 @@ tasks:
       - "Undo the door's lock."
       - "Free the door lock by turning it up."
       - "Disengage the lock."
-      - "The door is locked; unlock it."
-      - "Unlock the locked door."
-      - "Unbolt the door by turning its lock."
   hand-insert-v3:
     scripted_policy: SawyerHandInsertV3Policy
     description: Pick up a block and insert it into a hole in the table.
@@ -693,9 +629,6 @@ tasks:
       - "Rotate the tap handle to open it."
       - "Turn the water on at the faucet."
       - "Open the tap by twisting it left."
-      - "Turn on the faucet that is off."
-      - "The tap is off; turn it on."
-      - "Open the closed tap."
   faucet-close-v3:
     scripted_policy: SawyerFaucetCloseV3Policy
     description: Turn the faucet off by rotating it clockwise.
@@ -716,8 +649,6 @@ tasks:
       - "Shut the faucet off."
       - "Rotate the tap handle to close it."
       - "Twist the tap closed to the right."
-      - "Turn off the faucet that is on."
-      - "Close the open tap."
   hammer-v3:
     scripted_policy: SawyerHammerV3Policy
     description: Hammer a nail into the wall.
@@ -753,8 +684,6 @@ tasks:
       - "Push the sideways handle downward."
       - "Press down the handle mounted sideways."
       - "Side handle down."
-      - "From beside the handle, push it all the way down."
-      - "The handle is up; press it down from the side."
   handle-press-v3:
     scripted_policy: SawyerHandlePressV3Policy
     description: Press a handle down.
@@ -773,8 +702,6 @@ tasks:
       - "Press the handle all the way."
       - "Handle down."
       - "Push down the handle from above."
-      - "The handle is up; press it down."
-      - "Push the raised handle down."
   handle-pull-side-v3:
     scripted_policy: SawyerHandlePullSideV3Policy
     description: Pull a handle up from the side.
@@ -794,9 +721,6 @@ tasks:
       - "Side handle up."
       - "Raise the handle, approaching from the side."
       - "Pull up on the sideways handle."
-      - "From the side, pull the lowered handle up."
-      - "From beside the handle, pull it all the way up."
-      - "The handle is down; pull it up from the side."
   handle-pull-v3:
     scripted_policy: SawyerHandlePullV3Policy
     description: Pull a handle up.
@@ -815,8 +739,6 @@ tasks:
       - "Lift the handle all the way."
       - "Handle up."
       - "Pull the handle upward from the front."
-      - "The handle is down; pull it up."
-      - "Pull the lowered handle up."
   lever-pull-v3:
     scripted_policy: SawyerLeverPullV3Policy
     description: Pull a lever up 90 degrees.
@@ -858,7 +780,6 @@ tasks:
       - "Carry the puck past the barrier to the target."
       - "Pick up the disc and place it behind the wall at the goal."
       - "Pick and place the puck around the obstacle."
-      - "Hoist the puck across the wall to the target."
   pick-out-of-hole-v3:
     scripted_policy: SawyerPickOutOfHoleV3Policy
     description: Pick up a puck from a hole.
@@ -877,8 +798,6 @@ tasks:
       - "Remove the puck from the hole."
       - "Pick the puck from the hole to the goal."
       - "Retrieve the puck from the pit."
-      - "The puck sits in a hole; pick it out."
-      - "Take the puck up out of the table's hole to the goal."
   plate-slide-v3:
     scripted_policy: SawyerPlateSlideV3Policy
     description: Slide a plate into a cabinet.
@@ -898,8 +817,6 @@ tasks:
       - "Plate in."
       - "Shove the dish into the cabinet from the front."
       - "Put the plate into the cabinet by sliding it away from you."
-      - "The plate is outside the cabinet; slide it straight in."
-      - "Slide the plate in front of the cabinet into it."
   plate-slide-side-v3:
     scripted_policy: SawyerPlateSlideSideV3Policy
     description: Slide a plate sideways into a cabinet.
@@ -919,8 +836,6 @@ tasks:
       - "Plate in sideways."
       - "Slide the plate in laterally."
       - "Move the plate sideways until it is in the cabinet."
-      - "The plate is beside the cabinet; slide it in sideways."
-      - "Move the plate into the cabinet with a lateral push."
   plate-slide-back-v3:
     scripted_policy: SawyerPlateSlideBackV3Policy
     description: Slide a plate out of a cabinet back toward the robot.
@@ -940,7 +855,6 @@ tasks:
       - "Remove the plate from the cabinet."
       - "Plate out."
       - "Slide the dish back out of the cabinet."
-      - "The plate is in the cabinet; slide it out toward the robot."
   plate-slide-back-side-v3:
     scripted_policy: SawyerPlateSlideBackSideV3Policy
     description: Slide a plate sideways out of a cabinet.
@@ -958,9 +872,6 @@ tasks:
       - "Plate out sideways."
       - "Take the plate out of the cabinet sideways."
       - "Move the plate laterally out of the cabinet."
-      - "The plate is in the cabinet; slide it out to the side."
-      - "Remove the plate from the cabinet sideways."
-      - "Pull the plate out of the cabinet laterally."
   peg-unplug-side-v3:
     scripted_policy: SawyerPegUnplugSideV3Policy
     description: Unplug a peg sideways.
@@ -984,8 +895,6 @@ tasks:
       - "Remove the pin from the side hole."
       - "Take the peg out of its socket."
       - "Pull the plug out sideways."
-      - "The peg is plugged in; pull it out sideways."
-      - "Remove the inserted peg from the side hole."
   soccer-v3:
     scripted_policy: SawyerSoccerV3Policy
     description: Kick a soccer ball into the goal.
@@ -1026,7 +935,6 @@ tasks:
       - "Take the stick and shove the box away."
       - "Grab the tool and push the thermos with it."
       - "Push the container away using a stick."
-      - "Use the stick to push the container away from you."
   stick-pull-v3:
     scripted_policy: SawyerStickPullV3Policy
     description: Grasp a stick and pull a container with it.
@@ -1086,8 +994,6 @@ tasks:
       - "Pull the cube back to the goal."
       - "Move the block back toward the robot."
       - "Pull the cube backward to the target."
-      - "Pull the block in toward you to the goal."
-      - "Bring the block back toward the robot to the goal."
   reach-wall-v3:
     scripted_policy: SawyerReachWallV3Policy
     description: Bypass a wall and reach a goal position.
