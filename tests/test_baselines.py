@@ -12,7 +12,7 @@ from lexpol.baselines import (
     SoftModularizationActor,
 )
 from lexpol.sac import METHODS, ONE_HOT_METHODS, SAC, SACConfig, build_actor
-from lexpol.tmaze import TMazeConfig, _sac_config, _train, evaluate_tmaze
+from lexpol.tmaze import TMazeConfig, _sac_config, _train, evaluate_tmaze, greedy
 from lexpol.tmaze_env import ACT_DIM, OBS_DIM
 
 
@@ -67,17 +67,50 @@ def test_every_method_builds_and_one_hot_methods_see_no_language():
         build_actor(SACConfig(method="dqn"), torch.eye(3))
 
 
+SMOKE_OPTIONS = {"care": {"num_encoders": 2}, "lexpol": {"num_experts": 2},
+                 "amesac": {"num_experts": 2},
+                 "lexpol_care": {"num_encoders": 2, "num_experts": 2}}
+
+
 @pytest.mark.parametrize("method", METHODS)
+def test_each_method_s_update_moves_every_parameter_and_fits_its_critics(method):
+    """One SAC update changes every actor and critic parameter (no part of a method is cut off
+    from its loss), and 30 critic updates on the same batch (terminal steps of reward 1: the
+    target is the reward) fit the critics."""
+    torch.manual_seed(0)
+    rng = np.random.default_rng(0)
+    ctx = torch.eye(2) if method in ONE_HOT_METHODS else torch.randn(2, 384)
+    cfg = SACConfig(method=method, expert_hidden=(16, 16), critic_hidden=(16, 16), device="cpu",
+                    critic_lr=1e-2, **SMOKE_OPTIONS.get(method, {}))
+    agent = SAC(cfg, ctx, obs_dim=OBS_DIM, act_dim=ACT_DIM)
+    n = 32
+    batch = {"obs": rng.normal(size=(n, OBS_DIM)).astype(np.float32),
+             "act": rng.uniform(-1, 1, (n, ACT_DIM)).astype(np.float32),
+             "rew": np.ones(n, np.float32),
+             "next_obs": rng.normal(size=(n, OBS_DIM)).astype(np.float32),
+             "not_done": np.zeros(n, np.float32), "task": np.repeat(np.arange(2), n // 2)}
+    params = {f"actor.{k}": p for k, p in agent.actor.named_parameters()}
+    params |= {f"critic.{k}": p for k, p in agent.critic.named_parameters()}
+    before = {k: p.detach().clone() for k, p in params.items()}
+    first = agent.update(batch)["critic_loss"]
+    unmoved = [k for k, p in params.items() if torch.equal(p, before[k])]
+    assert not unmoved, unmoved
+    for _ in range(30):
+        last = agent.update(batch, learn_actor=False)["critic_loss"]
+    assert last < 0.5 * first, (first, last)
+
+
+@pytest.mark.parametrize("method", [m if m == "lexpol" else pytest.param(m, marks=pytest.mark.slow)
+                                    for m in METHODS])
 def test_each_method_learns_the_easy_tmaze_task(method):
-    """Smoke budget: 5k SAC steps on "go to the red goal" (the T-maze experts need ~4k)."""
+    """5k SAC steps on "go to the red goal" (the T-maze experts need ~4k). LEXPOL's runs in the
+    default suite; the other methods' (~30 s each) with ``-m slow``."""
     cfg = TMazeConfig(eval_every=5000, batch=64)
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
     ctx = torch.eye(1) if method in ONE_HOT_METHODS else torch.randn(1, 384)
-    kw = {"care": {"num_encoders": 2}, "lexpol": {"num_experts": 2}, "amesac": {"num_experts": 2},
-          "lexpol_care": {"num_encoders": 2, "num_experts": 2}}.get(method, {})
-    agent = SAC(_sac_config(cfg, method=method, **kw), ctx, obs_dim=OBS_DIM, act_dim=ACT_DIM)
-    zero = np.zeros(1, dtype=int)
-    before = evaluate_tmaze(lambda o: agent.act(o[None], zero, deterministic=True)[0], "red")
+    agent = SAC(_sac_config(cfg, method=method, **SMOKE_OPTIONS.get(method, {})), ctx,
+                obs_dim=OBS_DIM, act_dim=ACT_DIM)
+    before = evaluate_tmaze(greedy(agent), "red")
     curve, _ = _train(agent, "red", 5000, cfg, method, rng, agent.actor)
     assert curve[-1][1] >= 0.8 > before, (before, curve)

@@ -124,7 +124,7 @@ def test_a_trainer_hands_on_its_best_evaluated_expert(monkeypatch):
     seen = []
 
     def scripted_score(act, task, episodes=20, seed=10_000):
-        seen.append(np.stack([act(o.numpy()) for o in probe]))
+        seen.append(act(probe.numpy()))
         return 1.0 if len(seen) == 1 else 0.0
 
     monkeypatch.setattr(tmaze, "evaluate_tmaze", scripted_score)

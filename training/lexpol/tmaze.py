@@ -78,17 +78,26 @@ class TMazeConfig:
 
 
 def evaluate_tmaze(act, task: str, episodes: int = 20, seed: int = 10_000) -> float:
-    """Success rate of ``act(obs) -> action`` on ``task``."""
-    env = TMazeEnv(task)
-    wins = 0
-    for ep in range(episodes):
-        obs, _ = env.reset(seed=seed + ep)
-        done = False
-        while not done:
-            obs, _, term, trunc, info = env.step(act(obs))
-            done = term or trunc
-        wins += info["success"]
+    """Success rate of ``act(obs (B, 3)) -> actions (B, 2)`` on ``task``. The episodes (env
+    seeds ``seed + i``) run side by side, one batched call per step for those still running."""
+    envs = [TMazeEnv(task) for _ in range(episodes)]
+    obs = np.stack([env.reset(seed=seed + i)[0] for i, env in enumerate(envs)])
+    running, wins = list(range(episodes)), 0
+    while running:
+        still = []
+        for i, action in zip(running, act(obs[running]), strict=True):
+            obs[i], _, term, trunc, info = envs[i].step(action)
+            if term or trunc:
+                wins += info["success"]
+            else:
+                still.append(i)
+        running = still
     return wins / episodes
+
+
+def greedy(agent: SAC, task_id: int = 0):
+    """``agent``'s deterministic policy for the task with id ``task_id``, on batches of states."""
+    return lambda obs: agent.act(obs, np.full(len(obs), task_id), deterministic=True)
 
 
 def _train(agent: SAC, task: str, steps: int, cfg: TMazeConfig, label: str,
@@ -115,8 +124,7 @@ def _train(agent: SAC, task: str, steps: int, cfg: TMazeConfig, label: str,
         if step > cfg.init_steps:
             agent.update(replay.sample(cfg.batch, rng))
         if step % cfg.eval_every == 0:
-            curve.append((step, evaluate_tmaze(
-                lambda o: agent.act(o[None], zero, deterministic=True)[0], task)))
+            curve.append((step, evaluate_tmaze(greedy(agent), task)))
             best.offer(step, curve[-1][1])
     best.restore()
     return curve, best.step or steps
@@ -223,7 +231,6 @@ def run_experiment(cfg: TMazeConfig) -> dict:
     plot_gate_maps(agent.actor, ctx["red-then-blue"], ["blue", "red"], out / "gate_map.png",
                    "LEXPOL gate over frozen SAC experts, task: " + TASK_TEXTS["red-then-blue"])
     _plot_success(curves, out / "curves.png")
-    zero = np.zeros(1, dtype=int)
     summary = {
         "config": asdict(cfg),
         "expert_success": {t: dict(curves[t])[kept_steps[t]] for t in ("blue", "red")},
@@ -231,8 +238,7 @@ def run_experiment(cfg: TMazeConfig) -> dict:
         "composite_success_final": curves["red-then-blue"][-1][1],
         "composite_success_best": max(s for _, s in curves["red-then-blue"]),
         "kept_step": kept_steps,
-        "composite_success_100": evaluate_tmaze(
-            lambda o: agent.act(o[None], zero, deterministic=True)[0], "red-then-blue", 100),
+        "composite_success_100": evaluate_tmaze(greedy(agent), "red-then-blue", 100),
         "expert_minutes": round(expert_minutes, 2),
         "gate_minutes": round(gate_minutes, 2),
         "curves": curves,
@@ -270,9 +276,8 @@ def _train_two_tasks(agent: SAC, steps: int, cfg: TMazeConfig, rng: np.random.Ge
         if step > cfg.init_steps:
             agent.update(replay.sample(cfg.batch // 2, rng))
         if step % cfg.eval_every == 0:
-            curve.append((step, *(evaluate_tmaze(
-                lambda o, i=i: agent.act(o[None], np.array([i]), deterministic=True)[0], t)
-                for i, t in enumerate(tasks))))
+            curve.append((step, *(evaluate_tmaze(greedy(agent, i), t)
+                                  for i, t in enumerate(tasks))))
             best.offer(step, float(np.mean(curve[-1][1:])))
     best.restore()
     return curve, best.step or steps
@@ -333,7 +338,6 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
     plot_gate_maps(agent.actor, ctx["red-then-blue"], skill_names(sim), out / "e2e_gate_map.png",
                    "LEXPOL trained end to end, experts frozen, new gate: "
                    + TASK_TEXTS["red-then-blue"])
-    zero = np.zeros(1, dtype=int)
     summary = {
         "config": asdict(cfg),
         "simple_task_success_final": {"blue": curve[-1][1], "red": curve[-1][2]},
@@ -342,8 +346,7 @@ def run_end_to_end(cfg: TMazeConfig, separate_experts: str | Path | None = None)
         "kept_step": {"end_to_end": e2e_step, "gate": gate_step},
         "simple_task_gate_weights": {"blue": simple_weights[0].tolist(),
                                      "red": simple_weights[1].tolist()},
-        "composite_success_100": evaluate_tmaze(
-            lambda o: agent.act(o[None], zero, deterministic=True)[0], "red-then-blue", 100),
+        "composite_success_100": evaluate_tmaze(greedy(agent), "red-then-blue", 100),
         "action_cosine_e2e_vs_separate": {
             f"e2e expert {i}": {"blue expert": float(sim[i, 0]), "red expert": float(sim[i, 1])}
             for i in range(2)},
