@@ -19,7 +19,9 @@
 7. the simulator's scene switch (``EpisodeRunner.reset(task)``) to a scene it has not opened
    against one it keeps cached (ratio), and
 8. the MT50 scripted gate's batch-1 action running all 50 controllers against running only
-   those with a nonzero gate weight, as served (ratio).
+   those with a nonzero gate weight, as served (ratio), and
+9. the MT10 scripted gate's batch-1 served action against its ten controllers' own calls (the
+   serving overhead, ratio).
 Timings are medians over repeats; the two sides of each ratio run interleaved in the same
 process, so machine noise hits both. The load average is printed: other work on this 2-core
 machine halves absolute numbers, ratios less so.
@@ -249,6 +251,13 @@ def main() -> None:
         print(f"   every controller run {every * 1e6:7.1f} us   only the nonzero-weight ones "
               f"{nonzero * 1e6:6.1f} us   every/nonzero = {every / nonzero:.1f}x")
 
+    if 9 not in args.skip:
+        print("\n9. MT10 scripted gate (committed bundle), batch-1 served action, median per "
+              "action: the ten controllers' own calls against the served act around them")
+        own, served = mt10_scripted_act_times(args.repeats)
+        print(f"   controllers alone {own * 1e6:7.1f} us   served act {served * 1e6:7.1f} us   "
+              f"served/controllers = {served / own:.2f}x")
+
 
 def scene_switch_times(rounds: int = 3) -> tuple[float, float]:
     """Median seconds of a switch with no cache (every scene built again) and with the cache."""
@@ -301,6 +310,41 @@ def scripted_blend_times(repeats: int) -> tuple[float, float]:
         for name, fn in (("every", every), ("nonzero", nonzero)):
             times[name].append(median_time(fn, 3, 20))
     return statistics.median(times["every"]), statistics.median(times["nonzero"])
+
+
+def mt10_scripted_act_times(repeats: int) -> tuple[float, float]:
+    """Median seconds per batch-1 step of the MT10 scripted gate: the ten controllers'
+    ``get_action`` calls alone, and ``GatedPolicy.act`` with cached gate weights (what the
+    gating node calls: the controllers, clipping and the blend), interleaved."""
+    from pathlib import Path
+
+    from lexpol.bundle import load_bundle
+    from lexpol.catalogue import load_catalogue
+    from lexpol.encoder import TextEncoder
+    from lexpol.envs import make_single_env
+
+    policy = load_bundle(Path(__file__).parents[1] / "training/bundles/mt10-scripted-gate")
+    text = load_catalogue().task("drawer-open-v3").description
+    ctx = TextEncoder(policy.encoder_id).encode([text])[0]
+    weights = policy.gate_weights(ctx)
+    assert (weights != 0).all(), "every controller runs for this task"
+    env = make_single_env("drawer-open-v3", seed=0)
+    obs = env.reset(seed=0)[0][None]
+    env.close()
+    controllers = policy.experts._policies
+
+    def own() -> None:
+        for c in controllers:
+            c.get_action(obs[0].astype(np.float64))
+
+    def served() -> None:
+        policy.act(obs, ctx, weights)
+
+    times = {"own": [], "served": []}
+    for _ in range(repeats):
+        for name, fn in (("own", own), ("served", served)):
+            times[name].append(median_time(fn, 3, 20))
+    return statistics.median(times["own"]), statistics.median(times["served"])
 
 
 def update_gflop(agent: SAC, batch: dict) -> float:

@@ -20,6 +20,7 @@ import torch
 
 from lexpol.catalogue import load_catalogue
 from lexpol.models import ExpertMeans, GaussianExperts, blend
+from lexpol.spaces import ACT_DIM
 
 __all__ = ["CodeExperts", "FrozenExperts", "NetworkExperts", "ScriptedExperts", "import_function"]
 
@@ -103,9 +104,12 @@ class ScriptedExperts:
 
     def _run(self, experts: np.ndarray, obs: np.ndarray) -> np.ndarray:
         """Actions ``(len(experts), B, act_dim)`` of the controllers indexed by ``experts``."""
-        return np.stack(
-            [np.stack([self._policies[e].get_action(o.copy()) for o in obs]) for e in experts]
-        ).clip(-1.0, 1.0)
+        out = np.empty((len(experts), len(obs), ACT_DIM))
+        for row, e in zip(out, experts, strict=True):
+            get_action = self._policies[e].get_action
+            for b, o in enumerate(obs):
+                row[b] = get_action(o.copy())
+        return np.clip(out, -1.0, 1.0, out=out)
 
 
 class NetworkExperts:
