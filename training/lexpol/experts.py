@@ -24,8 +24,15 @@ from lexpol.spaces import ACT_DIM
 
 __all__ = ["CodeExperts", "FrozenExperts", "NetworkExperts", "ScriptedExperts", "import_function"]
 
-# MetaWorld warns that some controllers' gains exceed the action range; actions are clipped.
-warnings.filterwarnings("ignore", message="Constant\\(s\\) may be too high")
+
+def _ignore_gain_warnings() -> None:
+    """MetaWorld's controllers warn, on most steps, that their gains exceed the action range
+    (actions are clipped). The filter goes first in the list: ``warnings.warn`` walks the filters
+    up to the one that matches, each call (8 per MT10 step; later imports add filters)."""
+    warnings.filterwarnings("ignore", message="Constant\\(s\\) may be too high")
+
+
+_ignore_gain_warnings()
 
 
 class FrozenExperts(Protocol):
@@ -72,6 +79,7 @@ class ScriptedExperts:
     def __init__(self, tasks: Sequence[str]) -> None:
         import metaworld.policies as mw_policies
 
+        _ignore_gain_warnings()
         catalogue = load_catalogue()
         self.names = tuple(tasks)
         missing = [t for t in self.names if not catalogue.task(t).scripted_policy]
