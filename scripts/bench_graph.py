@@ -1,7 +1,8 @@
 """Graph benchmark: prints, in one run,
 1. lockstep steps/s through ROS 2 (simulator and gating-policy nodes in their own processes,
-   Fast DDS on localhost) versus the same loop in one process (EpisodeRunner + GatedPolicy),
-   and their ratio (goal >= 0.5);
+   Fast DDS on localhost; steps counted from the sim time on /clock, nothing else subscribed to
+   the loop) versus the same loop in one process (EpisodeRunner + GatedPolicy), and their ratio
+   (goal >= 0.5), and the ROS rate again while the latency probe below takes every message;
 2. p50/p99 observation-to-action latency: when this probe received each GatedAction minus when it
    received the Observation it answers (the gated policy plus one DDS hop; stamps are sim time,
    so wall-clock latency is measured here), and the tail: p90, the share of actions over 2 ms,
@@ -31,7 +32,8 @@ use_private_domain()
 TEXT = "Open a drawer."
 
 
-def in_process(bundle: str, seconds: float) -> float:
+def in_process(bundle: str, seconds: float) -> tuple[float, float]:
+    """Lockstep steps/s of the same loop in one process, and the scene's control period (s)."""
     from lexpol.bundle import load_bundle
     from lexpol.catalogue import load_catalogue
     from lexpol.encoder import TextEncoder
@@ -51,22 +53,53 @@ def in_process(bundle: str, seconds: float) -> float:
         if rec.done:
             rec = runner.reset()
     rate = steps / (time.perf_counter() - t0)
+    period = runner.control_period
     runner.close()
-    return rate
+    return rate, period
 
 
-def through_ros(bundle: str, seconds: float,
-                sim_params: dict | None = None) -> tuple[float, np.ndarray, np.ndarray]:
-    """Lockstep steps/s through the graph, each action's latency (s) and the episode step of the
-    observation it answers."""
+def through_ros(bundle: str, seconds: float, control_period: float,
+                sim_params: dict | None = None) -> tuple[float, float, np.ndarray, np.ndarray]:
+    """Two windows on one graph. The first counts steps from ``/clock`` alone (sim time advances
+    one control period per step; the simulator sends it at most 100 times a second), so no
+    other process touches the loop. The second has the latency probe subscribed to every
+    observation and action, a third busy process beside the two nodes. Returns each window's
+    steps/s, each probed action's latency (s) and the episode step of the observation it
+    answers."""
     from lexpol_msgs.msg import GatedAction, Observation
     from lexpol_nodes.graph import Graph
-    from lexpol_nodes.qos import TOPIC_ACTION, TOPIC_OBSERVATION
+    from lexpol_nodes.qos import CLOCK_QOS, TOPIC_ACTION, TOPIC_CLOCK, TOPIC_OBSERVATION
     from lexpol_nodes.topic_tools import publish_task
     from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rosgraph_msgs.msg import Clock
 
     graph = Graph(bundle, sim_params=sim_params, quiet=True)
     try:
+        clock = BackgroundNode("bench_clock")
+        ticks: list[tuple[float, int]] = []
+        counting = threading.Event()
+
+        def on_clock(m: Clock) -> None:
+            if counting.is_set():
+                ticks.append((time.perf_counter(), m.clock.sec * 10**9 + m.clock.nanosec))
+
+        clock.node.create_subscription(Clock, TOPIC_CLOCK, on_clock, CLOCK_QOS)
+        clock.start()
+        end = time.monotonic() + 90
+        while clock.node.count_publishers(TOPIC_ACTION) == 0 or \
+                clock.node.count_subscribers("/task_description") == 0:
+            if time.monotonic() > end:
+                raise RuntimeError("graph did not come up")
+            time.sleep(0.1)
+        assert publish_task(TEXT)
+        time.sleep(3.0)  # the scene switch and the first episodes
+        counting.set()
+        time.sleep(seconds)
+        counting.clear()
+        clock.close()
+        (w0, s0), (w1, s1) = ticks[0], ticks[-1]
+        unprobed = (s1 - s0) * 1e-9 / control_period / (w1 - w0)
+
         deep = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
         probe = BackgroundNode("bench")
         node = probe.node
@@ -90,21 +123,14 @@ def through_ros(bundle: str, seconds: float,
         node.create_subscription(Observation, TOPIC_OBSERVATION, on_observation, deep)
         node.create_subscription(GatedAction, TOPIC_ACTION, on_action, deep)
         probe.start()
-        end = time.monotonic() + 90
-        while node.count_publishers(TOPIC_ACTION) == 0 or \
-                node.count_subscribers("/task_description") == 0:
-            if time.monotonic() > end:
-                raise RuntimeError("graph did not come up")
-            time.sleep(0.1)
-        assert publish_task(TEXT)
-        time.sleep(3.0)  # the scene switch and the first episodes
+        time.sleep(1.0)  # discovery
         recording.set()
         t0 = time.monotonic()
         time.sleep(seconds)
         recording.clear()
         elapsed = time.monotonic() - t0
         probe.close()
-        return len(set(obs_keys)) / elapsed, np.array(latencies), np.array(steps)
+        return unprobed, len(set(obs_keys)) / elapsed, np.array(latencies), np.array(steps)
     finally:
         graph.stop()
 
@@ -131,21 +157,25 @@ def main() -> None:
         os.environ[EXECUTOR_ENV] = executor  # the graph's nodes inherit it
         for clock in args.clock_rates:
             label = f"{executor} executor, /clock {'every step' if clock == 0 else f'{clock:g} Hz'}"
-            ratios, ros_rates, lat, steps = [], [], [], []
+            ratios, probed_ratios, ros_rates, lat, steps = [], [], [], [], []
             for _ in range(args.pairs):
-                local = in_process(args.bundle, args.seconds)
-                ros, pair_lat, pair_steps = through_ros(args.bundle, args.seconds,
-                                                        {"clock_rate_hz": clock})
+                local, period = in_process(args.bundle, args.seconds)
+                ros, probed, pair_lat, pair_steps = through_ros(
+                    args.bundle, args.seconds, period, {"clock_rate_hz": clock})
                 ratios.append(ros / local)
+                probed_ratios.append(probed / local)
                 ros_rates.append(ros)
                 lat.append(pair_lat)
                 steps.append(pair_steps)
                 print(f"[{label}] lockstep steps/s: through ROS {ros:7.1f}   in-process "
-                      f"{local:7.1f}   ratio ROS/in-process = {ros / local:.2f} (goal >= 0.5)")
+                      f"{local:7.1f}   ratio ROS/in-process = {ros / local:.2f} (goal >= 0.5); "
+                      f"with the latency probe on every message {probed:7.1f} "
+                      f"({probed / local:.2f})")
             if args.pairs > 1:
                 print(f"[{label}] median ratio over {args.pairs} pairs = "
                       f"{np.median(ratios):.2f} (goal >= 0.5); per pair "
-                      + ", ".join(f"{r:.2f}" for r in ratios))
+                      + ", ".join(f"{r:.2f}" for r in ratios)
+                      + f"; with the latency probe {np.median(probed_ratios):.2f}")
             rates[label] = float(np.median(ros_rates))
             lat = np.concatenate(lat)
             p50, p99 = np.percentile(lat * 1e3, [50, 99])
