@@ -6,7 +6,9 @@
 2. p50/p99 observation-to-action latency: when this probe received each GatedAction minus when it
    received the Observation it answers (the gated policy plus one DDS hop; stamps are sim time,
    so wall-clock latency is measured here), and the tail: p90, the share of actions over 2 ms,
-   and how many of those answer an episode's first observation.
+   and how many of those answer an episode's first observation;
+3. the simulator's own round trip in the unprobed window (an observation sent to its action
+   received: two hops and the gated policy), from its once-a-second /diagnostics reports.
 With ``--executors fast single`` (``make bench-graph``) the ROS side runs twice, its nodes on
 lexpol's FastSubscriptionExecutor and on rclpy's SingleThreadedExecutor; with ``--clock-rates 100
 0`` once per simulator clock_rate_hz. With two ROS runs the ratio of their rates is printed.
@@ -58,17 +60,27 @@ def in_process(bundle: str, seconds: float) -> tuple[float, float]:
     return rate, period
 
 
-def through_ros(bundle: str, seconds: float, control_period: float,
-                sim_params: dict | None = None) -> tuple[float, float, np.ndarray, np.ndarray]:
+def through_ros(bundle: str, seconds: float, control_period: float, sim_params: dict | None = None
+                ) -> tuple[float, list[dict], float, np.ndarray, np.ndarray]:
     """Two windows on one graph. The first counts steps from ``/clock`` alone (sim time advances
     one control period per step; the simulator sends it at most 100 times a second), so no
-    other process touches the loop. The second has the latency probe subscribed to every
-    observation and action, a third busy process beside the two nodes. Returns each window's
+    other process touches the loop; the simulator's own once-a-second reports on /diagnostics
+    (its observation-to-action round trips) are kept. The second has the latency probe
+    subscribed to every observation and action, a third busy process beside the two nodes.
+    Returns the first window's steps/s and the simulator's reports in it, the second window's
     steps/s, each probed action's latency (s) and the episode step of the observation it
     answers."""
+    from diagnostic_msgs.msg import DiagnosticArray
     from lexpol_msgs.msg import GatedAction, Observation
     from lexpol_nodes.graph import Graph
-    from lexpol_nodes.qos import CLOCK_QOS, TOPIC_ACTION, TOPIC_CLOCK, TOPIC_OBSERVATION
+    from lexpol_nodes.qos import (
+        CLOCK_QOS,
+        STREAM,
+        TOPIC_ACTION,
+        TOPIC_CLOCK,
+        TOPIC_DIAGNOSTICS,
+        TOPIC_OBSERVATION,
+    )
     from lexpol_nodes.topic_tools import publish_task
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
@@ -77,13 +89,20 @@ def through_ros(bundle: str, seconds: float, control_period: float,
     try:
         clock = BackgroundNode("bench_clock")
         ticks: list[tuple[float, int]] = []
+        reports: list[dict] = []
         counting = threading.Event()
 
         def on_clock(m: Clock) -> None:
             if counting.is_set():
                 ticks.append((time.perf_counter(), m.clock.sec * 10**9 + m.clock.nanosec))
 
+        def on_diagnostics(m: DiagnosticArray) -> None:
+            if counting.is_set():
+                reports.extend({kv.key: float(kv.value) for kv in s.values} for s in m.status
+                               if s.name == "/simulator: control loop")
+
         clock.node.create_subscription(Clock, TOPIC_CLOCK, on_clock, CLOCK_QOS)
+        clock.node.create_subscription(DiagnosticArray, TOPIC_DIAGNOSTICS, on_diagnostics, STREAM)
         clock.start()
         end = time.monotonic() + 90
         while clock.node.count_publishers(TOPIC_ACTION) == 0 or \
@@ -130,7 +149,8 @@ def through_ros(bundle: str, seconds: float, control_period: float,
         recording.clear()
         elapsed = time.monotonic() - t0
         probe.close()
-        return unprobed, len(set(obs_keys)) / elapsed, np.array(latencies), np.array(steps)
+        return (unprobed, reports[1:], len(set(obs_keys)) / elapsed, np.array(latencies),
+                np.array(steps))  # the first report's window began before counting
     finally:
         graph.stop()
 
@@ -157,11 +177,12 @@ def main() -> None:
         os.environ[EXECUTOR_ENV] = executor  # the graph's nodes inherit it
         for clock in args.clock_rates:
             label = f"{executor} executor, /clock {'every step' if clock == 0 else f'{clock:g} Hz'}"
-            ratios, probed_ratios, ros_rates, lat, steps = [], [], [], [], []
+            ratios, probed_ratios, ros_rates, lat, steps, reports = [], [], [], [], [], []
             for _ in range(args.pairs):
                 local, period = in_process(args.bundle, args.seconds)
-                ros, probed, pair_lat, pair_steps = through_ros(
+                ros, pair_reports, probed, pair_lat, pair_steps = through_ros(
                     args.bundle, args.seconds, period, {"clock_rate_hz": clock})
+                reports += pair_reports
                 ratios.append(ros / local)
                 probed_ratios.append(probed / local)
                 ros_rates.append(ros)
@@ -181,6 +202,11 @@ def main() -> None:
             p50, p99 = np.percentile(lat * 1e3, [50, 99])
             print(f"[{label}] observation-to-action latency over {len(lat)} actions: "
                   f"p50 {p50:.2f} ms, p99 {p99:.2f} ms (goal p99 <= 2 ms)")
+            p50s, p99s = ([r[f"round_trip_{q}_ms"] for r in reports] for q in ("p50", "p99"))
+            print(f"[{label}] the simulator's own round trip (observation sent to its action "
+                  f"received, no probe), over {len(reports)} one-second reports: median p50 "
+                  f"{np.median(p50s):.2f} ms, median p99 {np.median(p99s):.2f} ms, worst p99 "
+                  f"{np.max(p99s):.2f} ms")
             steps = np.concatenate(steps)
             slow = lat > 2e-3
             first = (steps[slow] == 0).mean() if slow.any() else 0.0

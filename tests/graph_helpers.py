@@ -12,12 +12,14 @@ from lexpol_nodes.runtime import BackgroundNode, use_private_domain
 use_private_domain(override=True)  # one DDS domain per test run, before any rclpy use
 
 from conftest import ROOT  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from lexpol_msgs.msg import EpisodeSummary, GatedAction, Observation, TaskContext  # noqa: E402
 from lexpol_nodes.qos import (  # noqa: E402
     LATCHED,
     STREAM,
     TOPIC_ACTION,
     TOPIC_CONTEXT,
+    TOPIC_DIAGNOSTICS,
     TOPIC_EPISODE,
     TOPIC_OBSERVATION,
 )
@@ -42,6 +44,7 @@ class Probe:
         self.observations: list[tuple[float, Observation]] = []
         self.actions: list[GatedAction] = []
         self.episodes: list[EpisodeSummary] = []
+        self.diagnostics: list[DiagnosticArray] = []
         n = self.node
         n.create_subscription(TaskContext, TOPIC_CONTEXT,
                               lambda m: self.contexts.append((time.monotonic(), m)), LATCHED)
@@ -49,6 +52,7 @@ class Probe:
                               lambda m: self.observations.append((time.monotonic(), m)), deep)
         n.create_subscription(GatedAction, TOPIC_ACTION, self.actions.append, deep)
         n.create_subscription(EpisodeSummary, TOPIC_EPISODE, self.episodes.append, LATCHED)
+        n.create_subscription(DiagnosticArray, TOPIC_DIAGNOSTICS, self.diagnostics.append, STREAM)
         self.obs_pub = n.create_publisher(Observation, TOPIC_OBSERVATION, STREAM)
         self.spun.start()  # in the background, so blocking test steps lose no message
 

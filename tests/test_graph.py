@@ -18,6 +18,7 @@ import pytest
 from conftest import COMMITTED_BUNDLE, ROOT
 
 # `make test` sources the ROS env; without it these imports fail (the tests must not skip)
+from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 from graph_helpers import Probe, publish_from_another_process  # noqa: E402
 from lexpol_msgs.msg import (  # noqa: E402
     Observation,
@@ -77,6 +78,18 @@ def test_graph_solves_a_published_task(graph_factory):
                        if a.episode_id == episode.episode_id and not a.hold], axis=0)
     dominant = probe.actions[-1].expert_names[int(weights.argmax())]
     assert SOLVES[TASKS.index("drawer-open-v3"), TASKS.index(dominant)], dominant
+    # the simulator reports its loop on /diagnostics once a second
+    def loop_reports():
+        return [(s, {kv.key: float(kv.value) for kv in s.values}) for d in probe.diagnostics
+                for s in d.status if s.name == "/simulator: control loop"]
+
+    probe.spin_until(lambda: any(f["actions"] > 10 for _, f in loop_reports()), 5,
+                     "a /diagnostics report of the stepping loop")
+    status, figures = next((s, f) for s, f in loop_reports() if f["actions"] > 10)
+    assert status.hardware_id == "drawer-open-v3" and figures["steps_per_s"] > 10
+    assert 0 < figures["round_trip_p50_ms"] <= figures["round_trip_p99_ms"] \
+        <= figures["round_trip_max_ms"]
+    assert status.level == (DiagnosticStatus.WARN if figures["holds"] else DiagnosticStatus.OK)
     assert graph.alive()
 
 

@@ -6,7 +6,7 @@ import pytest
 from lexpol.catalogue import UnknownTaskError, load_catalogue, load_heldout
 from lexpol.encoder import InvalidTaskTextError
 from lexpol.experts import ScriptedExperts
-from lexpol.serving import ContextResolver, EpisodeRunner
+from lexpol.serving import ContextResolver, EpisodeRunner, LoopStats
 
 
 def test_heldout_phrasings_resolve_to_their_own_task(encoder, capsys):
@@ -74,3 +74,24 @@ def test_a_scene_switch_reuses_the_opened_scene():
     runner.reset("push-v3")
     assert runner.env is not push  # built anew after its eviction
     runner.close()
+
+
+def test_loop_stats_time_each_observation_to_its_first_answer_and_count_holds():
+    stats = LoopStats(now=0.0)
+    stats.sent((1, 0), 0.0)
+    stats.sent((1, 0), 0.5)  # sent again (a hold): the first sending counts
+    stats.answered((1, 5), 0.55)  # an answer to another observation: not this one's
+    stats.answered((1, 0), 0.6)
+    stats.answered((1, 0), 0.9)  # a second answer: not counted
+    stats.held()
+    stats.sent((1, 1), 1.0)
+    stats.answered((1, 1), 1.002)
+    figures = stats.report(2.0)
+    assert figures["steps_per_s"] == 1.0 and figures["actions"] == 2 and figures["holds"] == 1
+    assert figures["round_trip_max_ms"] == pytest.approx(600.0)
+    assert figures["round_trip_p50_ms"] == pytest.approx(301.0)
+    warn, message = LoopStats.summary(figures)
+    assert warn and "held 1 time(s)" in message
+    quiet = stats.report(3.0)  # a new window: nothing happened in it
+    assert quiet["actions"] == 0 and quiet["steps_per_s"] == 0
+    assert np.isnan(quiet["round_trip_p99_ms"]) and LoopStats.summary(quiet) == (False, "0 steps/s")

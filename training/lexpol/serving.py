@@ -17,8 +17,8 @@ from lexpol.envs import EPISODE_STEPS, make_single_env
 from lexpol.frames import Frame, camera_frames, camera_intrinsics
 from lexpol.models import fit_softmax_regression
 
-__all__ = ["RESOLUTIONS", "ContextResolver", "EpisodeRunner", "ResolvedContext", "StepRecord",
-           "TaskClassifier"]
+__all__ = ["RESOLUTIONS", "ContextResolver", "EpisodeRunner", "LoopStats", "ResolvedContext",
+           "StepRecord", "TaskClassifier"]
 
 
 @dataclass(frozen=True)
@@ -268,6 +268,61 @@ class EpisodeRunner:
         for env in self._scenes.values():
             env.close()
         self._scenes.clear()
+
+
+class LoopStats:
+    """The simulator's view of its control loop, reported once per window (on /diagnostics):
+    new observations sent (each step's, and each episode's first), the observation-to-action
+    round trip (from an observation's first sending to the arrival of the first action that
+    answers it) and holds (no action in time: the arm held and the observation went out
+    again)."""
+
+    def __init__(self, now: float) -> None:
+        self._key: object = None
+        self._sent_at: float | None = None
+        self._start(now)
+
+    def _start(self, now: float) -> None:
+        self.window_start, self.steps, self.holds = now, 0, 0
+        self.round_trips: list[float] = []
+
+    def sent(self, key: object, now: float) -> None:
+        """Observation ``key`` went out at ``now`` (sending it again keeps the first time)."""
+        if key != self._key:
+            self._key, self._sent_at = key, now
+            self.steps += 1
+
+    def answered(self, key: object, now: float) -> None:
+        """An action for observation ``key`` arrived at ``now`` (only the first one counts)."""
+        if key == self._key and self._sent_at is not None:
+            self.round_trips.append(now - self._sent_at)
+            self._sent_at = None
+
+    def held(self) -> None:
+        """The arm held: no action came in time."""
+        self.holds += 1
+
+    def report(self, now: float) -> dict[str, float]:
+        """The window's figures (round trips in ms; NaN without any), then a new window."""
+        seconds = max(now - self.window_start, 1e-9)
+        trips = np.array(self.round_trips) * 1e3
+        p50, p99, worst = (np.percentile(trips, [50, 99, 100]) if len(trips)
+                           else (float("nan"),) * 3)
+        out = {"window_s": seconds, "steps_per_s": self.steps / seconds,
+               "actions": float(len(trips)), "round_trip_p50_ms": float(p50),
+               "round_trip_p99_ms": float(p99), "round_trip_max_ms": float(worst),
+               "holds": float(self.holds)}
+        self._start(now)
+        return out
+
+    @staticmethod
+    def summary(figures: dict[str, float]) -> tuple[bool, str]:
+        """``(warn, message)`` for a window's figures: a warning when the arm held."""
+        message = f"{figures['steps_per_s']:.0f} steps/s"
+        if figures["holds"]:
+            return True, (f"the arm held {figures['holds']:.0f} time(s): no action within "
+                          f"action_timeout_s ({message})")
+        return False, message
 
 
 def _fast_rendering(env) -> None:

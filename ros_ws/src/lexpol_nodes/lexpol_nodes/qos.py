@@ -31,6 +31,9 @@ TOPIC_CAMERA_INFO = "camera/camera_info"
 TOPIC_CLOCK = "clock"
 """The simulator's sim time (rosgraph_msgs/Clock): ``/clock`` in the root namespace; a graph
 under a namespace remaps its nodes' ``/clock`` to ``/NS/clock``."""
+TOPIC_DIAGNOSTICS = "diagnostics"
+"""The simulator's control-loop health (diagnostic_msgs/DiagnosticArray, 1 Hz): ``/diagnostics``
+in the root namespace, where diagnostic_aggregator and rqt_robot_monitor look for it."""
 # /clock as the ROS time source subscribes to it (best effort would lose ticks: keep reliable).
 CLOCK_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
                        reliability=ReliabilityPolicy.RELIABLE)

@@ -7,7 +7,9 @@ Publishes:  /observation (lexpol_msgs/Observation), /joint_states (sensor_msgs/J
             /camera/image and /camera/camera_info (sensor_msgs, when camera_enabled; frame
             camera_optical), /clock (rosgraph_msgs/Clock, sim time, at clock_rate_hz),
             /episode_summary (lexpol_msgs/EpisodeSummary: one per episode, also when a new
-            context, a reset or a scene switch cuts it short; end_reason says which)
+            context, a reset or a scene switch cuts it short; end_reason says which),
+            /diagnostics (diagnostic_msgs/DiagnosticArray, once a second: the control loop's
+            steps/s, observation-to-action round trip p50/p99/max and holds; WARN after a hold)
 Subscribes: /gated_action (lexpol_msgs/GatedAction), /task_context (lexpol_msgs/TaskContext)
 Services:   ~/reset_episode (lexpol_msgs/ResetEpisode), ~/set_scene (lexpol_msgs/SetScene)
 Parameters: see their descriptors (`ros2 param describe /simulator <name>`); those marked
@@ -19,6 +21,7 @@ import time
 
 import numpy as np
 from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TransformStamped
 from lexpol_msgs.msg import EpisodeSummary, GatedAction, Observation, TaskContext
 from lexpol_msgs.srv import ResetEpisode, SetScene
@@ -30,7 +33,7 @@ from tf2_msgs.msg import TFMessage
 
 from lexpol.catalogue import UnknownTaskError, load_catalogue
 from lexpol.frames import CAMERA_OPTICAL, Frame, scene_frames
-from lexpol.serving import EpisodeRunner, StepRecord
+from lexpol.serving import EpisodeRunner, LoopStats, StepRecord
 from lexpol_nodes.params import declare
 from lexpol_nodes.qos import (
     CLOCK_QOS,
@@ -42,6 +45,7 @@ from lexpol_nodes.qos import (
     TOPIC_CAMERA_INFO,
     TOPIC_CLOCK,
     TOPIC_CONTEXT,
+    TOPIC_DIAGNOSTICS,
     TOPIC_EPISODE,
     TOPIC_IMAGE,
     TOPIC_JOINTS,
@@ -147,6 +151,9 @@ class SimulatorNode(Node):
         self.tf_static_pub = self.create_publisher(TFMessage, TOPIC_TF_STATIC, TF_STATIC_QOS)
         self.static_scene = ""  # the scene whose static frames were last sent
         self.episode_pub = self.create_publisher(EpisodeSummary, TOPIC_EPISODE, LATCHED)
+        self.loop = LoopStats(time.perf_counter())
+        self.diagnostics_pub = self.create_publisher(DiagnosticArray, TOPIC_DIAGNOSTICS, STREAM)
+        self.create_timer(1.0, self.on_diagnostics)
         self.create_subscription(GatedAction, TOPIC_ACTION, self.on_action, STREAM)
         self.create_subscription(TaskContext, TOPIC_CONTEXT, self.on_context, LATCHED)
         self.create_service(ResetEpisode, "~/reset_episode", self.on_reset)
@@ -223,6 +230,7 @@ class SimulatorNode(Node):
         wall = time.monotonic()
         if self.sensor_due("clock", wall):  # before the observation: no stamp ahead of /clock
             self.clock_pub.publish(Clock(clock=now))
+        self.loop.sent((rec.episode_id, rec.step), time.perf_counter())
         self.obs_pub.publish(msg)
         self.last_publish = wall
         if self.sensor_due("tf", wall):
@@ -271,6 +279,8 @@ class SimulatorNode(Node):
     # --- callbacks ------------------------------------------------------------------------
     def on_action(self, msg: GatedAction) -> None:
         last = self.runner.last
+        if not msg.hold:
+            self.loop.answered((msg.episode_id, msg.step), time.perf_counter())
         if not msg.hold and len(msg.action) == self.runner.act_dim:
             self.latest_action = np.asarray(msg.action, dtype=np.float64)
             self.last_action_time = time.monotonic()
@@ -288,7 +298,20 @@ class SimulatorNode(Node):
 
     def on_watchdog(self) -> None:
         if time.monotonic() - self.last_publish >= self.action_timeout:
+            self.loop.held()
             self.publish(self.runner.last)  # no action in time: hold the arm, ask again
+
+    def on_diagnostics(self) -> None:
+        figures = self.loop.report(time.perf_counter())
+        warn, message = LoopStats.summary(figures)
+        status = DiagnosticStatus(
+            level=DiagnosticStatus.WARN if warn else DiagnosticStatus.OK,
+            name=f"{self.get_fully_qualified_name()}: control loop",
+            message=message, hardware_id=self.runner.task,
+            values=[KeyValue(key=k, value=f"{v:.3f}") for k, v in figures.items()])
+        out = DiagnosticArray(status=[status])
+        out.header.stamp = self.sim_stamp()
+        self.diagnostics_pub.publish(out)
 
     def on_context(self, msg: TaskContext) -> None:
         self.instruction, self.context_revision = msg.text, msg.revision
