@@ -279,10 +279,9 @@ def scene_switch_times(rounds: int = 3) -> tuple[float, float]:
     return statistics.median(times["uncached"]), statistics.median(times["cached"])
 
 
-def scripted_blend_times(repeats: int) -> tuple[float, float]:
-    """Median seconds per batch-1 action of the MT50 scripted gate's blend, running all 50
-    controllers and running only those with a nonzero weight (what the gating node does),
-    interleaved; the two final actions are checked equal."""
+def drawer_open_step(bundle: str) -> tuple:
+    """A committed bundle, its context for drawer-open's description, the gate weights
+    ``(1, k)`` and the scene's first observation ``(1, 39)``."""
     from pathlib import Path
 
     from lexpol.bundle import load_bundle
@@ -290,12 +289,20 @@ def scripted_blend_times(repeats: int) -> tuple[float, float]:
     from lexpol.encoder import TextEncoder
     from lexpol.envs import make_single_env
 
-    policy = load_bundle(Path(__file__).parents[1] / "training/bundles/mt50-scripted-gate")
+    policy = load_bundle(Path(__file__).parents[1] / "training/bundles" / bundle)
     text = load_catalogue().task("drawer-open-v3").description
-    weights = policy.gate_weights(TextEncoder(policy.encoder_id).encode([text]))
+    ctx = TextEncoder(policy.encoder_id).encode([text])
     env = make_single_env("drawer-open-v3", seed=0)
     obs = env.reset(seed=0)[0][None]
     env.close()
+    return policy, ctx, policy.gate_weights(ctx), obs
+
+
+def scripted_blend_times(repeats: int) -> tuple[float, float]:
+    """Median seconds per batch-1 action of the MT50 scripted gate's blend, running all 50
+    controllers and running only those with a nonzero weight (what the gating node does),
+    interleaved; the two final actions are checked equal."""
+    policy, _, weights, obs = drawer_open_step("mt50-scripted-gate")
     experts = policy.experts
 
     def every() -> np.ndarray:
@@ -316,21 +323,8 @@ def mt10_scripted_act_times(repeats: int) -> tuple[float, float]:
     """Median seconds per batch-1 step of the MT10 scripted gate: the ten controllers'
     ``get_action`` calls alone, and ``GatedPolicy.act`` with cached gate weights (what the
     gating node calls: the controllers, clipping and the blend), interleaved."""
-    from pathlib import Path
-
-    from lexpol.bundle import load_bundle
-    from lexpol.catalogue import load_catalogue
-    from lexpol.encoder import TextEncoder
-    from lexpol.envs import make_single_env
-
-    policy = load_bundle(Path(__file__).parents[1] / "training/bundles/mt10-scripted-gate")
-    text = load_catalogue().task("drawer-open-v3").description
-    ctx = TextEncoder(policy.encoder_id).encode([text])[0]
-    weights = policy.gate_weights(ctx)
+    policy, ctx, weights, obs = drawer_open_step("mt10-scripted-gate")
     assert (weights != 0).all(), "every controller runs for this task"
-    env = make_single_env("drawer-open-v3", seed=0)
-    obs = env.reset(seed=0)[0][None]
-    env.close()
     controllers = policy.experts._policies
 
     def own() -> None:
