@@ -11,7 +11,9 @@
    received: two hops and the gated policy), from its once-a-second /diagnostics reports.
 With ``--executors fast single`` (``make bench-graph``) the ROS side runs twice, its nodes on
 lexpol's FastSubscriptionExecutor and on rclpy's SingleThreadedExecutor; with ``--clock-rates 100
-0`` once per simulator clock_rate_hz. With two ROS runs the ratio of their rates is printed.
+0`` once per simulator clock_rate_hz; with ``--realtime-priorities 0 10`` once with the loop's
+nodes on the normal scheduler and once on SCHED_FIFO 10 (``lexpol up --realtime-priority``).
+With two ROS runs the ratio of their rates is printed.
 With ``--pairs N`` each ROS run is paired with an in-process run just before it, N times over,
 and each pair's ratio and their median are printed: on a machine whose speed drifts, a ratio of
 neighbours in time says more than one of two runs minutes apart.
@@ -22,6 +24,7 @@ Run with the ROS env sourced. The load average is printed: other work skews both
 from __future__ import annotations
 
 import argparse
+import itertools
 import os
 import threading
 import time
@@ -60,7 +63,8 @@ def in_process(bundle: str, seconds: float) -> tuple[float, float]:
     return rate, period
 
 
-def through_ros(bundle: str, seconds: float, control_period: float, sim_params: dict | None = None
+def through_ros(bundle: str, seconds: float, control_period: float, sim_params: dict | None = None,
+                realtime_priority: int = 0
                 ) -> tuple[float, list[dict], float, np.ndarray, np.ndarray]:
     """Two windows on one graph. The first counts steps from ``/clock`` alone (sim time advances
     one control period per step; the simulator sends it at most 100 times a second), so no
@@ -85,7 +89,7 @@ def through_ros(bundle: str, seconds: float, control_period: float, sim_params: 
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
 
-    graph = Graph(bundle, sim_params=sim_params, quiet=True)
+    graph = Graph(bundle, sim_params=sim_params, quiet=True, realtime_priority=realtime_priority)
     try:
         clock = BackgroundNode("bench_clock")
         ticks: list[tuple[float, int]] = []
@@ -165,6 +169,9 @@ def main() -> None:
                    help="the nodes' executor (LEXPOL_EXECUTOR) for each ROS run")
     p.add_argument("--clock-rates", nargs="+", type=float, default=[100.0], metavar="HZ",
                    help="the simulator's clock_rate_hz for each ROS run (0: /clock every step)")
+    p.add_argument("--realtime-priorities", nargs="+", type=int, default=[0], metavar="N",
+                   help="for each ROS run, the simulator's and the gate's SCHED_FIFO priority "
+                   "(lexpol up --realtime-priority; 0: the normal scheduler)")
     p.add_argument("--pairs", type=int, default=1, metavar="N",
                    help="in-process and ROS windows alternated N times per ROS run (median "
                    "ratio printed)")
@@ -175,13 +182,15 @@ def main() -> None:
     rates = {}
     for executor in args.executors:
         os.environ[EXECUTOR_ENV] = executor  # the graph's nodes inherit it
-        for clock in args.clock_rates:
+        for clock, priority in itertools.product(args.clock_rates, args.realtime_priorities):
             label = f"{executor} executor, /clock {'every step' if clock == 0 else f'{clock:g} Hz'}"
+            if priority:
+                label += f", SCHED_FIFO {priority}"
             ratios, probed_ratios, ros_rates, lat, steps, reports = [], [], [], [], [], []
             for _ in range(args.pairs):
                 local, period = in_process(args.bundle, args.seconds)
                 ros, pair_reports, probed, pair_lat, pair_steps = through_ros(
-                    args.bundle, args.seconds, period, {"clock_rate_hz": clock})
+                    args.bundle, args.seconds, period, {"clock_rate_hz": clock}, priority)
                 reports += pair_reports
                 ratios.append(ros / local)
                 probed_ratios.append(probed / local)

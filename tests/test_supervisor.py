@@ -231,6 +231,52 @@ def test_your_own_policy_function_drives_the_arm(tmp_path):
             p.wait(30)
 
 
+def _may_use_sched_fifo() -> bool:
+    done = subprocess.run([sys.executable, "-c", "import os; os.sched_setscheduler(0, "
+                           "os.SCHED_FIFO, os.sched_param(1))"], capture_output=True)
+    return done.returncode == 0
+
+
+@pytest.mark.skipif(not _may_use_sched_fifo(), reason="this user may not take SCHED_FIFO")
+def test_the_loop_nodes_run_on_sched_fifo_with_a_realtime_priority():
+    """`lexpol up --realtime-priority 7`: the simulator and the gate, every thread (DDS's too),
+    on SCHED_FIFO 7; the context node on the normal scheduler; the loop still steps."""
+    from lexpol_nodes.graph import Graph, default_bundle
+
+    probe = Probe()
+    graph = Graph(default_bundle(), quiet=True, realtime_priority=7)
+    try:
+        probe.spin_until(lambda: probe.observations and probe.node.count_publishers(
+            TOPIC_ACTION) > 0, 90, "the graph")
+        time.sleep(1.0)  # the nodes' DDS threads are up
+        for name, proc in zip(graph.names, graph.procs, strict=True):
+            threads = os.listdir(f"/proc/{proc.pid}/task")
+            policies = {os.sched_getscheduler(int(t)) for t in threads}
+            if name in ("simulator_node", "gating_policy_node"):
+                assert policies == {os.SCHED_FIFO}, name
+                assert {os.sched_getparam(int(t)).sched_priority for t in threads} == {7}
+            else:
+                assert os.SCHED_FIFO not in policies, name
+        assert len(threads) > 1  # rclpy and DDS run threads of their own
+        publish_from_another_process("Open a drawer.")
+        probe.spin_until(lambda: any(e.success for e in probe.episodes), 60, "a solved episode")
+    finally:
+        probe.close()
+        graph.stop()
+
+
+def test_a_realtime_priority_out_of_range_or_refused_is_named():
+    from lexpol_nodes.runtime import check_realtime_priority
+
+    with pytest.raises(SystemExit, match="outside SCHED_FIFO's 1-99"):
+        check_realtime_priority(100)
+    out = subprocess.run([sys.executable, "-m", "lexpol_nodes.simulator_node"],
+                         env=os.environ | {"LEXPOL_REALTIME_PRIORITY": "high"},
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode != 0
+    assert "LEXPOL_REALTIME_PRIORITY must be an integer, not 'high'" in out.stdout + out.stderr
+
+
 def test_a_policy_that_cannot_be_loaded_is_refused_by_name():
     out = subprocess.run([sys.executable, "-m", "lexpol_nodes.external_policy_node", "--ros-args",
                           "-p", "policy:=no_such_module:act"], capture_output=True, text=True,

@@ -32,6 +32,9 @@ def add_subcommands(sub) -> None:
     u.add_argument("--params", metavar="FILE.yaml",
                    help="a ROS parameters file (simulator: ros__parameters: ..., or /**: for "
                         "every node); its values win over this command's own")
+    u.add_argument("--realtime-priority", type=int, default=0, metavar="N",
+                   help="run the simulator and the gate (the lockstep loop) on SCHED_FIFO at "
+                        "priority N, 1-99 (needs root, CAP_SYS_NICE or ulimit -r; 0: off)")
     u.set_defaults(func=cmd_up)
     t = sub.add_parser("task", help="publish one task description to /task_description")
     t.add_argument("text")

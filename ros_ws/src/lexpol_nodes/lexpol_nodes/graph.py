@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 from lexpol import tmaze_env
-from lexpol_nodes.runtime import SUPERVISED_ENV
+from lexpol_nodes.runtime import REALTIME_ENV, SUPERVISED_ENV, check_realtime_priority
 
 BUNDLE_HELP = ("policy bundle: a directory, or a committed bundle's name (mt10-scripted-gate, "
                "the default; mt10-lexpol-sac: end-to-end LEXPOL trained by SAC)")
@@ -35,6 +35,9 @@ RESPAWN_BACKOFF_S = (1.0, 30.0)
 """First and longest wait before a dead node is started again."""
 STABLE_AFTER_S = 60.0
 """A node that ran this long before dying is respawned after the first back-off again."""
+REALTIME_NODES = ("simulator_node", "gating_policy_node")
+"""The lockstep loop's two nodes: what ``--realtime-priority`` puts on SCHED_FIFO (not the
+context node, whose text encoding is seconds of compute, nor the recorder's disk writes)."""
 
 
 def _context_parameters(bundle: str) -> dict:
@@ -97,7 +100,10 @@ class Graph:
     def __init__(self, bundle: str, task: str = "reach-v3", sim_params: dict | None = None,
                  quiet: bool = False, log_dir: Path | None = None,
                  record: dict | None = None, namespace: str = "",
-                 params_file: str | None = None) -> None:
+                 params_file: str | None = None, realtime_priority: int = 0) -> None:
+        if realtime_priority:
+            check_realtime_priority(realtime_priority)
+        self.realtime_priority = realtime_priority
         self.params = node_parameters(bundle, task, sim_params, record)
         self.quiet, self.log_dir = quiet, log_dir
         self.namespace = namespace.strip("/")
@@ -124,10 +130,12 @@ class Graph:
         if self.log_dir is not None:  # appended to: a respawned node keeps the earlier log
             prefix = f"{self.namespace.replace('/', '_')}_" if self.namespace else ""
             out = open(Path(self.log_dir) / f"{prefix}{node}.log", "a")  # lives with the process
+        env = os.environ | {SUPERVISED_ENV: str(os.getpid())}
+        if node in REALTIME_NODES:
+            env[REALTIME_ENV] = str(self.realtime_priority)
         return subprocess.Popen(cmd, stdout=out,
                                 stderr=subprocess.STDOUT if out is not None else None,
-                                start_new_session=True,
-                                env=os.environ | {SUPERVISED_ENV: str(os.getpid())})
+                                start_new_session=True, env=env)
 
     def alive(self) -> bool:
         return all(p.poll() is None for p in self.procs)
@@ -172,7 +180,7 @@ def cmd_up(args: argparse.Namespace) -> int:
     refuse_if_taken("up", args.namespace)
     record = {"output_dir": args.record, "split": args.split} if args.record else None
     graph = Graph(args.bundle, args.task, record=record, namespace=args.namespace,
-                  params_file=args.params)
+                  params_file=args.params, realtime_priority=args.realtime_priority)
     where = f" in /{graph.namespace}" if graph.namespace else ""
     print(f"lexpol up: {len(graph.procs)} nodes{where} (Ctrl-C stops all); bundle {args.bundle}",
           flush=True)

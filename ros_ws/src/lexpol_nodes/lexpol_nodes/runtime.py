@@ -23,6 +23,8 @@ import functools
 import itertools
 import os
 import signal
+import subprocess
+import sys
 import threading
 import time
 from collections.abc import Callable
@@ -39,6 +41,10 @@ from rclpy.subscription import Subscription
 EXECUTOR_ENV = "LEXPOL_EXECUTOR"
 """``fast`` (default: :class:`FastSubscriptionExecutor` for the nodes that ask for it) or
 ``single`` (the plain SingleThreadedExecutor everywhere, for comparison)."""
+
+REALTIME_ENV = "LEXPOL_REALTIME_PRIORITY"
+"""A SCHED_FIFO priority (1-99) for the node's process, set before rclpy starts its threads so
+that DDS's inherit it (``lexpol up --realtime-priority``); unset or 0: the normal scheduler."""
 
 SUPERVISED_ENV = "LEXPOL_SUPERVISOR_PID"
 """Set by ``lexpol up`` to its pid: the node then dies with it."""
@@ -198,6 +204,38 @@ def make_executor(node: Node) -> SingleThreadedExecutor:
     return SingleThreadedExecutor(context=node.context)
 
 
+def check_realtime_priority(priority: int) -> None:
+    """Raise SystemExit naming the problem if ``priority`` is not a SCHED_FIFO priority this
+    user may take (tried on a short-lived child process)."""
+    lo, hi = os.sched_get_priority_min(os.SCHED_FIFO), os.sched_get_priority_max(os.SCHED_FIFO)
+    if not lo <= priority <= hi:
+        raise SystemExit(f"real-time priority {priority} is outside SCHED_FIFO's {lo}-{hi}")
+    try:
+        subprocess.run([sys.executable, "-c", "import os, sys; os.sched_setscheduler(0, "
+                        f"os.SCHED_FIFO, os.sched_param({priority}))"],
+                       check=True, capture_output=True, timeout=30)
+    except subprocess.CalledProcessError as e:
+        raise SystemExit(f"real-time priority {priority} refused: SCHED_FIFO needs root, "
+                         "CAP_SYS_NICE or an rtprio limit (ulimit -r) at least that high "
+                         f"({e.stderr.decode().strip().splitlines()[-1]})") from None
+
+
+def use_realtime_priority() -> None:
+    """Put this process on SCHED_FIFO at ``LEXPOL_REALTIME_PRIORITY`` (if set and not 0): the
+    threads it has (numpy's BLAS pool starts at import) and, inherited, those it starts."""
+    value = os.environ.get(REALTIME_ENV, "0")
+    try:
+        priority = int(value)
+    except ValueError:
+        raise SystemExit(f"{REALTIME_ENV} must be an integer, not {value!r}") from None
+    if priority:
+        try:
+            for thread in os.listdir("/proc/self/task"):
+                os.sched_setscheduler(int(thread), os.SCHED_FIFO, os.sched_param(priority))
+        except (OSError, ValueError) as e:
+            raise SystemExit(f"{REALTIME_ENV}={priority}: {e}") from None
+
+
 def run_node(make: Callable[[], Node], cleanup: Callable[[Node], None] | None = None,
              args=None, stop_between_callbacks: bool = False) -> None:
     """Spin the node ``make`` builds until Ctrl-C (SIGINT) or SIGTERM, then ``cleanup`` it.
@@ -208,6 +246,7 @@ def run_node(make: Callable[[], Node], cleanup: Callable[[Node], None] | None = 
         mid-record, then finished by ``cleanup``).
     """
     die_with_supervisor()
+    use_realtime_priority()
     stop: list[int] = []
     if stop_between_callbacks:
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
