@@ -1,12 +1,20 @@
 """``ros2 launch lexpol_nodes lexpol.launch.py [bundle:=DIR] [task:=reach-v3] [record:=DIR]
-[split:=episode] [namespace:=NS] [params_file:=FILE.yaml]`` (full ROS installs): the graph that
+[split:=episode] [namespace:=NS] [params_file:=FILE.yaml] [realtime_priority:=N]`` (full ROS
+installs): the graph that
 ``lexpol up`` starts, from the same :func:`lexpol_nodes.graph.node_parameters`, with the same
 namespace remaps and respawn."""
 
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch_ros.actions import Node
-from lexpol_nodes.graph import RESPAWN_BACKOFF_S, default_bundle, namespace_remaps, node_parameters
+from lexpol_nodes.graph import (
+    REALTIME_NODES,
+    RESPAWN_BACKOFF_S,
+    default_bundle,
+    namespace_remaps,
+    node_parameters,
+)
+from lexpol_nodes.runtime import REALTIME_ENV
 
 ARGUMENTS = {
     "bundle": (default_bundle(), "policy bundle directory or committed bundle name"),
@@ -15,6 +23,8 @@ ARGUMENTS = {
     "split": ("session", "with record: session (one file) or episode"),
     "namespace": ("", "put every node and topic under /NAMESPACE"),
     "params_file": ("", "a ROS parameters file; its values win"),
+    "realtime_priority": ("", "SCHED_FIFO priority 1-99 of the simulator and the gate (empty or "
+                              "0: the normal scheduler)"),
 }
 
 
@@ -28,7 +38,9 @@ def launch_nodes(context):
                           parameters=[params] + ([arg["params_file"]] if arg["params_file"]
                                                  else []),
                           remappings=namespace_remaps(arg["namespace"]),
-                          respawn=True, respawn_delay=RESPAWN_BACKOFF_S[0], output="screen"))
+                          respawn=True, respawn_delay=RESPAWN_BACKOFF_S[0], output="screen",
+                          additional_env={REALTIME_ENV: arg["realtime_priority"] or "0"}
+                          if module in REALTIME_NODES else None))
     return nodes
 
 
