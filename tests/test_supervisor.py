@@ -231,17 +231,21 @@ def test_your_own_policy_function_drives_the_arm(tmp_path):
             p.wait(30)
 
 
-def _may_use_sched_fifo() -> bool:
-    done = subprocess.run([sys.executable, "-c", "import os; os.sched_setscheduler(0, "
-                           "os.SCHED_FIFO, os.sched_param(1))"], capture_output=True)
-    return done.returncode == 0
+def _may_use_sched_fifo(priority: int) -> bool:
+    from lexpol_nodes.runtime import check_realtime_priority
+
+    try:
+        check_realtime_priority(priority)
+    except SystemExit:
+        return False
+    return True
 
 
-@pytest.mark.skipif(not _may_use_sched_fifo(), reason="this user may not take SCHED_FIFO")
+@pytest.mark.skipif(not _may_use_sched_fifo(7), reason="this user may not take SCHED_FIFO 7")
 def test_the_loop_nodes_run_on_sched_fifo_with_a_realtime_priority():
     """`lexpol up --realtime-priority 7`: the simulator and the gate, every thread (DDS's too),
     on SCHED_FIFO 7; the context node on the normal scheduler; the loop still steps."""
-    from lexpol_nodes.graph import Graph, default_bundle
+    from lexpol_nodes.graph import REALTIME_NODES, Graph, default_bundle
 
     probe = Probe()
     graph = Graph(default_bundle(), quiet=True, realtime_priority=7)
@@ -252,7 +256,7 @@ def test_the_loop_nodes_run_on_sched_fifo_with_a_realtime_priority():
         for name, proc in zip(graph.names, graph.procs, strict=True):
             threads = os.listdir(f"/proc/{proc.pid}/task")
             policies = {os.sched_getscheduler(int(t)) for t in threads}
-            if name in ("simulator_node", "gating_policy_node"):
+            if name in REALTIME_NODES:
                 assert policies == {os.SCHED_FIFO}, name
                 assert {os.sched_getparam(int(t)).sched_priority for t in threads} == {7}
             else:

@@ -28,11 +28,9 @@ __all__ = ["CodeExperts", "FrozenExperts", "NetworkExperts", "ScriptedExperts", 
 def _ignore_gain_warnings() -> None:
     """MetaWorld's controllers warn, on most steps, that their gains exceed the action range
     (actions are clipped). The filter goes first in the list: ``warnings.warn`` walks the filters
-    up to the one that matches, each call (8 per MT10 step; later imports add filters)."""
+    up to the one that matches, each call (8 per MT10 step; later imports add filters). Called
+    where the controllers are built, their only source here."""
     warnings.filterwarnings("ignore", message="Constant\\(s\\) may be too high")
-
-
-_ignore_gain_warnings()
 
 
 class FrozenExperts(Protocol):

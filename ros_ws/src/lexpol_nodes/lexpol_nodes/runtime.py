@@ -211,7 +211,7 @@ def check_realtime_priority(priority: int) -> None:
     if not lo <= priority <= hi:
         raise SystemExit(f"real-time priority {priority} is outside SCHED_FIFO's {lo}-{hi}")
     try:
-        subprocess.run([sys.executable, "-c", "import os, sys; os.sched_setscheduler(0, "
+        subprocess.run([sys.executable, "-c", "import os; os.sched_setscheduler(0, "
                         f"os.SCHED_FIFO, os.sched_param({priority}))"],
                        check=True, capture_output=True, timeout=30)
     except subprocess.CalledProcessError as e:
