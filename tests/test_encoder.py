@@ -4,12 +4,14 @@ import torch
 
 from lexpol.encoder import (
     DEFAULT_ENCODER,
+    GOAL_SUFFIX,
     WORDS_SUFFIX,
     EmbeddingCache,
     InvalidTaskTextError,
     TextEncoder,
     check_task_text,
     content_words,
+    split_encoder_id,
 )
 from lexpol.models import ContextHead
 
@@ -106,3 +108,18 @@ def test_word_features_are_the_sentence_and_its_words_mean(tmp_path):
     np.testing.assert_allclose(words.encode("lock the door"), got[1], atol=1e-6)
     # both features share one cache: the sentences and the words are cached once each
     assert len(list(tmp_path.rglob("*.npy"))) == 5
+
+
+def test_goal_features_encode_the_goal_phrasing(tmp_path):
+    cache = EmbeddingCache(tmp_path)
+    words = TextEncoder(DEFAULT_ENCODER + WORDS_SUFFIX, cache=cache)
+    goal = TextEncoder(DEFAULT_ENCODER + WORDS_SUFFIX + GOAL_SUFFIX, cache=cache)
+    assert goal.encoder_id == "all-MiniLM-L6-v2+goal+words" and goal.dim == words.dim
+    assert split_encoder_id(goal.encoder_id) == (DEFAULT_ENCODER, {GOAL_SUFFIX, WORDS_SUFFIX})
+    np.testing.assert_array_equal(goal.encode("open the shut door"), words.encode("open the door"))
+    # a text with no start state in it gets the very features it had
+    np.testing.assert_array_equal(goal.encode("Open the door."), words.encode("Open the door."))
+    sentence = TextEncoder(DEFAULT_ENCODER + GOAL_SUFFIX, cache=cache)
+    assert sentence.dim == 384
+    np.testing.assert_array_equal(sentence.encode("close the pulled-out drawer"),
+                                  TextEncoder(cache=cache).encode("close the drawer"))

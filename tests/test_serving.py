@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from lexpol.catalogue import UnknownTaskError, load_catalogue, load_heldout
-from lexpol.encoder import InvalidTaskTextError
+from lexpol.encoder import InvalidTaskTextError, TextEncoder
 from lexpol.experts import ScriptedExperts
 from lexpol.serving import ContextResolver, EpisodeRunner, LoopStats
 
@@ -36,6 +36,29 @@ def test_the_classifier_resolves_mt50_heldout_phrasings_better_than_the_nearest_
     assert hits["classifier"] > hits["nearest"] and hits["classifier"] >= 0.9 * 300, hits
     with pytest.raises(ValueError, match="resolution must be one of"):
         ContextResolver(encoder, "MT10", "closest")
+
+
+START_STATE_PHRASINGS = [  # each names its near-opposite's goal as the state it starts from
+    ("door-open-v3", "open the shut door"),
+    ("door-open-v3", "the door is shut: swing it open"),
+    ("drawer-open-v3", "the drawer is shut: open it"),
+    ("drawer-close-v3", "close the pulled-out drawer"),
+    ("drawer-close-v3", "the drawer is out, shove it home"),
+]
+
+
+def test_the_goal_phrasing_resolves_texts_that_name_the_start_state(tmp_path):
+    """With +goal the resolver reads "open the shut door" as door-open; without it, the start
+    state's word pulls all five to the near-opposite. The descriptions still resolve as before."""
+    got = {}
+    for encoder_id in ("all-MiniLM-L6-v2+words", "all-MiniLM-L6-v2+goal+words"):
+        resolver = ContextResolver(TextEncoder(encoder_id), "MT50")
+        got[encoder_id] = [resolver.resolve(text).task for _, text in START_STATE_PHRASINGS]
+        for task in resolver.tasks:
+            assert resolver.resolve(load_catalogue().task(task).description).task == task
+    opposites = load_catalogue().opposites
+    assert got["all-MiniLM-L6-v2+words"] == [opposites[t] for t, _ in START_STATE_PHRASINGS]
+    assert got["all-MiniLM-L6-v2+goal+words"] == [t for t, _ in START_STATE_PHRASINGS]
 
 
 def test_episode_runner_counts_steps_and_success():

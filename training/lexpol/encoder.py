@@ -13,6 +13,10 @@ same frozen model. Pooled over a whole sentence, MiniLM puts near-opposites clos
 door" / "unlock the door"), and a verb the training texts lack ("unlatch") is drowned by the
 words it shares with them; the words' own embeddings give a classifier or a gate on top more
 to separate them by (docs/results/mt50-scripted-gate.md measures both).
+
+``+goal`` (``all-MiniLM-L6-v2+goal+words``) encodes each text as
+:func:`lexpol.phrasing.goal_phrasing` rewrites it: less the start state it names ("open the shut
+door" -> "open the door"), which both features would otherwise pool with the goal's words.
 """
 
 from __future__ import annotations
@@ -27,14 +31,18 @@ import numpy as np
 import torch
 from torch import nn
 
+from lexpol.phrasing import goal_phrasing
+
 __all__ = [
     "DEFAULT_ENCODER",
+    "GOAL_SUFFIX",
     "WORDS_SUFFIX",
     "EmbeddingCache",
     "InvalidTaskTextError",
     "TextEncoder",
     "check_task_text",
     "content_words",
+    "split_encoder_id",
 ]
 
 DEFAULT_ENCODER = "all-MiniLM-L6-v2"
@@ -42,6 +50,12 @@ DEFAULT_ENCODER = "all-MiniLM-L6-v2"
 
 WORDS_SUFFIX = "+words"
 """Encoder id suffix for the sentence-plus-content-words features (see the module doc)."""
+
+GOAL_SUFFIX = "+goal"
+"""Encoder id suffix: texts are encoded less the start state they name (see the module doc)."""
+
+FEATURE_SUFFIXES = (GOAL_SUFFIX, WORDS_SUFFIX)
+"""The encoder id's optional suffixes, in the order an id spells them."""
 
 STOP_WORDS = frozenset("a an the to of it its and please can you could would your this that with "
                        "into onto on in up".split())
@@ -79,6 +93,16 @@ def content_words(text: str) -> list[str]:
     none, the text itself if it has no letters)."""
     words = re.findall(r"[a-z']+", text.lower())
     return [w for w in words if w not in STOP_WORDS] or words or [text]
+
+
+def split_encoder_id(model: str) -> tuple[str, frozenset[str]]:
+    """``(model, suffixes)`` of an encoder id: ``"all-MiniLM-L6-v2+goal+words"`` ->
+    ``("all-MiniLM-L6-v2", {"+goal", "+words"})``."""
+    suffixes: set[str] = set()
+    while found := next((s for s in FEATURE_SUFFIXES if model.endswith(s)), None):
+        model = model.removesuffix(found)
+        suffixes.add(found)
+    return model, frozenset(suffixes)
 
 
 def _resolve_model(model: str) -> tuple[str, Path]:
@@ -130,7 +154,8 @@ class TextEncoder:
     """Frozen sentence encoder with masked mean pooling and an embedding cache.
 
     :param model: ``"all-MiniLM-L6-v2"`` (offline default) or a local Hugging Face model folder,
-        either with :data:`WORDS_SUFFIX` for the sentence-plus-words features (twice the size).
+        either with :data:`GOAL_SUFFIX` (the goal phrasing is encoded) and/or
+        :data:`WORDS_SUFFIX` (the sentence-plus-words features, twice the size).
     :param cache: embedding cache; ``None`` uses the default cache folder, ``False`` disables it.
     :param device: torch device for the encoder.
     """
@@ -141,9 +166,11 @@ class TextEncoder:
         cache: EmbeddingCache | None | bool = None,
         device: str = "cpu",
     ) -> None:
-        self.words = model.endswith(WORDS_SUFFIX)
-        base_id, self._folder = _resolve_model(model.removesuffix(WORDS_SUFFIX))
-        self.encoder_id = base_id + (WORDS_SUFFIX if self.words else "")
+        model, suffixes = split_encoder_id(model)
+        self.words = WORDS_SUFFIX in suffixes
+        self.goal = GOAL_SUFFIX in suffixes
+        base_id, self._folder = _resolve_model(model)
+        self.encoder_id = base_id + "".join(s for s in FEATURE_SUFFIXES if s in suffixes)
         self.device = torch.device(device)
         if cache is False:
             self.cache: EmbeddingCache | None = None
@@ -186,6 +213,8 @@ class TextEncoder:
         """
         single = isinstance(texts, str | bytes)
         items = [check_task_text(t) for t in ([texts] if single else texts)]
+        if self.goal:
+            items = [goal_phrasing(t) for t in items]
         out = self._sentences(items)
         if self.words and len(items):
             words = [content_words(t) for t in items]

@@ -43,11 +43,11 @@ context node, whose text encoding is seconds of compute, nor the recorder's disk
 def _context_parameters(bundle: str) -> dict:
     """The context node's parameters that follow from the bundle's manifest: the benchmark its
     texts resolve to (MT50, ...; MT10 is the node's default) and the encoder its gate reads (the
-    default one, or it with the word features). A bundle that cannot be read is left to the
-    gating node to refuse, by name."""
+    default model, or it with feature suffixes: +goal, +words). A bundle that cannot be read is
+    left to the gating node to refuse, by name."""
     from lexpol.bundle import BundleError, read_manifest
     from lexpol.catalogue import load_catalogue
-    from lexpol.encoder import DEFAULT_ENCODER, WORDS_SUFFIX
+    from lexpol.encoder import DEFAULT_ENCODER, split_encoder_id
 
     try:
         manifest = read_manifest(bundle)
@@ -60,7 +60,8 @@ def _context_parameters(bundle: str) -> dict:
         if benchmark != "MT10":
             params["tasks"] = benchmark
     encoder = manifest.get("encoder", {}).get("id")
-    if encoder == DEFAULT_ENCODER + WORDS_SUFFIX:  # a local model folder's id is not its path
+    # the default model with feature suffixes; a local model folder's id is not its path
+    if encoder and encoder != DEFAULT_ENCODER and split_encoder_id(encoder)[0] == DEFAULT_ENCODER:
         params["encoder"] = encoder
     return params
 
