@@ -400,5 +400,7 @@ def test_the_context_node_follows_the_bundle(tmp_path, mt10):
         "use_sim_time": True}
     words = node_parameters(bundle("b", "all-MiniLM-L6-v2+words", 768, mt50))["context_node"]
     assert words == {"use_sim_time": True, "tasks": "MT50", "encoder": "all-MiniLM-L6-v2+words"}
+    goal = node_parameters(bundle("c", "all-MiniLM-L6-v2+goal+words", 768, mt50))["context_node"]
+    assert goal["encoder"] == "all-MiniLM-L6-v2+goal+words"
     # a bundle that cannot be read is left to the gating node to refuse
     assert node_parameters(str(tmp_path / "missing"))["context_node"] == {"use_sim_time": True}

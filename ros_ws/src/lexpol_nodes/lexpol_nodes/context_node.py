@@ -2,8 +2,9 @@
 
 Subscribes: /task_description (std_msgs/String)
 Publishes:  /task_context (lexpol_msgs/TaskContext, transient local)
-Parameters: encoder (str, "all-MiniLM-L6-v2": encoder id or local model folder, either with
-            "+words" for the sentence-plus-words features; lexpol up sets the bundle's),
+Parameters: encoder (str, "all-MiniLM-L6-v2": encoder id or local model folder, with "+goal"
+            for the goal phrasing and/or "+words" for the sentence-plus-words features;
+            lexpol up sets the bundle's),
             tasks (str, "MT10": the tasks a text may resolve to),
             resolution (str, "classifier" or "nearest": how a text picks its task);
             all read-only
@@ -26,8 +27,9 @@ class ContextNode(Node):
     def __init__(self) -> None:
         super().__init__("context")
         encoder = declare(self, "encoder", DEFAULT_ENCODER,
-                          "frozen text encoder: id or local model folder, +words for the "
-                          "sentence-plus-words features (lexpol up sets the bundle's)",
+                          "frozen text encoder: id or local model folder, +goal for the goal "
+                          "phrasing, +words for the sentence-plus-words features (lexpol up "
+                          "sets the bundle's)",
                           read_only=True)
         tasks = declare(self, "tasks", "MT10", "benchmark or task names a text may resolve to",
                         read_only=True)
