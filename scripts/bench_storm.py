@@ -3,10 +3,13 @@ lockstep, the committed MT10 bundle). Prints, in one run:
 1. gated actions per second before the storm (one valid task) and during it (task strings at
    20 Hz for 45 s, half valid phrasings of different tasks, half empty, whitespace, 50 kB and
    non-UTF-8 payloads), and their ratio (goal >= 0.5);
-2. p50/p99 observation-to-action latency during the storm (when this probe received each action
-   minus when it received the observation it answers);
+2. the observation-to-action round trip during the storm as the simulator measures it (its
+   once-a-second /diagnostics reports: the median of their p50s and p99s, and the worst p99);
 3. whether every node is still alive, and whether the last valid string is the context in force.
-Run with the ROS env sourced. The load average is printed: other work skews the figures.
+Both figures come from the simulator's own reports: nothing but the storm's publisher and two
+light subscriptions (/diagnostics, the latched /task_context) joins the graph, so no observer
+takes a share of the two nodes' cores. Run with the ROS env sourced. The load average is
+printed: other work skews the figures.
 """
 
 from __future__ import annotations
@@ -27,19 +30,19 @@ BAD = [b"", b"   \t  ", b"x" * 50_000, b"\xff\xfeopen the drawer"]
 
 
 def main() -> int:
-    from lexpol_msgs.msg import GatedAction, Observation, TaskContext
+    from diagnostic_msgs.msg import DiagnosticArray
+    from lexpol_msgs.msg import TaskContext
     from lexpol_nodes.graph import Graph, default_bundle
     from lexpol_nodes.qos import (
         LATCHED,
         STREAM,
         TOPIC_ACTION,
         TOPIC_CONTEXT,
-        TOPIC_OBSERVATION,
+        TOPIC_DIAGNOSTICS,
         TOPIC_TASK,
         serialize_string,
     )
     from lexpol_nodes.topic_tools import context_matched
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
     from std_msgs.msg import String
 
     p = argparse.ArgumentParser(description=__doc__)
@@ -57,30 +60,27 @@ def main() -> int:
     probe = BackgroundNode("bench_storm")
     node = probe.node
     lock = threading.Lock()
-    seen_at: dict[tuple[int, int], float] = {}
-    answers: list[tuple[float, float | None]] = []  # (time, latency) of each non-hold action
+    reports: list[tuple[float, dict]] = []  # (time received, the simulator's loop figures)
     contexts: list[TaskContext] = []
 
-    def on_observation(m: Observation) -> None:
-        seen_at.setdefault((m.episode_id, m.step), time.perf_counter())
+    def on_diagnostics(m: DiagnosticArray) -> None:
+        now = time.perf_counter()
+        with lock:
+            reports.extend((now, {kv.key: float(kv.value) for kv in st.values})
+                           for st in m.status if st.name == "/simulator: control loop")
 
-    def on_action(m: GatedAction) -> None:
-        if not m.hold:
-            now = time.perf_counter()
-            seen = seen_at.get((m.episode_id, m.step))
-            with lock:
-                answers.append((now, None if seen is None else now - seen))
-
-    deep = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
-    node.create_subscription(Observation, TOPIC_OBSERVATION, on_observation, deep)
-    node.create_subscription(GatedAction, TOPIC_ACTION, on_action, deep)
+    node.create_subscription(DiagnosticArray, TOPIC_DIAGNOSTICS, on_diagnostics, STREAM)
     node.create_subscription(TaskContext, TOPIC_CONTEXT, contexts.append, LATCHED)
     pub = node.create_publisher(String, TOPIC_TASK, STREAM)
     probe.start()
 
-    def rate(t0: float, t1: float) -> float:
+    def window(t0: float, t1: float) -> list[dict]:
+        """The reports whose one-second window lies within [t0, t1]."""
         with lock:
-            return sum(t0 <= t < t1 for t, _ in answers) / (t1 - t0)
+            return [r for t, r in reports if t0 <= t - r["window_s"] and t <= t1]
+
+    def rate(figures: list[dict]) -> float:
+        return sum(r["actions"] for r in figures) / max(sum(r["window_s"] for r in figures), 1e-9)
 
     try:
         end = time.monotonic() + 90
@@ -109,20 +109,22 @@ def main() -> int:
                 time.perf_counter() - t2 < args.settle:
             time.sleep(0.05)
         settled = time.perf_counter() - t2
-        before, during = rate(t0, t1), rate(t1, t2)
-        with lock:
-            lat = np.array([d for t, d in answers if t1 <= t < t2 and d is not None]) * 1e3
+        storm = window(t1, t2)
+        before, during = rate(window(t0, t1)), rate(storm)
         alive = graph.alive()
         last = contexts[-1].text if contexts else None
     finally:
         probe.close()
         graph.stop()
     print(f"gated actions/s: before {before:7.1f}   during the storm {during:7.1f}   ratio "
-          f"during/before = {during / before:.2f} (goal >= 0.5); {sent} strings sent")
-    if len(lat):
-        p50, p99 = np.percentile(lat, [50, 99])
-        print(f"observation-to-action latency during the storm over {len(lat)} actions: p50 "
-              f"{p50:.2f} ms, p99 {p99:.2f} ms (goal p99 <= 2 ms)")
+          f"during/before = {during / before if before else float('nan'):.2f} (goal >= 0.5); {sent} strings sent")
+    p50s = [r["round_trip_p50_ms"] for r in storm if r["actions"]]
+    p99s = [r["round_trip_p99_ms"] for r in storm if r["actions"]]
+    if p99s:
+        print(f"the simulator's observation-to-action round trip during the storm, over "
+              f"{len(p99s)} one-second reports: median p50 {np.median(p50s):.2f} ms, median p99 "
+              f"{np.median(p99s):.2f} ms (goal p99 <= 2 ms), worst p99 {np.max(p99s):.2f} ms; "
+              f"holds {sum(r['holds'] for r in storm):.0f}")
     print(f"nodes alive: {alive}")
     print(f"last context: {last!r}; the last valid string sent: {last_valid!r}; "
           f"in force: {last == last_valid} ({settled:.1f} s after the storm)")
