@@ -116,8 +116,9 @@ def main() -> int:
     finally:
         probe.close()
         graph.stop()
+    ratio = during / before if before else float("nan")
     print(f"gated actions/s: before {before:7.1f}   during the storm {during:7.1f}   ratio "
-          f"during/before = {during / before if before else float('nan'):.2f} (goal >= 0.5); {sent} strings sent")
+          f"during/before = {ratio:.2f} (goal >= 0.5); {sent} strings sent")
     p50s = [r["round_trip_p50_ms"] for r in storm if r["actions"]]
     p99s = [r["round_trip_p99_ms"] for r in storm if r["actions"]]
     if p99s:

@@ -203,7 +203,7 @@ def test_simulator_refuses_a_rate_or_timeout_out_of_its_range(param):
     pytest.param("mt10-distilled", "Reach the goal position.", "reach-v3",
                  marks=pytest.mark.slow),
     ("mt50-distilled", "Unplug the peg sideways.", "peg-unplug-side-v3"),  # not in MT10
-    ("mt50-scripted-gate", "Unlock the door.", "door-unlock-v3"),  # the +words encoder
+    ("mt50-scripted-gate", "the door is locked, so unlock it", "door-unlock-v3"),  # +goal+words
     ("mt50-residual-weakest", "take the nut off the peg", "disassemble-v3"),  # base + correction
 ])
 def test_a_committed_bundle_serves_by_name(tmp_path, bundle, text, task):

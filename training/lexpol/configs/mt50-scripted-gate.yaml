@@ -5,8 +5,9 @@
 # has the default printed by `lexpol train --defaults gate`.
 algorithm: gate
 benchmark: MT50
-# sentence plus content-word features of the frozen encoder: held-out phrasings route better
-encoder: all-MiniLM-L6-v2+words
+# the goal phrasing (less the start state a text names), as sentence plus content-word features
+# of the frozen encoder: held-out phrasings route better
+encoder: all-MiniLM-L6-v2+goal+words
 experts: scripted
 exploration: ucb
 # a linear gate fit as a penalised logistic regression, logits x30: held-out phrasings land on one
