@@ -189,12 +189,17 @@ def test_sigkilled_recorder_keeps_everything_older_than_one_second(tmp_path):
     assert (image.height, image.width, image.encoding) == (128, 128, "rgb8")
     from lexpol.review import write_rerun
 
-    assert write_rerun(bag, tmp_path / "killed.rrd")["/camera/image"] > 0
+    # the simulator's loop reports are in the bag by default, and the review plots them
+    loop = [m for topic, _, m in messages if topic == "/diagnostics"]
+    assert loop and loop[0].status[0].name == "/simulator: control loop"
+    counts = write_rerun(bag, tmp_path / "killed.rrd")
+    assert counts["/camera/image"] > 0 and counts["/diagnostics"] == len(loop)
     import rerun as rr
 
     paths = {str(c.entity_path)
              for c in rr.chunk.RrdReader(str(tmp_path / "killed.rrd")).stream().to_chunks()}
     assert {"/world/camera", "/world/camera/optical", "/world/hand"} <= paths  # pose, frustum
+    assert "/diagnostics/simulator_control_loop/steps_per_s" in paths
 
 
 def test_replay_republishes_with_timing():

@@ -6,6 +6,7 @@ elsewhere reviews the same.
 
 from __future__ import annotations
 
+import re
 from collections import defaultdict
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +22,7 @@ KNOWN = {
     "lexpol_msgs/msg/Observation", "lexpol_msgs/msg/GatedAction", "lexpol_msgs/msg/TaskContext",
     "lexpol_msgs/msg/EpisodeSummary", "sensor_msgs/msg/JointState", "sensor_msgs/msg/Image",
     "std_msgs/msg/String", "tf2_msgs/msg/TFMessage", "sensor_msgs/msg/CameraInfo",
+    "diagnostic_msgs/msg/DiagnosticArray",
 }
 
 
@@ -124,6 +126,17 @@ def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False,
         elif type_name.endswith("Image"):
             img = np.frombuffer(bytes(msg.data), np.uint8).reshape(msg.height, msg.width, -1)
             rec.log("camera", rr.Image(img))
+        elif type_name.endswith("DiagnosticArray"):  # the simulator's loop: steps/s, round trip
+            for status in msg.status:
+                path = "diagnostics/" + re.sub(r"[^A-Za-z0-9]+", "_", status.name).strip("_")
+                for kv in status.values:
+                    try:
+                        rec.log(f"{path}/{kv.key}", rr.Scalars(float(kv.value)))
+                    except ValueError:  # a text value
+                        continue
+                if status.level != 0:
+                    rec.log("events", rr.TextLog(f"{status.name}: {status.message}",
+                                                 level="WARN" if status.level == 1 else "ERROR"))
         elif type_name.endswith("EpisodeSummary"):
             rec.log("events", rr.TextLog(
                 f"summary: episode {msg.episode_id} {msg.task} {msg.steps} steps "
@@ -138,7 +151,8 @@ def write_rerun(bag: str | Path, rrd: str | Path, spawn: bool = False,
                      rrb.TimeSeriesView(origin="action", name="action"),
                      rrb.TimeSeriesView(origin="joints", name="arm joints"),
                      rrb.TimeSeriesView(origin="/", contents=["reward", "success"],
-                                        name="reward and success")))))
+                                        name="reward and success"),
+                     rrb.TimeSeriesView(origin="diagnostics", name="control loop")))))
     rec.flush()
     if spawn:  # the viewer, on the recording just written (rr.spawn() would open an empty one)
         import subprocess

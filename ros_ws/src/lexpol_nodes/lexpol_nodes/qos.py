@@ -57,6 +57,7 @@ GRAPH_TOPICS = {
     TOPIC_TF: ("tf2_msgs/msg/TFMessage", False),
     TOPIC_TF_STATIC: ("tf2_msgs/msg/TFMessage", True),
     TOPIC_EPISODE: ("lexpol_msgs/msg/EpisodeSummary", True),
+    TOPIC_DIAGNOSTICS: ("diagnostic_msgs/msg/DiagnosticArray", False),
 }
 
 
