@@ -3,10 +3,12 @@
 ``eval_episodes`` per task, canonical descriptions) and write the bundle:
 
     python scripts/refit_gate.py training/lexpol/configs/mt50-scripted-gate.yaml \\
-        RUN/checkpoint.pt --bundle training/bundles/mt50-scripted-gate
+        training/results/mt50-scripted-gate/bandit.csv --bundle training/bundles/mt50-scripted-gate
 
-The bandit picks its experts without the gate, so a run trained with the config from the start
-reaches the same statistics; this saves the episodes."""
+The statistics are a finished run's checkpoint.pt or the bandit.csv it wrote (the committed one
+above reproduces the committed bundle from a fresh clone). The bandit picks its experts without
+the gate, so a run trained with the config from the start reaches the same statistics; this saves
+the episodes."""
 
 from __future__ import annotations
 
@@ -27,11 +29,12 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("config", help="gate config whose gate_hidden, fit and texts to use")
-    p.add_argument("checkpoint", help="checkpoint.pt of a finished ucb run on the same tasks")
+    p.add_argument("statistics", help="checkpoint.pt or bandit.csv of a finished ucb run on the "
+                   "same tasks")
     p.add_argument("--bundle", required=True, help="where to write the refit bundle")
     args = p.parse_args()
     cfg = load_config(GateTrainConfig, args.config)
-    policy = refit_gate(cfg, args.checkpoint)
+    policy = refit_gate(cfg, args.statistics)
     catalogue = load_catalogue()
     ctx = TextEncoder(policy.encoder_id).encode([catalogue.task(t).description
                                                  for t in policy.tasks])
@@ -42,7 +45,7 @@ def main() -> None:
     save_bundle(policy, args.bundle)
     summary = {"mean_success": result.mean, "per_task": result.per_task,
                "env_seed": cfg.seed + 1000, "episodes_per_task": cfg.eval_episodes,
-               "refit_from": args.checkpoint}
+               "refit_from": args.statistics}
     (Path(args.bundle) / "refit.json").write_text(json.dumps(summary, indent=2) + "\n")
     print(f"refit gate: mean success {result.mean:.3f} on the canonical descriptions (env seed "
           f"{cfg.seed + 1000}, {cfg.eval_episodes} episodes per task); bundle {args.bundle}")

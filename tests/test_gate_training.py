@@ -63,9 +63,17 @@ def test_ucb_tries_every_expert_then_routes_each_task_to_a_solver(tmp_path, mt10
         again = refit.gate_weights(encoder.encode([cat.task(t).description for t in tasks]))
         assert refit.gate.hidden == () and refit.metadata["episodes_per_task"] == 20
         assert (again.argmax(1) == weights.argmax(1)).all() and again.max(1).min() > 0.99
+        from_csv = refit_gate(linear, tmp_path / "run" / "bandit.csv")  # the committed form
+        assert from_csv.metadata["episodes_per_task"] == 20
+        np.testing.assert_allclose(
+            from_csv.gate_weights(encoder.encode([cat.task(t).description for t in tasks])),
+            again, atol=1e-4)
         with pytest.raises(ValueError, match="2 tasks x 10 experts, not 2 x 5"):
             refit_gate(dataclasses.replace(linear, expert_tasks=tuple(mt10[:5])),
                        tmp_path / "run" / "checkpoint.pt")
+        with pytest.raises(ValueError, match="line 2: task 'pick-place-v3' expert 0 is not one"):
+            refit_gate(dataclasses.replace(linear, benchmark="reach-v3"),
+                       tmp_path / "run" / "bandit.csv")
 
 
 def test_bandit_tries_untried_experts_first_and_breaks_ties_by_trials():

@@ -16,6 +16,15 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("Close the pulled-out drawer.", "close the drawer"),
     ("get the closed door open", "get the door open"),
     ("close the drawer that is open", "close the drawer"),
+    ("the drawer is all the way out, push it in", "push the drawer in"),
+    # an absolute or subordinate clause that describes the state goes the same way
+    ("with the drawer pulled out, close it", "close the drawer"),
+    ("once the door is shut, open it", "open the door"),
+    ("now that the window is open, slide it shut", "slide the window shut"),
+    # a state that holds for a place: the state goes, the place stays (it often names the task)
+    ("the nut is off the peg: put it on", "put the nut on the peg"),
+    ("the plate is in the cabinet: slide it out", "slide the plate out the cabinet"),
+    ("with the nut on the peg, lift it off", "lift the nut off the peg"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -29,6 +38,11 @@ def test_the_start_state_is_dropped(text, goal):
     "push the red block to the goal",
     "leave the faucet on",
     "pick up the puck",
+    "close that drawer all the way",
+    "with the wall in the way, press the button downward",   # "in the way" is where, not a state
+    "the wall is in the way: press the front button anyway",
+    "with the stick in the gripper, pull the container",     # no "it" refers back: a tool, kept
+    "the puck is in the bin",
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

@@ -297,33 +297,37 @@ def _new_gate(cfg: GateTrainConfig, encoder: TextEncoder, embeddings: list[torch
     return gate
 
 
-def refit_gate(cfg: GateTrainConfig, checkpoint: str | Path) -> GatedPolicy:
+def refit_gate(cfg: GateTrainConfig, statistics: str | Path) -> GatedPolicy:
     """The policy a ``ucb`` run's last evaluation would serve with ``cfg``'s gate and fit: a
-    fresh gate fit to the best experts of the bandit statistics in ``checkpoint`` (another run's
-    ``checkpoint.pt``, trained with the same tasks, experts and texts). The bandit chooses its
-    experts without the gate, so a run trained with ``cfg`` from the start reaches the same
-    statistics and its final gate is this one."""
+    fresh gate fit to the best experts of the bandit statistics in ``statistics`` (another run's
+    ``checkpoint.pt``, or the ``bandit.csv`` it wrote, trained with the same tasks, experts and
+    texts). The bandit chooses its experts without the gate, so a run trained with ``cfg`` from
+    the start reaches the same statistics and its final gate is this one."""
     _check_config(cfg)
     if cfg.exploration != "ucb":
         raise ValueError("refit_gate needs exploration: ucb (the gate is fit to the bandit's "
                          f"targets), not {cfg.exploration!r}")
     tasks = load_catalogue().benchmark(cfg.benchmark)
     experts = _frozen_experts(cfg, tasks)
-    state = torch.load(checkpoint, weights_only=False)
-    if "bandit" not in state:
-        raise ValueError(f"{checkpoint} holds no bandit statistics (not a ucb run)")
-    bandit = ExpertBandit(len(tasks), experts.k, cfg.ucb_c)
-    bandit.count, bandit.total = state["bandit"]
-    if bandit.count.shape != (len(tasks), experts.k):
-        raise ValueError(f"{checkpoint}: bandit statistics for {bandit.count.shape[0]} tasks x "
-                         f"{bandit.count.shape[1]} experts, not {len(tasks)} x {experts.k}")
+    if Path(statistics).suffix == ".csv":
+        bandit = ExpertBandit.read_csv(statistics, tasks, experts.k, cfg.ucb_c)
+        episodes = int(bandit.count.sum(1).min())
+    else:
+        state = torch.load(statistics, weights_only=False)
+        if "bandit" not in state:
+            raise ValueError(f"{statistics} holds no bandit statistics (not a ucb run)")
+        bandit = ExpertBandit(len(tasks), experts.k, cfg.ucb_c)
+        bandit.count, bandit.total = state["bandit"]
+        if bandit.count.shape != (len(tasks), experts.k):
+            raise ValueError(f"{statistics}: bandit statistics for {bandit.count.shape[0]} tasks "
+                             f"x {bandit.count.shape[1]} experts, not {len(tasks)} x {experts.k}")
+        episodes = int(state["episodes_done"].min())
     encoder, _, embeddings = _training_texts(cfg, tasks)
     gate = _new_gate(cfg, encoder, embeddings, experts.k)
     _fit_to_best(gate, embeddings, bandit, cfg)
     return GatedPolicy(experts, gate, encoder.encoder_id, tasks,
                        {"config": asdict(cfg), "trainer": "gate-reinforce",
-                        "refit_from": str(checkpoint),
-                        "episodes_per_task": int(state["episodes_done"].min())})
+                        "refit_from": str(statistics), "episodes_per_task": episodes})
 
 
 def _reinforce_step(gate: GatingNetwork, opt: torch.optim.Optimizer,
@@ -387,6 +391,25 @@ class ExpertBandit:
                 tied = np.flatnonzero(row == row.max())
                 out[t] = tied[np.argmax(self.count[t, tied])]
         return out
+
+    @classmethod
+    def read_csv(cls, path: str | Path, tasks: tuple[str, ...], k: int, c: float
+                 ) -> ExpertBandit:
+        """The statistics :meth:`write_csv` wrote (means to 4 decimals, counts exact) for
+        ``tasks`` and ``k`` experts; a row naming another task or expert is an error."""
+        bandit = cls(len(tasks), k, c)
+        index = {t: i for i, t in enumerate(tasks)}
+        lines = Path(path).read_text().split()
+        if not lines or lines[0] != "task,expert,episodes,mean_return":
+            raise ValueError(f"{path}: not a bandit.csv (header task,expert,episodes,mean_return)")
+        for n, line in enumerate(lines[1:], 2):
+            task, expert, episodes, mean = line.split(",")
+            if task not in index or not 0 <= int(expert) < k:
+                raise ValueError(f"{path} line {n}: task {task!r} expert {expert} is not one of "
+                                 f"these {len(tasks)} tasks x {k} experts")
+            bandit.count[index[task], int(expert)] = int(episodes)
+            bandit.total[index[task], int(expert)] = int(episodes) * float(mean)
+        return bandit
 
     def write_csv(self, path: Path, tasks: tuple[str, ...]) -> None:
         """``task, expert, episodes, mean_return`` for every tried pair."""

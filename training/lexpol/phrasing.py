@@ -7,8 +7,12 @@ the two ways an English imperative names the state it starts from:
 
 - a clause that only describes a thing's state ("the drawer is out", "the door is shut"); its
   subject then stands in for "it" in the rest ("the drawer is out, shove it home" -> "shove the
-  drawer home"). A clause that says where a thing is ("the button is behind a wall") says which
-  task it is, and stays;
+  drawer home"), as does an absolute or subordinate clause of that kind ("with the drawer pulled
+  out, close it", "once the door is shut, open it"). Where the state holds for a place ("the nut
+  is off the peg: put it on"), the place stays, at the end ("put the nut on the peg"): it often
+  names the task (a hole, a bin, a cabinet). Those two kinds go only where "it" refers back, since
+  "with the stick in the gripper, pull the box" names a tool. A clause that says where a thing
+  is ("the button is behind a wall", "the wall is in the way") says which task it is, and stays;
 - a state word between the determiner and the noun of what the verb acts on ("open the *shut*
   door", "close the *pulled-out* drawer"), or in a relative clause after it ("close the drawer
   *that is open*"). After a preposition a state word names the goal ("turn the lock to the
@@ -22,6 +26,7 @@ character (so its embedding, and the embedding cache, are those of the original)
 from __future__ import annotations
 
 import re
+from typing import NamedTuple
 
 __all__ = ["STATE_WORDS", "goal_phrasing", "is_state_word"]
 
@@ -33,9 +38,13 @@ _COPULAS = frozenset("is are was were stands sits remains stays looks seems".spl
 _RELATIVES = frozenset("that which".split())
 _PREPOSITIONS = frozenset("to into toward towards onto in at on from of for over under with by "
                           "until till".split())
-_DEGREE = frozenset("already still fully partly partially now currently wide all the way halfway "
-                    "completely and".split())
-"""Words a state predicate may carry besides state words ("is already wide open")."""
+_DEGREE = frozenset("already still fully partly partially now currently wide halfway completely "
+                    "and".split())
+"""Words a state predicate may carry besides state words ("is already wide open"; "all the way"
+too, but "in the way" says where a thing is)."""
+_PLACE_PARTICLES = frozenset("off on in out".split())
+"""State words that may take a place ("the nut is off the peg", "the peg is out of its hole")."""
+_SUBORDINATORS = frozenset("once when whenever if since as because now while".split())
 
 _CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b)\s*")
 _WORD = re.compile(r"[a-z']+(?:-[a-z']+)*")
@@ -47,19 +56,66 @@ def is_state_word(word: str) -> bool:
 
 
 def _is_state_predicate(words: list[str]) -> bool:
-    rest = [w for w in words if w not in _DEGREE]
+    text = " ".join(words)
+    if " the way" in f" {text}".replace("all the way", ""):
+        return False  # "in the way", "out of the way": where a thing is
+    rest = [w for w in text.replace("all the way", "").split() if w not in _DEGREE]
     return bool(rest) and all(is_state_word(w) for w in rest)
 
 
-def _state_clause_subject(words: list[str]) -> list[str] | None:
-    """The subject of a clause that only describes its state ("the drawer is out"), else None."""
+def _placed_state(words: list[str]) -> list[str] | None:
+    """The place of a state word that holds for one ("off *the peg*", "out of *its hole*"), or
+    None where ``words`` are not such a predicate."""
+    rest = [w for w in words if w not in _DEGREE]
+    if len(rest) < 3 or rest[0] not in _PLACE_PARTICLES:
+        return None
+    place = rest[2:] if rest[1] == "of" else rest[1:]
+    if (len(place) >= 2 and place[0] in _DETERMINERS and place[-1] != "way"
+            and not any(w in _COPULAS or w in _PREPOSITIONS for w in place)):
+        return place
+    return None
+
+
+class _StateClause(NamedTuple):
+    subject: list[str]
+    """What the clause describes; it stands in for "it" in the rest."""
+    place: list[str]
+    """Where the state holds, kept since it often says which task ("in *the cabinet*")."""
+    needs_it: bool
+    """Whether the clause may go only if "it" refers back to it: a place or an absolute clause
+    without one may name a tool ("with the stick in the gripper, pull the box")."""
+
+
+def _state_clause(words: list[str]) -> _StateClause | None:
+    """A clause that only describes a thing's state ("the drawer is out", "the nut is off the
+    peg"), also an absolute or subordinate one ("with the drawer pulled out", "once the door is
+    shut"), or None."""
+    if words[:2] == ["now", "that"]:
+        words = words[2:]
+    elif words and words[0] in _SUBORDINATORS:
+        words = words[1:]
+    elif words and words[0] == "with":  # an absolute clause: no copula
+        words = words[1:]
+        if len(words) >= 3 and words[0] in _DETERMINERS:
+            for i in range(2, len(words)):
+                if _is_state_predicate(words[i:]):
+                    return _StateClause(words[:i], [], True)
+                if (place := _placed_state(words[i:])) is not None:
+                    return _StateClause(words[:i], place, True)
+        return None
     if len(words) < 3 or words[0] not in _DETERMINERS:
         return None
     for i, w in enumerate(words[1:], 1):
         if w in _COPULAS and i >= 2:
-            return words[:i] if _is_state_predicate(words[i + 1:]) else None
-        if w.endswith("'s"):  # "the drawer's open"
-            return words[:i] + [w[:-2]] if _is_state_predicate(words[i + 1:]) else None
+            subject, predicate = words[:i], words[i + 1:]
+        elif w.endswith("'s"):  # "the drawer's open"
+            subject, predicate = words[:i] + [w[:-2]], words[i + 1:]
+        else:
+            continue
+        if _is_state_predicate(predicate):
+            return _StateClause(subject, [], False)
+        place = _placed_state(predicate)
+        return None if place is None else _StateClause(subject, place, True)
     return None
 
 
@@ -85,16 +141,17 @@ def goal_phrasing(text: str) -> str:
     none, or where nothing but a state description would be left."""
     clauses = [_WORD.findall(c) for c in _CLAUSE_BREAK.split(text.lower())]
     clauses = [c for c in clauses if c]
-    kept, subject = [], None
-    for words in clauses:
-        described = _state_clause_subject(words)
-        if described is None:
+    kept, subject, places = [], None, []
+    for n, words in enumerate(clauses):
+        state = _state_clause(words)
+        if state is None or state.needs_it and "it" not in sum(clauses[n + 1:], []):
             kept.append(words)
         else:
-            subject = described
+            subject = state.subject
+            places.append(state.place)
     if not kept:
         return text
-    out = [_drop_state_modifiers(words, subject) for words in kept]
+    out = [_drop_state_modifiers(words, subject) for words in kept] + places  # "... off the peg"
     if out == clauses:
         return text
     return " ".join(w for words in out for w in words)
