@@ -84,6 +84,7 @@ def through_ros(bundle: str, seconds: float, control_period: float, sim_params: 
         TOPIC_CLOCK,
         TOPIC_DIAGNOSTICS,
         TOPIC_OBSERVATION,
+        loop_figures,
     )
     from lexpol_nodes.topic_tools import publish_task
     from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -102,8 +103,7 @@ def through_ros(bundle: str, seconds: float, control_period: float, sim_params: 
 
         def on_diagnostics(m: DiagnosticArray) -> None:
             if counting.is_set():
-                reports.extend({kv.key: float(kv.value) for kv in s.values} for s in m.status
-                               if s.name == "/simulator: control loop")
+                reports.extend(figures for _, figures in loop_figures(m))
 
         clock.node.create_subscription(Clock, TOPIC_CLOCK, on_clock, CLOCK_QOS)
         clock.node.create_subscription(DiagnosticArray, TOPIC_DIAGNOSTICS, on_diagnostics, STREAM)

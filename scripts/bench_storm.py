@@ -40,6 +40,7 @@ def main() -> int:
         TOPIC_CONTEXT,
         TOPIC_DIAGNOSTICS,
         TOPIC_TASK,
+        loop_figures,
         serialize_string,
     )
     from lexpol_nodes.topic_tools import context_matched
@@ -66,8 +67,7 @@ def main() -> int:
     def on_diagnostics(m: DiagnosticArray) -> None:
         now = time.perf_counter()
         with lock:
-            reports.extend((now, {kv.key: float(kv.value) for kv in st.values})
-                           for st in m.status if st.name == "/simulator: control loop")
+            reports.extend((now, figures) for _, figures in loop_figures(m))
 
     node.create_subscription(DiagnosticArray, TOPIC_DIAGNOSTICS, on_diagnostics, STREAM)
     node.create_subscription(TaskContext, TOPIC_CONTEXT, contexts.append, LATCHED)

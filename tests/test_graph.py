@@ -27,6 +27,7 @@ from lexpol_msgs.srv import LoadBundle  # noqa: E402
 from lexpol_nodes.graph import Graph  # noqa: E402
 from lexpol_nodes.qos import (  # noqa: E402
     TOPIC_ACTION,
+    loop_figures,
 )
 
 REPORT = json.loads((COMMITTED_BUNDLE / "report.json").read_text())
@@ -80,8 +81,7 @@ def test_graph_solves_a_published_task(graph_factory):
     assert SOLVES[TASKS.index("drawer-open-v3"), TASKS.index(dominant)], dominant
     # the simulator reports its loop on /diagnostics once a second
     def loop_reports():
-        return [(s, {kv.key: float(kv.value) for kv in s.values}) for d in probe.diagnostics
-                for s in d.status if s.name == "/simulator: control loop"]
+        return [pair for d in probe.diagnostics for pair in loop_figures(d)]
 
     probe.spin_until(lambda: any(f["actions"] > 10 for _, f in loop_reports()), 5,
                      "a /diagnostics report of the stepping loop")

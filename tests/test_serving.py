@@ -47,7 +47,7 @@ START_STATE_PHRASINGS = [  # each names its near-opposite's goal as the state it
 ]
 
 
-def test_the_goal_phrasing_resolves_texts_that_name_the_start_state(tmp_path):
+def test_the_goal_phrasing_resolves_texts_that_name_the_start_state():
     """With +goal the resolver reads "open the shut door" as door-open; without it, the start
     state's word pulls all five to the near-opposite. The descriptions still resolve as before."""
     got = {}

@@ -34,6 +34,17 @@ under a namespace remaps its nodes' ``/clock`` to ``/NS/clock``."""
 TOPIC_DIAGNOSTICS = "diagnostics"
 """The simulator's control-loop health (diagnostic_msgs/DiagnosticArray, 1 Hz): ``/diagnostics``
 in the root namespace, where diagnostic_aggregator and rqt_robot_monitor look for it."""
+LOOP_STATUS = "control loop"
+"""The simulator's status in each /diagnostics report is named ``"<node>: control loop"``."""
+
+
+def loop_figures(msg) -> list[tuple[object, dict[str, float]]]:
+    """The control-loop statuses of a /diagnostics message (DiagnosticArray) with their numeric
+    values (steps_per_s, round_trip_p99_ms, ...): ``[(status, {key: value}), ...]``."""
+    return [(s, {kv.key: float(kv.value) for kv in s.values}) for s in msg.status
+            if s.name.endswith(f": {LOOP_STATUS}")]
+
+
 # /clock as the ROS time source subscribes to it (best effort would lose ticks: keep reliable).
 CLOCK_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
                        reliability=ReliabilityPolicy.RELIABLE)

@@ -38,6 +38,7 @@ from lexpol_nodes.params import declare
 from lexpol_nodes.qos import (
     CLOCK_QOS,
     LATCHED,
+    LOOP_STATUS,
     STREAM,
     TF_QOS,
     TF_STATIC_QOS,
@@ -306,7 +307,7 @@ class SimulatorNode(Node):
         warn, message = LoopStats.summary(figures)
         status = DiagnosticStatus(
             level=DiagnosticStatus.WARN if warn else DiagnosticStatus.OK,
-            name=f"{self.get_fully_qualified_name()}: control loop",
+            name=f"{self.get_fully_qualified_name()}: {LOOP_STATUS}",
             message=message, hardware_id=self.runner.task,
             values=[KeyValue(key=k, value=f"{v:.3f}") for k, v in figures.items()])
         out = DiagnosticArray(status=[status])
