@@ -247,7 +247,9 @@ def test_an_episode_cut_short_is_summarised_with_its_reason(graph_factory):
     from lexpol_msgs.msg import EpisodeSummary
     from lexpol_msgs.srv import ResetEpisode
 
-    graph, probe = graph_factory({"mode": "fixed_rate", "rate_hz": 50.0, "episode_steps": 1000,
+    # 10,000 steps (200 s at 50 Hz): the new context must end the episode, not its length, also
+    # on a loaded machine (1,000 did not: one run's switch took longer than its 20 s)
+    graph, probe = graph_factory({"mode": "fixed_rate", "rate_hz": 50.0, "episode_steps": 10_000,
                                   "terminate_on_success": False}, task="window-close-v3")
     publish_from_another_process("Reach a goal position.")
     probe.spin_until(lambda: any(o.task == "reach-v3" for _, o in probe.observations), 30,
@@ -259,10 +261,10 @@ def test_an_episode_cut_short_is_summarised_with_its_reason(graph_factory):
     probe.spin_until(lambda: any(s.episode_id == first_episode for s in probe.episodes), 30,
                      "the first episode's summary")
     cut = next(s for s in probe.episodes if s.episode_id == first_episode)
-    assert cut.end_reason == EpisodeSummary.END_CONTEXT
+    assert cut.end_reason == EpisodeSummary.END_CONTEXT, (cut.end_reason, cut.steps)
     assert (cut.task, cut.instruction, cut.context_revision) == ("reach-v3",
                                                                   "Reach a goal position.", 1)
-    assert 10 <= cut.steps < 1000
+    assert 10 <= cut.steps < 10_000
 
     probe.spin_until(lambda: any(o.task == "drawer-open-v3" and o.step >= 5
                                  for _, o in probe.observations), 20, "the drawer episode")
