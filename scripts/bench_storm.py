@@ -32,7 +32,7 @@ BAD = [b"", b"   \t  ", b"x" * 50_000, b"\xff\xfeopen the drawer"]
 def main() -> int:
     from diagnostic_msgs.msg import DiagnosticArray
     from lexpol_msgs.msg import TaskContext
-    from lexpol_nodes.graph import Graph, default_bundle
+    from lexpol_nodes.graph import CONTEXT_NICE, Graph, default_bundle
     from lexpol_nodes.qos import (
         LATCHED,
         STREAM,
@@ -53,11 +53,13 @@ def main() -> int:
     p.add_argument("--settle", type=float, default=15.0,
                    help="how long after the storm the last valid string may take to be in force")
     p.add_argument("--bundle", default=default_bundle())
+    p.add_argument("--context-nice", type=int, default=CONTEXT_NICE,
+                   help="the context node's nice value (lexpol up --context-nice; 0: not niced)")
     args = p.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f}; storm {args.seconds} s at {args.rate} Hz, "
-          f"{args.before} s before it", flush=True)
+          f"{args.before} s before it; context node at nice {args.context_nice}", flush=True)
 
-    graph = Graph(args.bundle, quiet=True)
+    graph = Graph(args.bundle, quiet=True, context_nice=args.context_nice)
     probe = BackgroundNode("bench_storm")
     node = probe.node
     lock = threading.Lock()

@@ -61,6 +61,11 @@ def log_of(tmp_path, node: str) -> str:
 
 def test_graph_solves_a_published_task(graph_factory):
     graph, probe = graph_factory()
+    # the context node runs niced (its encoding takes the time the loop leaves), the loop does not
+    own = os.getpriority(os.PRIO_PROCESS, 0)
+    nice = {n: os.getpriority(os.PRIO_PROCESS, p.pid) for n, p in zip(graph.names, graph.procs,
+                                                                        strict=True)}
+    assert nice.pop("context_node") == min(own + 10, 19) and set(nice.values()) == {own}, nice
     publish_from_another_process("Open a drawer.")
     probe.spin_until(lambda: probe.contexts, 30, "the task context")
     ctx = probe.contexts[-1][1]

@@ -360,7 +360,7 @@ def test_the_launch_file_starts_what_lexpol_up_starts():
     for name, default in launch_defaults.items():
         expected = up_options[renamed.get(name, name)]
         if isinstance(default, ast.Constant):
-            assert default.value == (expected or ""), name
+            assert default.value == (str(expected) if expected else ""), name  # launch: strings
         else:
             assert ast.unparse(default) == "default_bundle()" and expected == default_bundle()
     nodes = [n for n in ast.walk(tree) if isinstance(n, ast.Call)
@@ -371,6 +371,7 @@ def test_the_launch_file_starts_what_lexpol_up_starts():
     keywords = {k.arg: ast.unparse(k.value) for k in nodes[0].keywords}
     assert keywords["remappings"] == "namespace_remaps(arg['namespace'])"
     assert keywords["respawn"] == "True"
+    assert "nice -n" in keywords["prefix"] and "context_node" in keywords["prefix"]
     # and Graph starts exactly those nodes with those parameters and remaps
     record = {"output_dir": "bags", "split": "episode"}
     assert list(node_parameters("b", "reach-v3", record=record)) == [

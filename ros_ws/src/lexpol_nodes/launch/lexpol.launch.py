@@ -1,5 +1,6 @@
 """``ros2 launch lexpol_nodes lexpol.launch.py [bundle:=DIR] [task:=reach-v3] [record:=DIR]
-[split:=episode] [namespace:=NS] [params_file:=FILE.yaml] [realtime_priority:=N]`` (full ROS
+[split:=episode] [namespace:=NS] [params_file:=FILE.yaml] [realtime_priority:=N]
+[context_nice:=N]`` (full ROS
 installs): the graph that
 ``lexpol up`` starts, from the same :func:`lexpol_nodes.graph.node_parameters`, with the same
 namespace remaps and respawn."""
@@ -25,6 +26,7 @@ ARGUMENTS = {
     "params_file": ("", "a ROS parameters file; its values win"),
     "realtime_priority": ("", "SCHED_FIFO priority 1-99 of the simulator and the gate (empty or "
                               "0: the normal scheduler)"),
+    "context_nice": ("10", "nice value 0-19 of the context node (0: the loop's own)"),
 }
 
 
@@ -40,7 +42,10 @@ def launch_nodes(context):
                           remappings=namespace_remaps(arg["namespace"]),
                           respawn=True, respawn_delay=RESPAWN_BACKOFF_S[0], output="screen",
                           additional_env={REALTIME_ENV: arg["realtime_priority"] or "0"}
-                          if module in REALTIME_NODES else None))
+                          if module in REALTIME_NODES else None,
+                          prefix=f"nice -n {arg['context_nice']}"
+                          if module == "context_node" and arg["context_nice"] not in ("", "0")
+                          else None))
     return nodes
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 
 from lexpol_nodes.demo import cmd_demo
-from lexpol_nodes.graph import BUNDLE_HELP, cmd_up, default_bundle
+from lexpol_nodes.graph import BUNDLE_HELP, CONTEXT_NICE, cmd_up, default_bundle
 from lexpol_nodes.record import add_parser as add_record_parser
 from lexpol_nodes.replay import cmd_replay
 from lexpol_nodes.topic_tools import cmd_task, cmd_topic
@@ -35,6 +35,9 @@ def add_subcommands(sub) -> None:
     u.add_argument("--realtime-priority", type=int, default=0, metavar="N",
                    help="run the simulator and the gate (the lockstep loop) on SCHED_FIFO at "
                         "priority N, 1-99 (needs root, CAP_SYS_NICE or ulimit -r; 0: off)")
+    u.add_argument("--context-nice", type=int, default=CONTEXT_NICE, metavar="N",
+                   help=f"run the context node at nice N, 0-19 (default {CONTEXT_NICE}: its text "
+                        "encoding takes the time the lockstep loop leaves; 0: the loop's own)")
     u.set_defaults(func=cmd_up)
     t = sub.add_parser("task", help="publish one task description to /task_description")
     t.add_argument("text")

@@ -38,6 +38,9 @@ STABLE_AFTER_S = 60.0
 REALTIME_NODES = ("simulator_node", "gating_policy_node")
 """The lockstep loop's two nodes: what ``--realtime-priority`` puts on SCHED_FIFO (not the
 context node, whose text encoding is seconds of compute, nor the recorder's disk writes)."""
+CONTEXT_NICE = 10
+"""The context node's default nice value (``lexpol up --context-nice``): in a storm of task strings
+its encoding would take a core from the lockstep loop; niced, it takes the time the loop leaves."""
 
 
 def _context_parameters(bundle: str) -> dict:
@@ -101,10 +104,13 @@ class Graph:
     def __init__(self, bundle: str, task: str = "reach-v3", sim_params: dict | None = None,
                  quiet: bool = False, log_dir: Path | None = None,
                  record: dict | None = None, namespace: str = "",
-                 params_file: str | None = None, realtime_priority: int = 0) -> None:
+                 params_file: str | None = None, realtime_priority: int = 0,
+                 context_nice: int = CONTEXT_NICE) -> None:
         if realtime_priority:
             check_realtime_priority(realtime_priority)
-        self.realtime_priority = realtime_priority
+        if not 0 <= context_nice <= 19:
+            raise SystemExit(f"context nice {context_nice} is outside 0-19 (0: the loop's own)")
+        self.realtime_priority, self.context_nice = realtime_priority, context_nice
         self.params = node_parameters(bundle, task, sim_params, record)
         self.quiet, self.log_dir = quiet, log_dir
         self.namespace = namespace.strip("/")
@@ -119,6 +125,8 @@ class Graph:
 
     def _start(self, node: str) -> subprocess.Popen:
         cmd = [sys.executable, "-m", f"lexpol_nodes.{node}", "--ros-args"]
+        if node == "context_node" and self.context_nice:
+            cmd = ["nice", "-n", str(self.context_nice), *cmd]
         for k, v in self.params[node].items():
             cmd += ["-p", f"{k}:={v}"]
         if self.params_file:  # after the -p above: the file's values win
@@ -181,7 +189,8 @@ def cmd_up(args: argparse.Namespace) -> int:
     refuse_if_taken("up", args.namespace)
     record = {"output_dir": args.record, "split": args.split} if args.record else None
     graph = Graph(args.bundle, args.task, record=record, namespace=args.namespace,
-                  params_file=args.params, realtime_priority=args.realtime_priority)
+                  params_file=args.params, realtime_priority=args.realtime_priority,
+                  context_nice=args.context_nice)
     where = f" in /{graph.namespace}" if graph.namespace else ""
     print(f"lexpol up: {len(graph.procs)} nodes{where} (Ctrl-C stops all); bundle {args.bundle}",
           flush=True)
