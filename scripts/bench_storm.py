@@ -8,8 +8,9 @@ lockstep, the committed MT10 bundle). Prints, in one run:
 3. whether every node is still alive, and whether the last valid string is the context in force.
 Both figures come from the simulator's own reports: nothing but the storm's publisher and two
 light subscriptions (/diagnostics, the latched /task_context) joins the graph, so no observer
-takes a share of the two nodes' cores. Run with the ROS env sourced. The load average is
-printed: other work skews the figures.
+takes a share of the two nodes' cores. ``--context-nice N`` and ``--realtime-priority N`` run the
+graph as ``lexpol up`` does with those options. Run with the ROS env sourced. The load average
+is printed: other work skews the figures.
 """
 
 from __future__ import annotations
@@ -55,11 +56,16 @@ def main() -> int:
     p.add_argument("--bundle", default=default_bundle())
     p.add_argument("--context-nice", type=int, default=CONTEXT_NICE,
                    help="the context node's nice value (lexpol up --context-nice; 0: not niced)")
+    p.add_argument("--realtime-priority", type=int, default=0, metavar="N",
+                   help="the loop's two nodes on SCHED_FIFO N (lexpol up --realtime-priority)")
     args = p.parse_args()
+    loop = f"SCHED_FIFO {args.realtime_priority}" if args.realtime_priority else "normal"
     print(f"load average {os.getloadavg()[0]:.2f}; storm {args.seconds} s at {args.rate} Hz, "
-          f"{args.before} s before it; context node at nice {args.context_nice}", flush=True)
+          f"{args.before} s before it; context node at nice {args.context_nice}; loop's "
+          f"scheduler: {loop}", flush=True)
 
-    graph = Graph(args.bundle, quiet=True, context_nice=args.context_nice)
+    graph = Graph(args.bundle, quiet=True, context_nice=args.context_nice,
+                  realtime_priority=args.realtime_priority)
     probe = BackgroundNode("bench_storm")
     node = probe.node
     lock = threading.Lock()
