@@ -281,6 +281,13 @@ def test_a_realtime_priority_out_of_range_or_refused_is_named():
     assert "LEXPOL_REALTIME_PRIORITY must be an integer, not 'high'" in out.stdout + out.stderr
 
 
+def test_a_context_nice_out_of_range_is_named_before_any_node_starts():
+    out = subprocess.run([sys.executable, "-m", "lexpol.cli", "up", "--context-nice", "20"],
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode != 0
+    assert "context nice 20 is outside 0-19" in out.stdout + out.stderr
+
+
 def test_a_policy_that_cannot_be_loaded_is_refused_by_name():
     out = subprocess.run([sys.executable, "-m", "lexpol_nodes.external_policy_node", "--ros-args",
                           "-p", "policy:=no_such_module:act"], capture_output=True, text=True,
