@@ -56,10 +56,10 @@ def is_state_word(word: str) -> bool:
 
 
 def _is_state_predicate(words: list[str]) -> bool:
-    text = " ".join(words)
-    if " the way" in f" {text}".replace("all the way", ""):
+    text = " ".join(words).replace("all the way", "")  # a degree
+    if " the way" in f" {text}":
         return False  # "in the way", "out of the way": where a thing is
-    rest = [w for w in text.replace("all the way", "").split() if w not in _DEGREE]
+    rest = [w for w in text.split() if w not in _DEGREE]
     return bool(rest) and all(is_state_word(w) for w in rest)
 
 
