@@ -25,6 +25,13 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("the nut is off the peg: put it on", "put the nut on the peg"),
     ("the plate is in the cabinet: slide it out", "slide the plate out the cabinet"),
     ("with the nut on the peg, lift it off", "lift the nut off the peg"),
+    # a goal clause of motion says its place with the catalogue's preposition
+    ("tug the plate sideways until it leaves the cabinet",
+     "tug the plate sideways out of the cabinet"),
+    ("push the peg until the peg enters the hole", "push the peg into the hole"),
+    # one spelling for "counter-clockwise": the subword "clockwise" reads as the opposite
+    ("Turn the door lock anticlockwise.", "turn the door lock counter-clockwise"),
+    ("rotate the tap counter clockwise", "rotate the tap counter-clockwise"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -43,6 +50,8 @@ def test_the_start_state_is_dropped(text, goal):
     "the wall is in the way: press the front button anyway",
     "with the stick in the gripper, pull the container",     # no "it" refers back: a tool, kept
     "the puck is in the bin",
+    "Rotate the faucet counter-clockwise.",            # the catalogue's spelling already
+    "push the puck until it reaches the goal",         # not a verb of leaving or entering
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

@@ -18,6 +18,11 @@ the two ways an English imperative names the state it starts from:
   *that is open*"). After a preposition a state word names the goal ("turn the lock to the
   *locked* position"), and stays.
 
+Two rewrites say the goal in the catalogue's words: a goal clause of motion ("slide the plate
+sideways *until it leaves* the cabinet" -> "... *out of* the cabinet"), and one spelling for a word
+spelt several ways ("anticlockwise", "counterclockwise" -> "counter-clockwise": a subword encoder
+reads "anti" "clock" "wise" as close to "clockwise", the opposite).
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`. These are rules for
 imperatives, not a parser: a text none of them matches comes back unchanged, character for
 character (so its embedding, and the embedding cache, are those of the original).
@@ -45,6 +50,12 @@ too, but "in the way" says where a thing is)."""
 _PLACE_PARTICLES = frozenset("off on in out".split())
 """State words that may take a place ("the nut is off the peg", "the peg is out of its hole")."""
 _SUBORDINATORS = frozenset("once when whenever if since as because now while".split())
+
+_GOAL_OF_MOTION = {"leaves": ["out", "of"], "exits": ["out", "of"], "enters": ["into"]}
+"""A goal clause's verb of motion, and the preposition that says the same ("until it *leaves* the
+cabinet" -> "*out of* the cabinet")."""
+_SPELLINGS = re.compile(r"\b(?:anti-?clockwise|counter ?clockwise)\b")
+"""Spellings of "counter-clockwise", the catalogue's."""
 
 _CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b)\s*")
 _WORD = re.compile(r"[a-z']+(?:-[a-z']+)*")
@@ -136,11 +147,28 @@ def _drop_state_modifiers(words: list[str], subject: list[str] | None) -> list[s
     return out
 
 
+def _goal_of_motion(words: list[str]) -> list[str]:
+    """``words`` with "until it leaves the cabinet" as "out of the cabinet" (see
+    :data:`_GOAL_OF_MOTION`); the subject may be "it" or a short noun phrase ("until the plate
+    enters ...")."""
+    for i, w in enumerate(words):
+        if w not in ("until", "till"):
+            continue
+        for j in range(i + 2, min(i + 5, len(words) - 1)):
+            subject = words[i + 1:j]
+            if words[j] in _GOAL_OF_MOTION and (subject == ["it"] or subject[0] in _DETERMINERS):
+                return words[:i] + _GOAL_OF_MOTION[words[j]] + words[j + 1:]
+    return words
+
+
 def goal_phrasing(text: str) -> str:
     """``text`` less the start state it names (see the module doc); unchanged where it names
     none, or where nothing but a state description would be left."""
-    clauses = [_WORD.findall(c) for c in _CLAUSE_BREAK.split(text.lower())]
-    clauses = [c for c in clauses if c]
+    said = [_WORD.findall(c) for c in _CLAUSE_BREAK.split(text.lower())]
+    said = [c for c in said if c]
+    clauses = [_WORD.findall(c) for c in _CLAUSE_BREAK.split(_SPELLINGS.sub("counter-clockwise",
+                                                                             text.lower()))]
+    clauses = [_goal_of_motion(c) for c in clauses if c]
     kept, subject, places = [], None, []
     for n, words in enumerate(clauses):
         state = _state_clause(words)
@@ -152,6 +180,6 @@ def goal_phrasing(text: str) -> str:
     if not kept:
         return text
     out = [_drop_state_modifiers(words, subject) for words in kept] + places  # "... off the peg"
-    if out == clauses:
+    if out == said:
         return text
     return " ".join(w for words in out for w in words)
