@@ -23,8 +23,16 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("now that the window is open, slide it shut", "slide the window shut"),
     # a state that holds for a place: the state goes, the place stays (it often names the task)
     ("the nut is off the peg: put it on", "put the nut on the peg"),
-    ("the plate is in the cabinet: slide it out", "slide the plate out the cabinet"),
+    # ... as the object of the particle that lacks one; with none, it was only where it starts
+    ("the plate is in the cabinet: slide it out", "slide the plate out of the cabinet"),
     ("with the nut on the peg, lift it off", "lift the nut off the peg"),
+    ("the peg is in the hole: pull it out sideways", "pull the peg out of the hole sideways"),
+    ("the block is on the table: set it on the shelf", "set the block on the shelf"),
+    # a posture or a participle before the state belongs to the state, a conjunction to the clause
+    ("with the nut resting on the peg, pull it off", "pull the nut off the peg"),
+    ("with the lid screwed on the jar, lift it off", "lift the lid off the jar"),
+    ("with the drawer hanging out, close it", "close the drawer"),
+    ("the door is shut, so open it", "open the door"),
     # a goal clause of motion says its place with the catalogue's preposition
     ("tug the plate sideways until it leaves the cabinet",
      "tug the plate sideways out of the cabinet"),

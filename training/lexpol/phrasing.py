@@ -9,10 +9,15 @@ the two ways an English imperative names the state it starts from:
   subject then stands in for "it" in the rest ("the drawer is out, shove it home" -> "shove the
   drawer home"), as does an absolute or subordinate clause of that kind ("with the drawer pulled
   out, close it", "once the door is shut, open it"). Where the state holds for a place ("the nut
-  is off the peg: put it on"), the place stays, at the end ("put the nut on the peg"): it often
-  names the task (a hole, a bin, a cabinet). Those two kinds go only where "it" refers back, since
-  "with the stick in the gripper, pull the box" names a tool. A clause that says where a thing
-  is ("the button is behind a wall", "the wall is in the way") says which task it is, and stays;
+  is off the peg: put it on"), the place becomes the object of the rest's last particle that has
+  none ("put the nut on the peg", "take the puck out of the hole"): it often names the task (a
+  hole, a bin, a cabinet). Where the rest names a place of its own ("the block is on the table:
+  set it on the shelf") the state's place was only where the thing starts, and goes. A posture
+  or a participle before the state belongs to it ("with the nut *resting* on the peg"), and a
+  conjunction after it goes with it ("the door is shut, *so* open it"). Those two kinds go only
+  where "it" refers back, since "with the stick in the gripper, pull the box" names a tool. A
+  clause that says where a thing is ("the button is behind a wall", "the wall is in the way")
+  says which task it is, and stays;
 - a state word between the determiner and the noun of what the verb acts on ("open the *shut*
   door", "close the *pulled-out* drawer"), or in a relative clause after it ("close the drawer
   *that is open*"). After a preposition a state word names the goal ("turn the lock to the
@@ -49,6 +54,14 @@ _DEGREE = frozenset("already still fully partly partially now currently wide hal
 too, but "in the way" says where a thing is)."""
 _PLACE_PARTICLES = frozenset("off on in out".split())
 """State words that may take a place ("the nut is off the peg", "the peg is out of its hole")."""
+_POSTURES = frozenset("lying sitting resting standing sticking hanging".split())
+"""Verbs of posture a state predicate may begin with ("the nut is *lying* off the peg", "with the
+drawer *sticking* out")."""
+_GOAL_PREPOSITIONS = frozenset("to into toward towards onto in at on off out over under inside "
+                               "through".split())
+"""Prepositions that name where the thing goes ("put it *on the shelf*")."""
+_CONJUNCTIONS = frozenset("so and".split())
+"""What may join a state clause to the rest ("the door is shut, *so* open it"): it goes with it."""
 _SUBORDINATORS = frozenset("once when whenever if since as because now while".split())
 
 _GOAL_OF_MOTION = {"leaves": ["out", "of"], "exits": ["out", "of"], "enters": ["into"]}
@@ -70,14 +83,16 @@ def _is_state_predicate(words: list[str]) -> bool:
     text = " ".join(words).replace("all the way", "")  # a degree
     if " the way" in f" {text}":
         return False  # "in the way", "out of the way": where a thing is
-    rest = [w for w in text.split() if w not in _DEGREE]
+    rest = [w for w in text.split() if w not in _DEGREE and w not in _POSTURES]
     return bool(rest) and all(is_state_word(w) for w in rest)
 
 
 def _placed_state(words: list[str]) -> list[str] | None:
     """The place of a state word that holds for one ("off *the peg*", "out of *its hole*"), or
     None where ``words`` are not such a predicate."""
-    rest = [w for w in words if w not in _DEGREE]
+    rest = [w for w in words if w not in _DEGREE and w not in _POSTURES]
+    while rest and rest[0] not in _PLACE_PARTICLES and is_state_word(rest[0]):
+        rest = rest[1:]  # "seated on the peg"
     if len(rest) < 3 or rest[0] not in _PLACE_PARTICLES:
         return None
     place = rest[2:] if rest[1] == "of" else rest[1:]
@@ -161,6 +176,21 @@ def _goal_of_motion(words: list[str]) -> list[str]:
     return words
 
 
+def _with_place(words: list[str], place: list[str]) -> list[str]:
+    """``words`` with a state's ``place``: as the object of their last particle that has none
+    ("put the nut on" -> "put the nut on the peg", "take the puck out" -> "... out of the hole");
+    gone where they name a place of their own ("set it on the shelf": the table it stands on is
+    only where it starts); else at the end ("remove the nut the peg")."""
+    for i in range(len(words) - 1, -1, -1):
+        follows = words[i + 1] if i + 1 < len(words) else None
+        if words[i] in _PLACE_PARTICLES and follows not in _DETERMINERS and follows != "of":
+            return words[:i + 1] + (["of"] if words[i] == "out" else []) + place + words[i + 1:]
+    pairs = zip(words, words[1:], strict=False)
+    if any(w in _GOAL_PREPOSITIONS and n in _DETERMINERS for w, n in pairs):
+        return words
+    return words + place
+
+
 def goal_phrasing(text: str) -> str:
     """``text`` less the start state it names (see the module doc); unchanged where it names
     none, or where nothing but a state description would be left."""
@@ -169,17 +199,23 @@ def goal_phrasing(text: str) -> str:
     clauses = [_WORD.findall(c) for c in _CLAUSE_BREAK.split(_SPELLINGS.sub("counter-clockwise",
                                                                              text.lower()))]
     clauses = [_goal_of_motion(c) for c in clauses if c]
-    kept, subject, places = [], None, []
+    kept, subject, places, dropped = [], None, [], False
     for n, words in enumerate(clauses):
         state = _state_clause(words)
         if state is None or state.needs_it and "it" not in sum(clauses[n + 1:], []):
+            if dropped and not kept and words[0] in _CONJUNCTIONS and len(words) > 1:
+                words = words[1:]
             kept.append(words)
         else:
             subject = state.subject
             places.append(state.place)
+            dropped = True
     if not kept:
         return text
-    out = [_drop_state_modifiers(words, subject) for words in kept] + places  # "... off the peg"
-    if out == said:
+    out = [w for words in kept for w in _drop_state_modifiers(words, subject)]
+    for place in places:
+        if place:
+            out = _with_place(out, place)
+    if out == [w for words in said for w in words]:
         return text
-    return " ".join(w for words in out for w in words)
+    return " ".join(out)
