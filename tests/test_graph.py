@@ -215,8 +215,10 @@ def test_a_committed_bundle_serves_by_name(tmp_path, bundle, text, task):
     """A committed bundle (network experts SAC-trained or distilled by DAgger, the MT50 gate
     over scripted controllers, or a residual correction of that gate), named, drives the arm:
     texts resolve to the bundle's own tasks, the context comes from the bundle's encoder, and
-    every served action is the bundle's own action for that observation and context."""
+    every served action is the bundle's own action for that observation and context; the
+    context node logs how it read a text its encoder rewrites."""
     from lexpol.bundle import load_bundle
+    from lexpol.encoder import TextEncoder
 
     graph = Graph(bundle, "reach-v3", log_dir=tmp_path)
     probe = Probe()
@@ -228,6 +230,9 @@ def test_a_committed_bundle_serves_by_name(tmp_path, bundle, text, task):
         probe.spin_until(lambda: probe.contexts, 30, "the task context")
         ctx = probe.contexts[-1][1]
         assert ctx.resolved_task == task
+        read_as = TextEncoder(ctx.encoder_id).read_as(text)
+        if read_as != text:  # the context node's log says how it read the text
+            assert f"{text!r} read as {read_as!r} -> {task}" in log_of(tmp_path, "context_node")
         probe.spin_until(lambda: sum(a.context_revision == ctx.revision and not a.hold
                                      for a in probe.actions) >= 20, 60, "20 served actions")
         policy = load_bundle(bundle)

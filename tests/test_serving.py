@@ -61,6 +61,17 @@ def test_the_goal_phrasing_resolves_texts_that_name_the_start_state():
     assert got["all-MiniLM-L6-v2+goal+words"] == [t for t, _ in START_STATE_PHRASINGS]
 
 
+def test_a_resolved_context_says_how_its_text_was_read():
+    """The resolver reports the text its encoder encoded: the goal phrasing with +goal, the text
+    itself without it or where there is no start state to drop."""
+    goal = ContextResolver(TextEncoder("all-MiniLM-L6-v2+goal+words"), "MT50")
+    plain = ContextResolver(TextEncoder("all-MiniLM-L6-v2+words"), "MT50")
+    assert goal.resolve("the door is shut: swing it open").read_as == "swing the door open"
+    assert goal.resolve("Open the door.").read_as == "Open the door."
+    assert plain.resolve("the door is shut: swing it open").read_as == \
+        "the door is shut: swing it open"
+
+
 def test_episode_runner_counts_steps_and_success():
     runner = EpisodeRunner("reach-v3", seed=3)
     rec = runner.reset()

@@ -205,6 +205,11 @@ class TextEncoder:
         pooled = (tokens * mask).sum(1) / mask.sum(1).clamp(min=1e-9)
         return torch.nn.functional.normalize(pooled, dim=-1).cpu().numpy().astype(np.float32)
 
+    def read_as(self, text: str) -> str:
+        """``text`` as this encoder encodes it: its goal phrasing with :data:`GOAL_SUFFIX`, else
+        the text itself."""
+        return goal_phrasing(text) if self.goal else text
+
     def encode(self, texts: str | Sequence[str]) -> np.ndarray:
         """Embed one text (returns ``(dim,)``) or a sequence of texts (returns ``(n, dim)``),
         unit-norm.
@@ -212,9 +217,7 @@ class TextEncoder:
         Raises :class:`InvalidTaskTextError` for an empty, over-long or non-text input.
         """
         single = isinstance(texts, str | bytes)
-        items = [check_task_text(t) for t in ([texts] if single else texts)]
-        if self.goal:
-            items = [goal_phrasing(t) for t in items]
+        items = [self.read_as(check_task_text(t)) for t in ([texts] if single else texts)]
         out = self._sentences(items)
         if self.words and len(items):
             words = [content_words(t) for t in items]

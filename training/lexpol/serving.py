@@ -33,6 +33,8 @@ class ResolvedContext:
     """Cosine similarity to the nearest catalogue text of that task."""
     confidence: float = 1.0
     """The resolver's probability of that task (1.0 for nearest-text resolution)."""
+    read_as: str = ""
+    """The text as the encoder read it (its goal phrasing with a ``+goal`` encoder)."""
 
 
 RESOLUTIONS = ("classifier", "nearest")
@@ -84,7 +86,8 @@ class ContextResolver:
         else:
             task, confidence = int(self._owners[sims.argmax()]), 1.0
         similarity = float(sims[self._owners == task].max())
-        return ResolvedContext(clean, emb, self.tasks[task], similarity, confidence)
+        return ResolvedContext(clean, emb, self.tasks[task], similarity, confidence,
+                               self.encoder.read_as(clean))
 
 
 class TaskClassifier:

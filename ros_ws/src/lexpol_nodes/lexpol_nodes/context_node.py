@@ -58,7 +58,8 @@ class ContextNode(Node):
                           similarity=ctx.similarity, revision=self.revision)
         msg.header.stamp = self.get_clock().now().to_msg()
         self.pub.publish(msg)
-        self.get_logger().info(f"context {self.revision}: {ctx.text!r} -> {ctx.task} "
+        read_as = f" read as {ctx.read_as!r}" if ctx.read_as != ctx.text else ""
+        self.get_logger().info(f"context {self.revision}: {ctx.text!r}{read_as} -> {ctx.task} "
                                f"(confidence {ctx.confidence:.2f}, similarity "
                                f"{ctx.similarity:.2f})")
 
