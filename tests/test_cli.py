@@ -29,6 +29,16 @@ def test_route_json_gives_a_distribution_over_the_experts():
     routed = json.loads(out.stdout)
     assert len(routed["experts"]) == len(routed["weights"]) == 10
     assert sum(routed["weights"]) == pytest.approx(1.0, abs=1e-4)
+    assert routed["read_as"] == "please open the drawer"  # its encoder has no +goal
+
+
+def test_route_says_how_a_goal_encoder_read_the_text():
+    """The MT50 gate's encoder drops the start state: the text routes as what it was read as."""
+    out = run("route", "mt50-scripted-gate", "the door is shut: swing it open")
+    assert out.returncode == 0, out.stderr
+    first, *table = out.stdout.splitlines()
+    assert first == "read as 'swing the door open'"
+    assert table == run("route", "mt50-scripted-gate", "swing the door open").stdout.splitlines()
 
 
 @pytest.mark.skipif(not COMMITTED_BUNDLE.is_dir(), reason="bundle not trained yet")

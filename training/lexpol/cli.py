@@ -189,10 +189,13 @@ def cmd_route(args: argparse.Namespace) -> int:
                          "routing by text alone is undefined for it")
     weights = policy.gate_weights(encoder.encode(args.text))[0]
     names = list(policy.expert_names)
+    read_as = encoder.read_as(args.text)
     if args.json:
-        print(json.dumps({"text": args.text, "experts": names,
+        print(json.dumps({"text": args.text, "read_as": read_as, "experts": names,
                           "weights": [round(float(w), 6) for w in weights]}))
         return 0
+    if read_as != args.text:
+        print(f"read as {read_as!r}")
     known = load_catalogue().tasks
     for name, w in sorted(zip(names, weights, strict=True), key=lambda x: -x[1]):
         label = f"{name} ({known[name].description})" if name in known else name
@@ -381,7 +384,8 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("route", help="print the gate's weight on each expert for a text")
     r.add_argument("bundle")
     r.add_argument("text")
-    r.add_argument("--json", action="store_true", help='print {"experts": [...], "weights": [...]}')
+    r.add_argument("--json", action="store_true",
+                   help='print {"text", "read_as" (as its encoder read it), "experts", "weights"}')
     r.set_defaults(func=cmd_route)
     return p
 
