@@ -12,6 +12,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -61,11 +62,21 @@ def log_of(tmp_path, node: str) -> str:
 
 def test_graph_solves_a_published_task(graph_factory):
     graph, probe = graph_factory()
-    # the context node runs niced (its encoding takes the time the loop leaves), the loop does not
+    # once ready the context node runs niced, every thread of it (its encoding takes the time the
+    # loop leaves); the loop does not
     own = os.getpriority(os.PRIO_PROCESS, 0)
-    nice = {n: os.getpriority(os.PRIO_PROCESS, p.pid) for n, p in zip(graph.names, graph.procs,
-                                                                        strict=True)}
-    assert nice.pop("context_node") == min(own + 10, 19) and set(nice.values()) == {own}, nice
+
+    def nice_of_threads(pid: int) -> set[int]:
+        return {os.getpriority(os.PRIO_PROCESS, int(t)) for t in os.listdir(f"/proc/{pid}/task")}
+
+    procs = dict(zip(graph.names, graph.procs, strict=True))
+    context = procs.pop("context_node").pid
+    probe.spin_until(lambda: nice_of_threads(context) == {min(own + 10, 19)}, 30,
+                     "the context node niced")
+    if Path("/proc/sys/kernel/sched_autogroup_enabled").read_text().strip() == "1":
+        # its session's share too (see lexpol_nodes.runtime.nice_when_ready)
+        assert Path(f"/proc/{context}/autogroup").read_text().split()[-1] == "10"
+    assert {n: nice_of_threads(p.pid) for n, p in procs.items()} == {n: {own} for n in procs}
     publish_from_another_process("Open a drawer.")
     probe.spin_until(lambda: probe.contexts, 30, "the task context")
     ctx = probe.contexts[-1][1]

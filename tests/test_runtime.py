@@ -9,6 +9,7 @@ import time
 import pytest
 from lexpol_nodes.runtime import (
     EXECUTOR_ENV,
+    NICE_ENV,
     BackgroundNode,
     FastSubscriptionExecutor,
     make_executor,
@@ -205,3 +206,38 @@ def test_a_node_that_stops_between_callbacks_finishes_the_one_it_is_in(tmp_path,
     assert lines == (["start", "end", "cleanup"] if between else ["start", "cleanup"])
     if between:
         assert proc.returncode == 0
+
+
+def test_nice_when_ready_lowers_every_thread_and_refuses_a_bad_value():
+    """Each thread of the process (numpy's, DDS's) gets the raised nice value; a value outside
+    0-19 or not a number is refused by name."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import os, threading, time\n"
+            "from lexpol_nodes.runtime import nice_when_ready\n"
+            "threading.Thread(target=time.sleep, args=(2,), daemon=True).start()\n"
+            "nice_when_ready()\n"
+            "print(sorted({os.getpriority(os.PRIO_PROCESS, int(t))"
+            " for t in os.listdir('/proc/self/task')}))\n")
+    own = os.getpriority(os.PRIO_PROCESS, 0)
+    for value, expected in (("3", [min(own + 3, 19)]), ("0", [own])):
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             env=os.environ | {NICE_ENV: value}, timeout=60)
+        assert out.returncode == 0, out.stderr
+        assert out.stdout.strip() == str(expected), (value, out.stdout)
+    # a session leader also nices its session's autogroup, where the kernel has them
+    flag = "/proc/sys/kernel/sched_autogroup_enabled"
+    if os.path.exists(flag) and open(flag).read().strip() == "1":
+        leader = subprocess.run(
+            [sys.executable, "-c", code + "print(open('/proc/self/autogroup').read().split()[-1])"],
+            capture_output=True, text=True, env=os.environ | {NICE_ENV: "3"}, timeout=60,
+            start_new_session=True)
+        assert leader.returncode == 0, leader.stderr
+        assert leader.stdout.split()[-1] == "3", leader.stdout
+    for value, message in (("20", "LEXPOL_NICE_WHEN_READY=20 is outside 0-19"),
+                           ("ten", "LEXPOL_NICE_WHEN_READY must be an integer, not 'ten'")):
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             env=os.environ | {NICE_ENV: value}, timeout=60)
+        assert out.returncode != 0 and message in out.stderr, (value, out.stderr)

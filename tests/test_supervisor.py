@@ -378,7 +378,7 @@ def test_the_launch_file_starts_what_lexpol_up_starts():
     keywords = {k.arg: ast.unparse(k.value) for k in nodes[0].keywords}
     assert keywords["remappings"] == "namespace_remaps(arg['namespace'])"
     assert keywords["respawn"] == "True"
-    assert "nice -n" in keywords["prefix"] and "context_node" in keywords["prefix"]
+    assert keywords["additional_env"].startswith("node_environment(module, ")
     # and Graph starts exactly those nodes with those parameters and remaps
     record = {"output_dir": "bags", "split": "episode"}
     assert list(node_parameters("b", "reach-v3", record=record)) == [

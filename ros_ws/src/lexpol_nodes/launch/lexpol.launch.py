@@ -9,13 +9,12 @@ from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch_ros.actions import Node
 from lexpol_nodes.graph import (
-    REALTIME_NODES,
     RESPAWN_BACKOFF_S,
     default_bundle,
     namespace_remaps,
+    node_environment,
     node_parameters,
 )
-from lexpol_nodes.runtime import REALTIME_ENV
 
 ARGUMENTS = {
     "bundle": (default_bundle(), "policy bundle directory or committed bundle name"),
@@ -26,7 +25,8 @@ ARGUMENTS = {
     "params_file": ("", "a ROS parameters file; its values win"),
     "realtime_priority": ("", "SCHED_FIFO priority 1-99 of the simulator and the gate (empty or "
                               "0: the normal scheduler)"),
-    "context_nice": ("10", "nice value 0-19 of the context node (0: the loop's own)"),
+    "context_nice": ("10", "nice value 0-19 of the context node once it is ready (0: the loop's "
+                           "own)"),
 }
 
 
@@ -41,11 +41,8 @@ def launch_nodes(context):
                                                  else []),
                           remappings=namespace_remaps(arg["namespace"]),
                           respawn=True, respawn_delay=RESPAWN_BACKOFF_S[0], output="screen",
-                          additional_env={REALTIME_ENV: arg["realtime_priority"] or "0"}
-                          if module in REALTIME_NODES else None,
-                          prefix=f"nice -n {arg['context_nice']}"
-                          if module == "context_node" and arg["context_nice"] not in ("", "0")
-                          else None))
+                          additional_env=node_environment(module, arg["realtime_priority"] or 0,
+                                                          arg["context_nice"] or 0)))
     return nodes
 
 

@@ -36,8 +36,9 @@ def add_subcommands(sub) -> None:
                    help="run the simulator and the gate (the lockstep loop) on SCHED_FIFO at "
                         "priority N, 1-99 (needs root, CAP_SYS_NICE or ulimit -r; 0: off)")
     u.add_argument("--context-nice", type=int, default=CONTEXT_NICE, metavar="N",
-                   help=f"run the context node at nice N, 0-19 (default {CONTEXT_NICE}: its text "
-                        "encoding takes the time the lockstep loop leaves; 0: the loop's own)")
+                   help=f"the context node lowers itself to nice N once ready, 0-19 (default "
+                        f"{CONTEXT_NICE}: its text encoding takes the time the lockstep loop "
+                        "leaves; 0: the loop's own)")
     u.set_defaults(func=cmd_up)
     t = sub.add_parser("task", help="publish one task description to /task_description")
     t.add_argument("text")

@@ -19,7 +19,12 @@ import time
 from pathlib import Path
 
 from lexpol import tmaze_env
-from lexpol_nodes.runtime import REALTIME_ENV, SUPERVISED_ENV, check_realtime_priority
+from lexpol_nodes.runtime import (
+    NICE_ENV,
+    REALTIME_ENV,
+    SUPERVISED_ENV,
+    check_realtime_priority,
+)
 
 BUNDLE_HELP = ("policy bundle: a directory, or a committed bundle's name (mt10-scripted-gate, "
                "the default; mt10-lexpol-sac: end-to-end LEXPOL trained by SAC)")
@@ -39,8 +44,19 @@ REALTIME_NODES = ("simulator_node", "gating_policy_node")
 """The lockstep loop's two nodes: what ``--realtime-priority`` puts on SCHED_FIFO (not the
 context node, whose text encoding is seconds of compute, nor the recorder's disk writes)."""
 CONTEXT_NICE = 10
-"""The context node's default nice value (``lexpol up --context-nice``): in a storm of task strings
-its encoding would take a core from the lockstep loop; niced, it takes the time the loop leaves."""
+"""The context node's default nice value once it is ready (``lexpol up --context-nice``): in a
+storm of task strings its encoding would take a core from the lockstep loop; niced, it takes the
+time the loop leaves. Its start-up runs un-niced: beside a busy loop it took ~45 s niced, not ~5."""
+
+
+def node_environment(node: str, realtime_priority: int | str, context_nice: int | str) -> dict:
+    """The environment variables ``node`` runs with (``Graph`` and the launch file both use it):
+    the loop's SCHED_FIFO priority, and the nice value the context node takes once ready."""
+    if node in REALTIME_NODES:
+        return {REALTIME_ENV: str(realtime_priority)}
+    if node == "context_node":
+        return {NICE_ENV: str(context_nice)}
+    return {}
 
 
 def _context_parameters(bundle: str) -> dict:
@@ -125,8 +141,6 @@ class Graph:
 
     def _start(self, node: str) -> subprocess.Popen:
         cmd = [sys.executable, "-m", f"lexpol_nodes.{node}", "--ros-args"]
-        if node == "context_node" and self.context_nice:
-            cmd = ["nice", "-n", str(self.context_nice), *cmd]
         for k, v in self.params[node].items():
             cmd += ["-p", f"{k}:={v}"]
         if self.params_file:  # after the -p above: the file's values win
@@ -139,9 +153,8 @@ class Graph:
         if self.log_dir is not None:  # appended to: a respawned node keeps the earlier log
             prefix = f"{self.namespace.replace('/', '_')}_" if self.namespace else ""
             out = open(Path(self.log_dir) / f"{prefix}{node}.log", "a")  # lives with the process
-        env = os.environ | {SUPERVISED_ENV: str(os.getpid())}
-        if node in REALTIME_NODES:
-            env[REALTIME_ENV] = str(self.realtime_priority)
+        env = os.environ | {SUPERVISED_ENV: str(os.getpid())} | node_environment(
+            node, self.realtime_priority, self.context_nice)
         return subprocess.Popen(cmd, stdout=out,
                                 stderr=subprocess.STDOUT if out is not None else None,
                                 start_new_session=True, env=env)

@@ -47,6 +47,8 @@ REALTIME_ENV = "LEXPOL_REALTIME_PRIORITY"
 that DDS's inherit it (``lexpol up --realtime-priority``); unset or 0: the normal scheduler."""
 
 SUPERVISED_ENV = "LEXPOL_SUPERVISOR_PID"
+NICE_ENV = "LEXPOL_NICE_WHEN_READY"
+"""How much a node lowers its priority once built (``lexpol up --context-nice``)."""
 """Set by ``lexpol up`` to its pid: the node then dies with it."""
 PR_SET_PDEATHSIG = 1
 
@@ -236,6 +238,44 @@ def use_realtime_priority() -> None:
             raise SystemExit(f"{REALTIME_ENV}={priority}: {e}") from None
 
 
+def nice_when_ready() -> None:
+    """Raise every thread's nice value by ``LEXPOL_NICE_WHEN_READY`` (if set and not 0), once the
+    node is built: its start-up (imports, model loading, fitting) runs at the priority it was
+    started with, so a niced node does not take minutes to start beside a busy loop. Linux keeps
+    a nice value per thread, so each thread is set (threads started later inherit it).
+
+    With the kernel's autogroups on (``/proc/sys/kernel/sched_autogroup_enabled``, the default of
+    Debian's and Ubuntu's kernels) CPU time is shared between sessions first, so a thread's nice
+    value only ranks it within its own session; a node that leads its session (``lexpol up``
+    starts each so) sets its session's autogroup nice too, or its nice value would change
+    nothing beside the loop's nodes, each in a session of its own."""
+    value = os.environ.get(NICE_ENV, "0")
+    try:
+        nice = int(value)
+    except ValueError:
+        raise SystemExit(f"{NICE_ENV} must be an integer, not {value!r}") from None
+    if not 0 <= nice <= 19:
+        raise SystemExit(f"{NICE_ENV}={nice} is outside 0-19")
+    if nice:
+        for thread in map(int, os.listdir("/proc/self/task")):
+            try:
+                os.setpriority(os.PRIO_PROCESS, thread,
+                               min(19, os.getpriority(os.PRIO_PROCESS, thread) + nice))
+            except ProcessLookupError:  # a thread that ended meanwhile
+                pass
+        if os.getsid(0) == os.getpid() and _autogroups_on():
+            with open("/proc/self/autogroup", "w") as f:
+                f.write(str(nice))
+
+
+def _autogroups_on() -> bool:
+    try:
+        with open("/proc/sys/kernel/sched_autogroup_enabled") as f:
+            return f.read().strip() == "1"
+    except OSError:
+        return False
+
+
 def run_node(make: Callable[[], Node], cleanup: Callable[[Node], None] | None = None,
              args=None, stop_between_callbacks: bool = False) -> None:
     """Spin the node ``make`` builds until Ctrl-C (SIGINT) or SIGTERM, then ``cleanup`` it.
@@ -260,6 +300,7 @@ def run_node(make: Callable[[], Node], cleanup: Callable[[Node], None] | None = 
         print(f"{make.__name__}: {e}", flush=True)
         rclpy.try_shutdown()
         raise
+    nice_when_ready()
     try:
         executor = make_executor(node)
         executor.add_node(node)
