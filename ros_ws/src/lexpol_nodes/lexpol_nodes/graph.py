@@ -46,7 +46,8 @@ context node, whose text encoding is seconds of compute, nor the recorder's disk
 CONTEXT_NICE = 10
 """The context node's default nice value once it is ready (``lexpol up --context-nice``): in a
 storm of task strings its encoding would take a core from the lockstep loop; niced, it takes the
-time the loop leaves. Its start-up runs un-niced: beside a busy loop it took ~45 s niced, not ~5."""
+time the loop leaves. Its start-up runs un-niced (started niced beside a busy machine it came up in
+50 s, against 37 s un-niced)."""
 
 
 def node_environment(node: str, realtime_priority: int | str, context_nice: int | str) -> dict:

@@ -47,9 +47,9 @@ REALTIME_ENV = "LEXPOL_REALTIME_PRIORITY"
 that DDS's inherit it (``lexpol up --realtime-priority``); unset or 0: the normal scheduler."""
 
 SUPERVISED_ENV = "LEXPOL_SUPERVISOR_PID"
+"""Set by ``lexpol up`` to its pid: the node then dies with it."""
 NICE_ENV = "LEXPOL_NICE_WHEN_READY"
 """How much a node lowers its priority once built (``lexpol up --context-nice``)."""
-"""Set by ``lexpol up`` to its pid: the node then dies with it."""
 PR_SET_PDEATHSIG = 1
 
 
@@ -241,7 +241,7 @@ def use_realtime_priority() -> None:
 def nice_when_ready() -> None:
     """Raise every thread's nice value by ``LEXPOL_NICE_WHEN_READY`` (if set and not 0), once the
     node is built: its start-up (imports, model loading, fitting) runs at the priority it was
-    started with, so a niced node does not take minutes to start beside a busy loop. Linux keeps
+    started with, so a niced node's start is not slowed further beside a busy loop. Linux keeps
     a nice value per thread, so each thread is set (threads started later inherit it).
 
     With the kernel's autogroups on (``/proc/sys/kernel/sched_autogroup_enabled``, the default of
