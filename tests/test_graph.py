@@ -30,6 +30,7 @@ from lexpol_nodes.qos import (  # noqa: E402
     TOPIC_ACTION,
     loop_figures,
 )
+from lexpol_nodes.runtime import autogroups_on  # noqa: E402
 
 REPORT = json.loads((COMMITTED_BUNDLE / "report.json").read_text())
 TASKS = REPORT["matrix"]["tasks"]
@@ -73,7 +74,7 @@ def test_graph_solves_a_published_task(graph_factory):
     context = procs.pop("context_node").pid
     probe.spin_until(lambda: nice_of_threads(context) == {min(own + 10, 19)}, 30,
                      "the context node niced")
-    if Path("/proc/sys/kernel/sched_autogroup_enabled").read_text().strip() == "1":
+    if autogroups_on():
         # its session's share too (see lexpol_nodes.runtime.nice_when_ready)
         assert Path(f"/proc/{context}/autogroup").read_text().split()[-1] == "10"
     assert {n: nice_of_threads(p.pid) for n, p in procs.items()} == {n: {own} for n in procs}

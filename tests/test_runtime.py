@@ -12,6 +12,7 @@ from lexpol_nodes.runtime import (
     NICE_ENV,
     BackgroundNode,
     FastSubscriptionExecutor,
+    autogroups_on,
     make_executor,
     use_private_domain,
 )
@@ -228,8 +229,7 @@ def test_nice_when_ready_lowers_every_thread_and_refuses_a_bad_value():
         assert out.returncode == 0, out.stderr
         assert out.stdout.strip() == str(expected), (value, out.stdout)
     # a session leader also nices its session's autogroup, where the kernel has them
-    flag = "/proc/sys/kernel/sched_autogroup_enabled"
-    if os.path.exists(flag) and open(flag).read().strip() == "1":
+    if autogroups_on():
         leader = subprocess.run(
             [sys.executable, "-c", code + "print(open('/proc/self/autogroup').read().split()[-1])"],
             capture_output=True, text=True, env=os.environ | {NICE_ENV: "3"}, timeout=60,

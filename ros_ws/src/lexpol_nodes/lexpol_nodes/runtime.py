@@ -222,14 +222,19 @@ def check_realtime_priority(priority: int) -> None:
                          f"({e.stderr.decode().strip().splitlines()[-1]})") from None
 
 
+def _int_from_env(name: str) -> int:
+    """The integer in environment variable ``name`` (0 where unset); a refusal that names it."""
+    value = os.environ.get(name, "0")
+    try:
+        return int(value)
+    except ValueError:
+        raise SystemExit(f"{name} must be an integer, not {value!r}") from None
+
+
 def use_realtime_priority() -> None:
     """Put this process on SCHED_FIFO at ``LEXPOL_REALTIME_PRIORITY`` (if set and not 0): the
     threads it has (numpy's BLAS pool starts at import) and, inherited, those it starts."""
-    value = os.environ.get(REALTIME_ENV, "0")
-    try:
-        priority = int(value)
-    except ValueError:
-        raise SystemExit(f"{REALTIME_ENV} must be an integer, not {value!r}") from None
+    priority = _int_from_env(REALTIME_ENV)
     if priority:
         try:
             for thread in os.listdir("/proc/self/task"):
@@ -249,11 +254,7 @@ def nice_when_ready() -> None:
     value only ranks it within its own session; a node that leads its session (``lexpol up``
     starts each so) sets its session's autogroup nice too, or its nice value would change
     nothing beside the loop's nodes, each in a session of its own."""
-    value = os.environ.get(NICE_ENV, "0")
-    try:
-        nice = int(value)
-    except ValueError:
-        raise SystemExit(f"{NICE_ENV} must be an integer, not {value!r}") from None
+    nice = _int_from_env(NICE_ENV)
     if not 0 <= nice <= 19:
         raise SystemExit(f"{NICE_ENV}={nice} is outside 0-19")
     if nice:
@@ -263,12 +264,13 @@ def nice_when_ready() -> None:
                                min(19, os.getpriority(os.PRIO_PROCESS, thread) + nice))
             except ProcessLookupError:  # a thread that ended meanwhile
                 pass
-        if os.getsid(0) == os.getpid() and _autogroups_on():
+        if os.getsid(0) == os.getpid() and autogroups_on():
             with open("/proc/self/autogroup", "w") as f:
                 f.write(str(nice))
 
 
-def _autogroups_on() -> bool:
+def autogroups_on() -> bool:
+    """Whether the kernel shares CPU time between sessions first (see :func:`nice_when_ready`)."""
     try:
         with open("/proc/sys/kernel/sched_autogroup_enabled") as f:
             return f.read().strip() == "1"
