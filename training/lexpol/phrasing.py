@@ -191,25 +191,27 @@ def _with_place(words: list[str], place: list[str]) -> list[str]:
     return words + place
 
 
+def _clauses(text: str) -> list[list[str]]:
+    """The words of each clause of ``text``, empty clauses left out."""
+    return [c for c in (_WORD.findall(part) for part in _CLAUSE_BREAK.split(text)) if c]
+
+
 def goal_phrasing(text: str) -> str:
     """``text`` less the start state it names (see the module doc); unchanged where it names
     none, or where nothing but a state description would be left."""
-    said = [_WORD.findall(c) for c in _CLAUSE_BREAK.split(text.lower())]
-    said = [c for c in said if c]
-    clauses = [_WORD.findall(c) for c in _CLAUSE_BREAK.split(_SPELLINGS.sub("counter-clockwise",
-                                                                             text.lower()))]
-    clauses = [_goal_of_motion(c) for c in clauses if c]
-    kept, subject, places, dropped = [], None, [], False
+    said = _clauses(text.lower())
+    clauses = [_goal_of_motion(c) for c in _clauses(_SPELLINGS.sub("counter-clockwise",
+                                                                    text.lower()))]
+    kept, subject, places = [], None, []  # places: one per state clause dropped
     for n, words in enumerate(clauses):
         state = _state_clause(words)
         if state is None or state.needs_it and "it" not in sum(clauses[n + 1:], []):
-            if dropped and not kept and words[0] in _CONJUNCTIONS and len(words) > 1:
+            if places and not kept and words[0] in _CONJUNCTIONS and len(words) > 1:
                 words = words[1:]
             kept.append(words)
         else:
             subject = state.subject
             places.append(state.place)
-            dropped = True
     if not kept:
         return text
     out = [w for words in kept for w in _drop_state_modifiers(words, subject)]
