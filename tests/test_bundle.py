@@ -42,6 +42,31 @@ def test_scripted_bundle_round_trip(tmp_path, mt10):
     np.testing.assert_array_equal(policy.act(obs, ctx).action, loaded.act(obs, ctx).action)
 
 
+def test_class_factored_bundle_round_trips_as_format_2(tmp_path, mt10):
+    gate = GatingNetwork(384, 10, hidden=(), classes=[3, 3, 0, 9])
+    gate.fit_normalizer(torch.randn(10, 384))
+    policy = GatedPolicy(ScriptedExperts(mt10), gate, "all-MiniLM-L6-v2", mt10)
+    path = save_bundle(policy, tmp_path / "f")
+    manifest = json.loads((path / "manifest.json").read_text())
+    assert manifest["format"] == "lexpol-bundle/2" and manifest["gate"]["classes"] == [3, 3, 0, 9]
+    loaded = load_bundle(path)
+    ctx = np.random.default_rng(1).normal(size=(3, 384)).astype(np.float32)
+    np.testing.assert_array_equal(policy.gate_weights(ctx), loaded.gate_weights(ctx))
+    assert (loaded.gate_weights(ctx)[:, [1, 2, 4, 5, 6, 7, 8]] == 0).all()
+    edit_manifest(path, lambda m: m["gate"].update(classes=[3, 3, 0, 10]))
+    with pytest.raises(BundleError, match=r"gate's \"classes\" do not fit its 10 experts"):
+        load_bundle(path)
+    edit_manifest(path, lambda m: m["gate"].update(classes=[3, 3, 0, 9, 1]))
+    with pytest.raises(BundleError, match=r"tensor gate\.mlp\.0\.weight has shape \(4, 384\)"):
+        load_bundle(path)
+    edit_manifest(path, lambda m: m.update(format="lexpol-bundle/1"))
+    with pytest.raises(BundleError, match="format 'lexpol-bundle/1' with a gate \"classes\" list"):
+        load_bundle(path)
+    assert json.loads((save_bundle(GatedPolicy(ScriptedExperts(mt10), GatingNetwork(384, 10),
+                                               "all-MiniLM-L6-v2", mt10), tmp_path / "plain")
+                       / "manifest.json").read_text())["format"] == "lexpol-bundle/1"
+
+
 def edit_manifest(path, fn):
     m = json.loads((path / "manifest.json").read_text())
     fn(m)

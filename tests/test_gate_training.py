@@ -37,8 +37,9 @@ def test_gate_weight_moves_onto_a_solving_expert(tmp_path, mt10, encoder):
     assert (tmp_path / "run" / "curve.csv").is_file() and (tmp_path / "run" / "curve.png").is_file()
 
 
-@pytest.mark.parametrize("fit", [{"fit": "adam"}, {"fit": "l2", "gate_hidden": ()}],
-                         ids=["adam", "l2"])
+@pytest.mark.parametrize("fit", [{"fit": "adam"}, {"fit": "l2", "gate_hidden": ()},
+                                 {"fit": "l2", "gate_hidden": (), "gate_classes": "tasks"}],
+                         ids=["adam", "l2", "l2-task-classes"])
 def test_ucb_tries_every_expert_then_routes_each_task_to_a_solver(tmp_path, mt10, encoder, fit):
     # pick-place: only its own controller solves it (push's gets 0.6); reach: three do.
     tasks = ["pick-place-v3", "reach-v3"]
@@ -57,6 +58,11 @@ def test_ucb_tries_every_expert_then_routes_each_task_to_a_solver(tmp_path, mt10
     for row, task in zip(weights, tasks, strict=True):
         assert solves[MATRIX["tasks"].index(task), row.argmax()], (task, np.round(row, 2))
         assert row.max() > 0.8, (task, np.round(row, 2))
+    if fit.get("gate_classes") == "tasks":  # a task classifier, each task routed to its best
+        policy = load_bundle(tmp_path / "run" / "bundle")
+        bandit = ExpertBandit.read_csv(tmp_path / "run" / "bandit.csv", tuple(tasks), 10, 0.3)
+        assert policy.gate.n_classes == 2
+        assert policy.gate.class_expert.tolist() == bandit.best().tolist()
     if fit["fit"] == "adam":  # the run's bandit statistics, refit as a linear gate
         linear = dataclasses.replace(cfg, fit="l2", gate_hidden=())
         refit = refit_gate(linear, tmp_path / "run" / "checkpoint.pt")
@@ -101,3 +107,7 @@ def test_unknown_exploration_is_refused_by_name(tmp_path):
     with pytest.raises(ValueError, match=r"gate_hidden: \[\].*gate_hidden \[50, 50\]"):
         train_gate(GateTrainConfig(fit="l2", exploration="ucb", out_dir=str(tmp_path)),
                    progress=False)
+    with pytest.raises(ValueError, match="gate_classes must be 'experts' or 'tasks', not 'x'"):
+        train_gate(GateTrainConfig(gate_classes="x", out_dir=str(tmp_path)), progress=False)
+    with pytest.raises(ValueError, match="gate_classes: tasks needs fit: l2, not fit: 'adam'"):
+        train_gate(GateTrainConfig(gate_classes="tasks", out_dir=str(tmp_path)), progress=False)

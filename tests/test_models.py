@@ -72,6 +72,30 @@ def test_linear_gate_fit_is_the_penalised_regression_times_sharpen():
         GatingNetwork(16, 4).fit_linear(ctx, label, 1e-3, 30.0)
 
 
+def test_class_factored_gate_weighs_each_expert_by_its_classes_summed_softmax():
+    """classes=[0, 0, 2]: expert 0 gets classes 0 and 1, expert 1 none (weight 0, finite logit),
+    expert 2 class 2; route_classes re-routes, and refuses a class list that does not fit."""
+    torch.manual_seed(0)
+    gate = GatingNetwork(8, 3, hidden=(), classes=[0, 0, 2])
+    ctx = torch.randn(5, 8)
+    class_probs = torch.softmax(gate.mlp(gate.normalize_context(ctx)), -1)
+    weights, logits = gate(ctx), gate.logits(ctx)
+    torch.testing.assert_close(weights[:, 0], class_probs[:, 0] + class_probs[:, 1])
+    torch.testing.assert_close(weights[:, 2], class_probs[:, 2])
+    assert (weights[:, 1] == 0).all() and torch.isfinite(logits).all()
+    assert "class_expert" not in gate.state_dict()  # the bundle keeps it in its manifest
+    gate.route_classes([1, 2, 2])
+    torch.testing.assert_close(gate(ctx)[:, 2], class_probs[:, 1] + class_probs[:, 2])
+    with pytest.raises(ValueError, match=r"one expert in \[0, 3\) for each of the 3 classes"):
+        gate.route_classes([0, 3, 1])
+    with pytest.raises(ValueError, match="needs a class-factored gate"):
+        GatingNetwork(8, 3).route_classes([0, 1, 2])
+    label = torch.tensor([0, 1, 2, 0, 1])  # fit_linear fits classes, not experts
+    gate.fit_normalizer(ctx)
+    gate.fit_linear(ctx, label, 1e-3, 30.0)
+    assert (gate.mlp(gate.normalize_context(ctx)).argmax(1) == label).all()
+
+
 def test_stacked_mlp_matches_its_members():
     torch.manual_seed(0)
     net = StackedMLP(5, 39, (64, 64), 8)

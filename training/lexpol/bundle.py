@@ -48,12 +48,15 @@ from lexpol.models import GatingNetwork, GaussianExperts
 from lexpol.spaces import ACT_DIM, OBS_DIM, check_observation
 
 __all__ = [
-    "BUNDLE_FORMAT", "COMMITTED_BUNDLES", "BundleError", "GatedAction", "GatedPolicy",
-    "check_residual_scale", "committed_bundles", "load_bundle", "read_manifest",
+    "BUNDLE_FORMAT", "COMMITTED_BUNDLES", "FACTORED_FORMAT", "BundleError", "GatedAction",
+    "GatedPolicy", "check_residual_scale", "committed_bundles", "load_bundle", "read_manifest",
     "residual_action", "resolve_bundle", "save_bundle",
 ]
 
 BUNDLE_FORMAT = "lexpol-bundle/1"
+FACTORED_FORMAT = "lexpol-bundle/2"
+"""The format of a bundle whose gate is class-factored (``"classes"`` in its gate spec): a
+reader of format 1 would score the classes as experts, so such a bundle says so."""
 MANIFEST = "manifest.json"
 WEIGHTS = "weights.safetensors"
 TORCHSCRIPT = "experts.pt"
@@ -187,14 +190,15 @@ def save_bundle(policy: GatedPolicy, path: str | Path) -> Path:
     else:
         raise BundleError(f"cannot save experts of type {type(policy.experts).__name__}")
     manifest = {
-        "format": BUNDLE_FORMAT,
+        "format": FACTORED_FORMAT if gate.n_classes else BUNDLE_FORMAT,
         "catalogue_version": load_catalogue().version,
         "encoder": {"id": policy.encoder_id, "embedding_dim": gate.ctx_dim},
         "obs_dim": policy.obs_dim,
         "act_dim": policy.act_dim,
         "experts": expert_spec,
         "gate": {"hidden": list(gate.hidden), "state_dim": gate.state_dim,
-                 "head": list(gate.head_sizes) if gate.head_sizes else None},
+                 "head": list(gate.head_sizes) if gate.head_sizes else None}
+                | ({"classes": gate.class_expert.tolist()} if gate.n_classes else {}),
         "tasks": list(policy.tasks),
         "metadata": policy.metadata,
     }
@@ -267,8 +271,9 @@ def load_bundle(
         manifest = json.loads((path / MANIFEST).read_text())
     except json.JSONDecodeError as e:
         raise BundleError(f"bundle {path}: {MANIFEST} is not valid JSON ({e})") from None
-    _require(manifest.get("format") == BUNDLE_FORMAT,
-             f"bundle {path}: format {manifest.get('format')!r}, expected {BUNDLE_FORMAT!r}")
+    _require(manifest.get("format") in (BUNDLE_FORMAT, FACTORED_FORMAT),
+             f"bundle {path}: format {manifest.get('format')!r}, expected {BUNDLE_FORMAT!r} "
+             f"or {FACTORED_FORMAT!r}")
     try:
         enc, exp, gate_spec = manifest["encoder"], manifest["experts"], manifest["gate"]
         b_obs, b_act = manifest["obs_dim"], manifest["act_dim"]
@@ -292,8 +297,17 @@ def load_bundle(
         raise BundleError(f"bundle {path}: {WEIGHTS} is unreadable ({e})") from None
 
     names = exp["names"]
-    gate = GatingNetwork(enc["embedding_dim"], len(names), gate_spec["hidden"],
-                         gate_spec["state_dim"], gate_spec.get("head"))
+    classes = gate_spec.get("classes")
+    _require((classes is not None) == (manifest["format"] == FACTORED_FORMAT),
+             f"bundle {path}: format {manifest['format']!r} with "
+             f"{'a' if classes is not None else 'no'} gate \"classes\" list (format "
+             f"{FACTORED_FORMAT!r} is the one for a class-factored gate)")
+    try:
+        gate = GatingNetwork(enc["embedding_dim"], len(names), gate_spec["hidden"],
+                             gate_spec["state_dim"], gate_spec.get("head"), classes)
+    except (TypeError, ValueError) as e:
+        raise BundleError(f"bundle {path}: its gate's \"classes\" do not fit its "
+                          f"{len(names)} experts ({e})") from None
     _load_state(gate, tensors, "gate.", path)
     if exp["kind"] == "scripted":
         unknown = [n for n in names if n not in catalogue.tasks]

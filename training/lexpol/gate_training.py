@@ -106,6 +106,10 @@ class GateTrainConfig:
     """``fit: l2``: weight of the squared-weight penalty."""
     sharpen: float = 30.0
     """``fit: l2``: factor on the fitted logits (an inverse softmax temperature)."""
+    gate_classes: str = "experts"
+    """``fit: l2``: what the linear gate classifies texts into: ``experts`` (each task's texts
+    labelled with its best expert) or ``tasks`` (a task classifier; each task routes to its best
+    expert, see the module doc)."""
     entropy_coef: float = 0.02
     """``reinforce``: weight of the gate-entropy bonus."""
     speed_bonus: float = 0.5
@@ -278,6 +282,10 @@ def _check_config(cfg: GateTrainConfig) -> None:
                          "exploration: ucb, gate_hidden: [] and no head (got exploration "
                          f"{cfg.exploration!r}, gate_hidden {list(cfg.gate_hidden)}, "
                          f"head {cfg.head})")
+    if cfg.gate_classes not in ("experts", "tasks"):
+        raise ValueError(f"gate_classes must be 'experts' or 'tasks', not {cfg.gate_classes!r}")
+    if cfg.gate_classes == "tasks" and cfg.fit != "l2":
+        raise ValueError(f"gate_classes: tasks needs fit: l2, not fit: {cfg.fit!r}")
 
 
 def _training_texts(cfg: GateTrainConfig, tasks: tuple[str, ...]
@@ -292,7 +300,9 @@ def _training_texts(cfg: GateTrainConfig, tasks: tuple[str, ...]
 
 def _new_gate(cfg: GateTrainConfig, encoder: TextEncoder, embeddings: list[torch.Tensor],
               k: int) -> GatingNetwork:
-    gate = GatingNetwork(encoder.dim, k, cfg.gate_hidden, 0, cfg.head)
+    # A task-classes gate routes task i to expert i mod k until the bandit knows better.
+    classes = [i % k for i in range(len(embeddings))] if cfg.gate_classes == "tasks" else None
+    gate = GatingNetwork(encoder.dim, k, cfg.gate_hidden, 0, cfg.head, classes)
     gate.fit_normalizer(torch.cat(embeddings))
     return gate
 
@@ -427,6 +437,12 @@ def _fit_to_best(gate: GatingNetwork, embeddings: list[torch.Tensor], bandit: Ex
     best = bandit.best()
     known = np.flatnonzero(best >= 0)
     if not len(known):  # before the first finished episode: the initial gate
+        return
+    if cfg.gate_classes == "tasks":
+        ctx = torch.cat(embeddings)
+        target = torch.cat([torch.full((len(e),), t) for t, e in enumerate(embeddings)])
+        gate.fit_linear(ctx, target, cfg.fit_l2, cfg.sharpen)
+        gate.route_classes(np.where(best >= 0, best, gate.class_expert.numpy()))
         return
     ctx = torch.cat([embeddings[t] for t in known])
     target = torch.cat([torch.full((len(embeddings[t]),), int(best[t])) for t in known])

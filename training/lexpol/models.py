@@ -279,6 +279,10 @@ class GatingNetwork(ContextNormalizer, nn.Module):
     :param hidden: hidden layer sizes of the gating MLP (paper: two layers of 50).
     :param state_dim: observation size when the gate also sees the state, else 0.
     :param head: hidden sizes of the trainable context head, or ``None`` for no head.
+    :param classes: for a class-factored gate, the expert each class routes to: the MLP then
+        scores ``len(classes)`` classes (tasks, say) and an expert's logit is the log-sum-exp
+        of its classes' scores, so its weight is its classes' summed softmax. ``None``: the MLP
+        scores the experts themselves.
     """
 
     def __init__(
@@ -288,6 +292,7 @@ class GatingNetwork(ContextNormalizer, nn.Module):
         hidden: Sequence[int] = (50, 50),
         state_dim: int = 0,
         head: Sequence[int] | None = None,
+        classes: Sequence[int] | None = None,
     ) -> None:
         super().__init__()
         self.ctx_dim, self.k, self.state_dim = ctx_dim, k, state_dim
@@ -296,7 +301,24 @@ class GatingNetwork(ContextNormalizer, nn.Module):
         self._init_normalizer(ctx_dim)
         self.head = ContextHead(ctx_dim, head) if head else None
         feat = (self.head.out_dim if self.head else ctx_dim) + state_dim
-        self.mlp = mlp(feat, hidden, k)
+        self.n_classes = len(classes) if classes is not None else None
+        if classes is not None:
+            # Not in the state dict: a bundle keeps the routing in its manifest.
+            self.register_buffer("class_expert", torch.zeros(len(classes), dtype=torch.long),
+                                 persistent=False)
+            self.route_classes(classes)
+        self.mlp = mlp(feat, hidden, self.n_classes or k)
+
+    @torch.no_grad()
+    def route_classes(self, experts: Sequence[int]) -> None:
+        """Set the expert each class of a class-factored gate routes to."""
+        if self.n_classes is None:
+            raise ValueError("route_classes needs a class-factored gate (classes=...)")
+        idx = torch.as_tensor(list(experts), dtype=torch.long)
+        if idx.shape != (self.n_classes,) or not ((idx >= 0) & (idx < self.k)).all():
+            raise ValueError(f"classes must give one expert in [0, {self.k}) for each of the "
+                             f"{self.n_classes} classes, got {idx.tolist()}")
+        self.class_expert.copy_(idx)
 
     def logits(self, ctx: torch.Tensor, obs: torch.Tensor | None = None) -> torch.Tensor:
         """Unnormalised gate scores ``(B, k)``; ``ctx`` is ``(B, ctx_dim)``."""
@@ -307,19 +329,27 @@ class GatingNetwork(ContextNormalizer, nn.Module):
             if obs is None:
                 raise ValueError("this gate takes the state as input: pass obs")
             z = torch.cat([z, obs], dim=-1)
-        return self.mlp(z)
+        z = self.mlp(z)
+        if self.n_classes is None:
+            return z
+        # An expert with no class gets a floor, not -inf, so log-weights and entropies stay finite.
+        routed = F.one_hot(self.class_expert, self.k).to(z.dtype)
+        scores = z.unsqueeze(-1) + torch.log(routed)
+        return torch.maximum(torch.logsumexp(scores, dim=-2), z.amin(-1, keepdim=True) - 1e4)
 
     @torch.no_grad()
     def fit_linear(self, ctx: torch.Tensor, target: torch.Tensor, l2: float,
                    sharpen: float) -> None:
-        """Fit a linear gate (no hidden layers, head or state) to expert labels ``target`` on
-        contexts ``ctx`` by :func:`fit_softmax_regression` on the standardised contexts, then
-        scale its logits by ``sharpen`` (an inverse softmax temperature: the penalty keeps the
-        fitted logits small, the scale makes the weights near one-hot again)."""
+        """Fit a linear gate (no hidden layers, head or state) to labels ``target`` on contexts
+        ``ctx`` (experts, or a class-factored gate's classes) by :func:`fit_softmax_regression`
+        on the standardised contexts, then scale its logits by ``sharpen`` (an inverse softmax
+        temperature: the penalty keeps the fitted logits small, the scale makes the weights near
+        one-hot again)."""
         if self.hidden or self.head is not None or self.state_dim:
             raise ValueError("fit_linear needs a linear gate: no hidden layers "
                              f"(gate_hidden is {list(self.hidden)}), no head, no state input")
-        w, b = fit_softmax_regression(self.normalize_context(ctx), target, self.k, l2)
+        w, b = fit_softmax_regression(self.normalize_context(ctx), target,
+                                      self.n_classes or self.k, l2)
         layer = self.mlp[0]
         layer.weight.copy_(sharpen * w.T)
         layer.bias.copy_(sharpen * b)
