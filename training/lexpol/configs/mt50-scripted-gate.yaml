@@ -14,6 +14,8 @@ exploration: ucb
 # solving controller more often than with the 2x50 MLP (see the gate_training module doc)
 gate_hidden: []
 fit: l2
+# a task classifier, each task routed to its best expert (not one class per expert)
+gate_classes: tasks
 paraphrases: true
 episodes_per_task: 150
 eval_every: 50
