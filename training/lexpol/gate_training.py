@@ -35,6 +35,15 @@ held-out sets, with the same bandit targets, the share of lines with >= 0.95 of 
 experts that solve their task was 0.937-0.960 for the MLP (mean of three initialisations) and
 0.977-0.990 for the linear fit (deterministic: convex, from zeros).
 
+What the linear gate classifies into (``gate_classes``): with ``experts`` each task's texts are
+labelled with its best expert, so the tasks one controller serves share a class (on MT50
+coffee-pull's controller serves six) and one linear boundary has to enclose all their texts at
+once. With ``tasks`` the gate is a task classifier (the context node's resolver, on the same
+features) and each task routes to its best expert: an expert's weight is the summed probability
+of its tasks (:class:`~lexpol.models.GatingNetwork`'s ``classes``). On MT50's held-out set J
+(the test of this and of catalogue 1.4) the task classes got 0.957 against 0.945 with experts
+for classes; ``docs/results/mt50-scripted-gate.md`` has the figures.
+
 Why not SAC for this: scripted experts have no action likelihood, so a SAC gate has to invent
 one (a global log-std around the blended action) and its gradient into the gate then goes
 through a critic that must first learn ten tasks; probes of that (and of a discrete-SAC gate)
