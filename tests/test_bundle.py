@@ -45,7 +45,7 @@ def test_scripted_bundle_round_trip(tmp_path, mt10):
 def test_class_factored_bundle_round_trips_as_format_2(tmp_path, mt10):
     gate = GatingNetwork(384, 10, hidden=(), classes=[3, 3, 0, 9])
     gate.fit_normalizer(torch.randn(10, 384))
-    policy = GatedPolicy(ScriptedExperts(mt10), gate, "all-MiniLM-L6-v2", mt10)
+    policy = GatedPolicy(ScriptedExperts(mt10), gate, "all-MiniLM-L6-v2", mt10[:4])
     path = save_bundle(policy, tmp_path / "f")
     manifest = json.loads((path / "manifest.json").read_text())
     assert manifest["format"] == "lexpol-bundle/2" and manifest["gate"]["classes"] == [3, 3, 0, 9]
@@ -53,6 +53,15 @@ def test_class_factored_bundle_round_trips_as_format_2(tmp_path, mt10):
     ctx = np.random.default_rng(1).normal(size=(3, 384)).astype(np.float32)
     np.testing.assert_array_equal(policy.gate_weights(ctx), loaded.gate_weights(ctx))
     assert (loaded.gate_weights(ctx)[:, [1, 2, 4, 5, 6, 7, 8]] == 0).all()
+    probs = loaded.task_probabilities(ctx)  # one class per trained task
+    assert probs.shape == (3, 4)
+    np.testing.assert_allclose(probs[:, :2].sum(1), loaded.gate_weights(ctx)[:, 3], rtol=1e-5)
+    with pytest.raises(BundleError, match="one class per trained task: 4 classes, 10 tasks"):
+        GatedPolicy(ScriptedExperts(mt10), gate, "all-MiniLM-L6-v2", mt10)
+    edit_manifest(path, lambda m: m.update(tasks=list(mt10)))
+    with pytest.raises(BundleError, match="4 classes, 10 tasks"):
+        load_bundle(path)
+    edit_manifest(path, lambda m: m.update(tasks=list(mt10[:4])))
     edit_manifest(path, lambda m: m["gate"].update(classes=[3, 3, 0, 10]))
     with pytest.raises(BundleError, match=r"gate's \"classes\" do not fit its 10 experts"):
         load_bundle(path)
@@ -62,9 +71,10 @@ def test_class_factored_bundle_round_trips_as_format_2(tmp_path, mt10):
     edit_manifest(path, lambda m: m.update(format="lexpol-bundle/1"))
     with pytest.raises(BundleError, match="format 'lexpol-bundle/1' with a gate \"classes\" list"):
         load_bundle(path)
-    assert json.loads((save_bundle(GatedPolicy(ScriptedExperts(mt10), GatingNetwork(384, 10),
-                                               "all-MiniLM-L6-v2", mt10), tmp_path / "plain")
-                       / "manifest.json").read_text())["format"] == "lexpol-bundle/1"
+    plain = GatedPolicy(ScriptedExperts(mt10), GatingNetwork(384, 10), "all-MiniLM-L6-v2", mt10)
+    assert plain.task_probabilities(ctx) is None
+    assert json.loads((save_bundle(plain, tmp_path / "plain") / "manifest.json").read_text()
+                      )["format"] == "lexpol-bundle/1"
 
 
 def edit_manifest(path, fn):

@@ -32,13 +32,21 @@ def test_route_json_gives_a_distribution_over_the_experts():
     assert routed["read_as"] == "please open the drawer"  # its encoder has no +goal
 
 
-def test_route_says_how_a_goal_encoder_read_the_text():
-    """The MT50 gate's encoder drops the start state: the text routes as what it was read as."""
+def test_route_says_how_the_mt50_gate_read_and_classified_the_text():
+    """The MT50 gate's encoder drops the start state: the text routes as what it was read as;
+    its gate classifies texts into tasks, and route names the task (a gate over experts has
+    none to name)."""
     out = run("route", "mt50-scripted-gate", "the door is shut: swing it open")
     assert out.returncode == 0, out.stderr
     first, *table = out.stdout.splitlines()
     assert first == "read as 'swing the door open'"
     assert table == run("route", "mt50-scripted-gate", "swing the door open").stdout.splitlines()
+    # its gate classifies the text into a task, each task routed to its best controller
+    assert table[0].startswith("classified as door-open-v3 (p = ")
+    routed = json.loads(run("route", "mt50-scripted-gate", "unlock the door", "--json").stdout)
+    assert routed["task"] == "door-unlock-v3" and routed["task_probability"] > 0.5
+    assert "task" not in json.loads(run("route", str(COMMITTED_BUNDLE), "open the drawer",
+                                         "--json").stdout)
 
 
 @pytest.mark.skipif(not COMMITTED_BUNDLE.is_dir(), reason="bundle not trained yet")

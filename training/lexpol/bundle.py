@@ -108,6 +108,9 @@ class GatedPolicy:
     ) -> None:
         if experts.k != gate.k:
             raise BundleError(f"{experts.k} experts but the gate has {gate.k} outputs")
+        if gate.n_classes is not None and gate.n_classes != len(tasks):
+            raise BundleError(f"a class-factored gate has one class per trained task: "
+                              f"{gate.n_classes} classes, {len(tasks)} tasks")
         if base is not None:
             if (base.encoder_id, base.gate.ctx_dim) != (encoder_id, gate.ctx_dim):
                 raise BundleError(f"the base policy's encoder {base.encoder_id!r} "
@@ -132,6 +135,15 @@ class GatedPolicy:
         ctx_t = torch.as_tensor(np.atleast_2d(ctx), dtype=torch.float32)
         obs_t = None if obs is None else torch.as_tensor(np.atleast_2d(obs), dtype=torch.float32)
         return self.gate(ctx_t, obs_t).numpy()
+
+    def task_probabilities(self, ctx: np.ndarray) -> np.ndarray | None:
+        """For a class-factored gate, its probability of each trained task ``(B, len(tasks))``
+        for context embeddings ``(B, ctx_dim)``; ``None`` for a gate that scores experts."""
+        if self.gate.n_classes is None:
+            return None
+        with torch.no_grad():
+            ctx_t = torch.as_tensor(np.atleast_2d(ctx), dtype=torch.float32)
+            return self.gate.class_probabilities(ctx_t).numpy()
 
     def act(self, obs: np.ndarray, ctx: np.ndarray,
             weights: np.ndarray | None = None) -> GatedAction:

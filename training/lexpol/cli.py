@@ -187,15 +187,24 @@ def cmd_route(args: argparse.Namespace) -> int:
     if policy.gate.state_dim:
         raise SystemExit("lexpol route: this bundle's gate also reads the state; "
                          "routing by text alone is undefined for it")
-    weights = policy.gate_weights(encoder.encode(args.text))[0]
+    ctx = encoder.encode(args.text)
+    weights = policy.gate_weights(ctx)[0]
     names = list(policy.expert_names)
     read_as = encoder.read_as(args.text)
+    task_probs = policy.task_probabilities(ctx)
+    task = None if task_probs is None else int(task_probs[0].argmax())
     if args.json:
-        print(json.dumps({"text": args.text, "read_as": read_as, "experts": names,
-                          "weights": [round(float(w), 6) for w in weights]}))
+        out = {"text": args.text, "read_as": read_as, "experts": names,
+               "weights": [round(float(w), 6) for w in weights]}
+        if task is not None:
+            out |= {"task": policy.tasks[task],
+                    "task_probability": round(float(task_probs[0, task]), 6)}
+        print(json.dumps(out))
         return 0
     if read_as != args.text:
         print(f"read as {read_as!r}")
+    if task is not None:
+        print(f"classified as {policy.tasks[task]} (p = {task_probs[0, task]:.3f})")
     known = load_catalogue().tasks
     for name, w in sorted(zip(names, weights, strict=True), key=lambda x: -x[1]):
         label = f"{name} ({known[name].description})" if name in known else name

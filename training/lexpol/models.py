@@ -320,8 +320,8 @@ class GatingNetwork(ContextNormalizer, nn.Module):
                              f"{self.n_classes} classes, got {idx.tolist()}")
         self.class_expert.copy_(idx)
 
-    def logits(self, ctx: torch.Tensor, obs: torch.Tensor | None = None) -> torch.Tensor:
-        """Unnormalised gate scores ``(B, k)``; ``ctx`` is ``(B, ctx_dim)``."""
+    def _scores(self, ctx: torch.Tensor, obs: torch.Tensor | None) -> torch.Tensor:
+        """The MLP's outputs: expert scores, or a class-factored gate's class scores."""
         z = self.normalize_context(ctx)
         if self.head is not None:
             z = self.head(z)
@@ -329,7 +329,18 @@ class GatingNetwork(ContextNormalizer, nn.Module):
             if obs is None:
                 raise ValueError("this gate takes the state as input: pass obs")
             z = torch.cat([z, obs], dim=-1)
-        z = self.mlp(z)
+        return self.mlp(z)
+
+    def class_probabilities(self, ctx: torch.Tensor,
+                            obs: torch.Tensor | None = None) -> torch.Tensor:
+        """A class-factored gate's softmax over its classes, ``(B, n_classes)``."""
+        if self.n_classes is None:
+            raise ValueError("class_probabilities needs a class-factored gate (classes=...)")
+        return torch.softmax(self._scores(ctx, obs), dim=-1)
+
+    def logits(self, ctx: torch.Tensor, obs: torch.Tensor | None = None) -> torch.Tensor:
+        """Unnormalised gate scores ``(B, k)``; ``ctx`` is ``(B, ctx_dim)``."""
+        z = self._scores(ctx, obs)
         if self.n_classes is None:
             return z
         # An expert with no class gets a floor, not -inf, so log-weights and entropies stay finite.
