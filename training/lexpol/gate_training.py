@@ -41,8 +41,8 @@ coffee-pull's controller serves six) and one linear boundary has to enclose all 
 once. With ``tasks`` the gate is a task classifier (the context node's resolver, on the same
 features) and each task routes to its best expert: an expert's weight is the summed probability
 of its tasks (:class:`~lexpol.models.GatingNetwork`'s ``classes``). On MT50's held-out set J
-(the test of this and of catalogue 1.4) the task classes got 0.957 against 0.945 with experts
-for classes; ``docs/results/mt50-scripted-gate.md`` has the figures.
+(the test of this and of catalogue 1.4) the gate got 0.957 with both against 0.945 before, and
+0.953 with task classes alone; ``docs/results/mt50-scripted-gate.md`` has the figures.
 
 Why not SAC for this: scripted experts have no action likelihood, so a SAC gate has to invent
 one (a global log-std around the blended action) and its gradient into the gate then goes
