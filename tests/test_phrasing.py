@@ -35,6 +35,11 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("with the lid screwed on the jar, lift it off", "lift the lid off the jar"),
     ("with the drawer hanging out, close it", "close the drawer"),
     ("the door is shut, so open it", "open the door"),
+    # a state joined to a description by "and": the state goes, the description stays
+    ("the lever handle is raised and facing me: press it down",
+     "the lever handle is facing me press the lever handle down"),
+    ("the handle is pulled up and points at you; lower it",
+     "the handle points at you lower the handle"),
     # a goal clause of motion says its place with the catalogue's preposition
     ("tug the plate sideways until it leaves the cabinet",
      "tug the plate sideways out of the cabinet"),
@@ -52,6 +57,8 @@ def test_the_start_state_is_dropped(text, goal):
     "turn the lock to the locked position",            # after a preposition it is the goal
     "the button is behind a wall: press it from above",  # where a thing is names the task
     "the door is shut",                                # nothing would be left
+    "the box is open and the lid is off; put the lid on the box",   # two clauses joined by "and"
+    "the handle points sideways and is down; pull it up",           # not a subject and a state
     "push the red block to the goal",
     "leave the faucet on",
     "pick up the puck",

@@ -18,7 +18,8 @@ the two ways an English imperative names the state it starts from:
   conjunction after it goes with it ("the door is shut, *so* open it"). Those two kinds go only
   where "it" refers back, since "with the stick in the gripper, pull the box" names a tool. A
   clause that says where a thing is ("the button is behind a wall", "the wall is in the way")
-  says which task it is, and stays;
+  says which task it is, and stays. A state joined to such a description by "and" goes and the
+  description stays ("the handle is raised and facing you" -> "the handle is facing you");
 - a state word between the determiner and the noun of what the verb acts on ("open the *shut*
   door", "close the *pulled-out* drawer"), or in a relative clause after it ("close the drawer
   *that is open*"). After a preposition a state word names the goal ("turn the lock to the
@@ -142,6 +143,8 @@ def _state_clause(words: list[str]) -> _StateClause | None:
             continue
         if len(subject) < (1 if bare else 2):
             continue
+        if "and" in subject:
+            return None  # two clauses ("the handle points sideways and is down")
         if bare:
             if len(subject) > 1 or subject[0] in _DETERMINERS or subject[0] == "it":
                 return None  # a copula later ("push it until it is shut"), or a pronoun
@@ -151,6 +154,33 @@ def _state_clause(words: list[str]) -> _StateClause | None:
         place = _placed_state(predicate)
         return None if place is None else _StateClause(subject, place, True)
     return None
+
+
+def _less_state_conjuncts(words: list[str]) -> tuple[list[str], list[str]] | None:
+    """A clause whose predicate joins a state to a description by "and" ("the handle is raised
+    and facing you"), as ``(the clause less the state, its subject)``: "the handle is facing
+    you", "the handle faces you" (from "is pressed down and faces you"); None for any other."""
+    if len(words) < 5 or words[0] not in _DETERMINERS:
+        return None
+    i = next((i for i, w in enumerate(words) if w in _COPULAS), None)
+    if i is None or i < 2 or "and" not in words[i + 1:]:
+        return None
+    conjuncts, current = [], []
+    for w in words[i + 1:]:
+        if w == "and":
+            conjuncts.append(current)
+            current = []
+        else:
+            current.append(w)
+    conjuncts.append(current)
+    if not all(conjuncts) or any(c[0] in _DETERMINERS or set(c) & _COPULAS for c in conjuncts):
+        return None  # a clause joined on ("the box is open and the lid is off")
+    kept = [c for c in conjuncts if not _is_state_predicate(c)]
+    if not kept or len(kept) == len(conjuncts):
+        return None
+    rest = [w for c in kept for w in (c if c is kept[0] else ["and", *c])]
+    verb = [words[i]] if rest[0].endswith("ing") or rest[0] in _PREPOSITIONS else []
+    return words[:i] + verb + rest, words[:i]
 
 
 def _drop_state_modifiers(words: list[str], subject: list[str] | None) -> list[str]:
@@ -213,6 +243,8 @@ def goal_phrasing(text: str) -> str:
     kept, subject, places = [], None, []  # places: one per state clause dropped
     for n, words in enumerate(clauses):
         state = _state_clause(words)
+        if state is None and (described := _less_state_conjuncts(words)) is not None:
+            words, subject = described
         if state is None or state.needs_it and "it" not in sum(clauses[n + 1:], []):
             if places and not kept and words[0] in _CONJUNCTIONS and len(words) > 1:
                 words = words[1:]
