@@ -40,6 +40,14 @@ from lexpol.phrasing import goal_phrasing, is_state_word
      "the lever handle is facing me press the lever handle down"),
     ("the handle is pulled up and points at you; lower it",
      "the handle points at you lower the handle"),
+    # when the state holds is a degree; the subject of a possessive is the copula's
+    ("the drawer is open at the moment: shut it", "shut the drawer"),
+    ("right now the tap's handle is on; turn it off", "turn the tap's handle off"),
+    # a place joined to a state by "and" goes with it
+    ("the handle is mounted on the side and up; press it down", "press the handle down the side"),
+    # a negated state is its opposite
+    ("the door isn't locked yet: lock it", "lock the door"),
+    ("turn the tap so the water is no longer on", "turn the tap so the water is off"),
     # a goal clause of motion says its place with the catalogue's preposition
     ("tug the plate sideways until it leaves the cabinet",
      "tug the plate sideways out of the cabinet"),
@@ -59,6 +67,7 @@ def test_the_start_state_is_dropped(text, goal):
     "the door is shut",                                # nothing would be left
     "the box is open and the lid is off; put the lid on the box",   # two clauses joined by "and"
     "the handle points sideways and is down; pull it up",           # not a subject and a state
+    "the nut is on the peg and loose; take it off",                 # a place, then no state
     "push the red block to the goal",
     "leave the faucet on",
     "pick up the puck",

@@ -25,10 +25,13 @@ the two ways an English imperative names the state it starts from:
   *that is open*"). After a preposition a state word names the goal ("turn the lock to the
   *locked* position"), and stays.
 
-Two rewrites say the goal in the catalogue's words: a goal clause of motion ("slide the plate
-sideways *until it leaves* the cabinet" -> "... *out of* the cabinet"), and one spelling for a word
-spelt several ways ("anticlockwise", "counterclockwise" -> "counter-clockwise": a subword encoder
-reads "anti" "clock" "wise" as close to "clockwise", the opposite).
+Three rewrites say the goal in the catalogue's words: a goal clause of motion ("slide the plate
+sideways *until it leaves* the cabinet" -> "... *out of* the cabinet"), a negated state as its
+opposite ("so the door *is no longer locked*" -> "... *is unlocked*", "the door *isn't locked*"
+-> "*is unlocked*"), and one spelling for a word spelt several ways ("anticlockwise",
+"counterclockwise" -> "counter-clockwise": a subword encoder reads "anti" "clock" "wise" as close
+to "clockwise", the opposite). When a state holds ("*right now*", "*at the moment*", "yet") is a
+degree of it, like "already".
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`. These are rules for
 imperatives, not a parser: a text none of them matches comes back unchanged, character for
@@ -50,8 +53,8 @@ _COPULAS = frozenset("is are was were stands sits remains stays looks seems".spl
 _RELATIVES = frozenset("that which".split())
 _PREPOSITIONS = frozenset("to into toward towards onto in at on from of for over under with by "
                           "until till".split())
-_DEGREE = frozenset("already still fully partly partially now currently wide halfway completely "
-                    "and".split())
+_DEGREE = frozenset("already still yet fully partly partially now currently wide halfway "
+                    "completely and".split())
 """Words a state predicate may carry besides state words ("is already wide open"; "all the way"
 too, but "in the way" says where a thing is)."""
 _PLACE_PARTICLES = frozenset("off on in out".split())
@@ -72,6 +75,14 @@ cabinet" -> "*out of* the cabinet")."""
 _SPELLINGS = re.compile(r"\b(?:anti-?clockwise|counter ?clockwise)\b")
 """Spellings of "counter-clockwise", the catalogue's."""
 
+_TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|for now)\b")
+"""When a state holds ("the window is shut *right now*"): a degree, like "already"."""
+_NEGATED_STATE = re.compile(r"\b(?:(is|are)(?:n't| not| no longer)|no longer|not) "
+                            r"(locked|unlocked|open|closed|shut|on|off)\b")
+_OPPOSITE_STATE = {"locked": "unlocked", "unlocked": "locked", "open": "closed",
+                   "closed": "open", "shut": "open", "on": "off", "off": "on"}
+"""A negated state says its opposite ("so the door is *no longer locked*" -> "is unlocked")."""
+
 _CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b)\s*")
 _WORD = re.compile(r"[a-z']+(?:-[a-z']+)*")
 
@@ -82,7 +93,7 @@ def is_state_word(word: str) -> bool:
 
 
 def _is_state_predicate(words: list[str]) -> bool:
-    text = " ".join(words).replace("all the way", "")  # a degree
+    text = _TIME_PHRASES.sub("", " ".join(words).replace("all the way", ""))  # degrees
     if " the way" in f" {text}":
         return False  # "in the way", "out of the way": where a thing is
     rest = [w for w in text.split() if w not in _DEGREE and w not in _POSTURES]
@@ -92,6 +103,11 @@ def _is_state_predicate(words: list[str]) -> bool:
 def _placed_state(words: list[str]) -> list[str] | None:
     """The place of a state word that holds for one ("off *the peg*", "out of *its hole*"), or
     None where ``words`` are not such a predicate."""
+    if "and" in words:  # "mounted on the side and down": a place, then a state
+        cut = words.index("and")
+        if not _is_state_predicate(words[cut + 1:]):
+            return None
+        words = words[:cut]
     rest = [w for w in words if w not in _DEGREE and w not in _POSTURES]
     while rest and rest[0] not in _PLACE_PARTICLES and is_state_word(rest[0]):
         rest = rest[1:]  # "seated on the peg"
@@ -118,6 +134,8 @@ def _state_clause(words: list[str]) -> _StateClause | None:
     """A clause that only describes a thing's state ("the drawer is out", "the nut is off the
     peg"), also an absolute or subordinate one ("with the drawer pulled out", "once the door is
     shut"), or None."""
+    if words[:2] in (["right", "now"], ["just", "now"]):
+        words = words[2:]  # "right now the door's lock is open"
     if words[:2] == ["now", "that"]:
         words = words[2:]
     elif words and words[0] in _SUBORDINATORS:
@@ -134,10 +152,11 @@ def _state_clause(words: list[str]) -> _StateClause | None:
     bare = words[0] not in _DETERMINERS  # a subject of one word: "water's off", "tap is on"
     if len(words) < (2 if bare else 3):
         return None
+    copula = bool(set(words) & _COPULAS)  # "the door's lock is open": the copula's subject
     for i, w in enumerate(words):
         if w in _COPULAS:
             subject, predicate = words[:i], words[i + 1:]
-        elif w.endswith("'s"):  # "the drawer's open"
+        elif w.endswith("'s") and not copula:  # "the drawer's open"
             subject, predicate = words[:i] + [w[:-2]], words[i + 1:]
         else:
             continue
@@ -200,6 +219,10 @@ def _drop_state_modifiers(words: list[str], subject: list[str] | None) -> list[s
     return out
 
 
+def _opposite_state(match: re.Match) -> str:
+    return " ".join(filter(None, [match[1], _OPPOSITE_STATE[match[2]]]))
+
+
 def _goal_of_motion(words: list[str]) -> list[str]:
     """``words`` with "until it leaves the cabinet" as "out of the cabinet" (see
     :data:`_GOAL_OF_MOTION`); the subject may be "it" or a short noun phrase ("until the plate
@@ -238,8 +261,9 @@ def goal_phrasing(text: str) -> str:
     """``text`` less the start state it names (see the module doc); unchanged where it names
     none, or where nothing but a state description would be left."""
     said = _clauses(text.lower())
-    clauses = [_goal_of_motion(c) for c in _clauses(_SPELLINGS.sub("counter-clockwise",
-                                                                    text.lower()))]
+    rewritten = _NEGATED_STATE.sub(_opposite_state, _SPELLINGS.sub("counter-clockwise",
+                                                                    text.lower()))
+    clauses = [_goal_of_motion(c) for c in _clauses(rewritten)]
     kept, subject, places = [], None, []  # places: one per state clause dropped
     for n, words in enumerate(clauses):
         state = _state_clause(words)
