@@ -5,6 +5,7 @@ import json
 
 import numpy as np
 import pytest
+import torch
 from conftest import COMMITTED_BUNDLE
 
 from lexpol.bundle import load_bundle
@@ -111,3 +112,24 @@ def test_unknown_exploration_is_refused_by_name(tmp_path):
         train_gate(GateTrainConfig(gate_classes="x", out_dir=str(tmp_path)), progress=False)
     with pytest.raises(ValueError, match="gate_classes: tasks needs fit: l2, not fit: 'adam'"):
         train_gate(GateTrainConfig(gate_classes="tasks", out_dir=str(tmp_path)), progress=False)
+
+
+def test_the_pair_texts_teach_the_task_classes_gate_the_direction_a_text_asks_for():
+    """The committed MT50 gate refit from its bandit statistics: without the near-opposite pair
+    texts its task classifier sends the three direction phrasings to the pair's other task, with
+    them (``pair_text_weight``, as the context node's resolver fits them) each to its own."""
+    from test_serving import DIRECTION_PHRASINGS
+
+    from lexpol.config import load_config
+    from lexpol.encoder import TextEncoder
+    from lexpol.serving import PAIR_TEXT_WEIGHT
+
+    cfg = load_config(GateTrainConfig, "training/lexpol/configs/mt50-scripted-gate.yaml")
+    ctx = TextEncoder(cfg.encoder).encode([text for _, text in DIRECTION_PHRASINGS])
+    opposites = load_catalogue().opposites
+    for weight, expected in [(0.0, [opposites[t] for t, _ in DIRECTION_PHRASINGS]),
+                             (PAIR_TEXT_WEIGHT, [t for t, _ in DIRECTION_PHRASINGS])]:
+        policy = refit_gate(dataclasses.replace(cfg, pair_text_weight=weight),
+                            "training/results/mt50-scripted-gate/bandit.csv")
+        classes = policy.gate.class_probabilities(torch.as_tensor(ctx)).argmax(1)
+        assert [policy.tasks[i] for i in classes.tolist()] == expected, weight

@@ -115,6 +115,10 @@ class GateTrainConfig:
     """``fit: l2``: weight of the squared-weight penalty."""
     sharpen: float = 30.0
     """``fit: l2``: factor on the fitted logits (an inverse softmax temperature)."""
+    pair_text_weight: float = 0.0
+    """``gate_classes: tasks``: weight of each near-opposite pair text
+    (:meth:`~lexpol.catalogue.TaskCatalogue.pair_texts`) in the task classifier's fit, against 1
+    for a training text, as the context node's resolver fits them (0: left out)."""
     gate_classes: str = "experts"
     """``fit: l2``: what the linear gate classifies texts into: ``experts`` (each task's texts
     labelled with its best expert) or ``tasks`` (a task classifier; each task routes to its best
@@ -161,6 +165,7 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
     experts = _frozen_experts(cfg, tasks)
 
     encoder, texts, embeddings = _training_texts(cfg, tasks)
+    pairs = _pair_texts(cfg, encoder, tasks)
     canonical = torch.stack([e[0] for e in embeddings])
     gate = _new_gate(cfg, encoder, embeddings, experts.k)
     initial_gate = {k: v.clone() for k, v in gate.state_dict().items()}
@@ -192,7 +197,7 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
         nonlocal best
         if cfg.exploration == "ucb":
             gate.load_state_dict(initial_gate)
-            _fit_to_best(gate, embeddings, bandit, cfg)
+            _fit_to_best(gate, embeddings, bandit, cfg, pairs)
         served = policy()
         result = evaluate(lambda o: served.act(o, canonical).action, eval_envs,
                           cfg.eval_episodes)
@@ -307,6 +312,17 @@ def _training_texts(cfg: GateTrainConfig, tasks: tuple[str, ...]
     return encoder, texts, [torch.as_tensor(encoder.encode(list(ts))) for ts in texts]
 
 
+def _pair_texts(cfg: GateTrainConfig, encoder: TextEncoder, tasks: tuple[str, ...]
+                ) -> tuple[torch.Tensor, torch.Tensor] | None:
+    """The embeddings and task indices of the near-opposite pair texts of ``tasks``, or None
+    where ``cfg`` leaves them out."""
+    pairs = load_catalogue().pair_texts(tasks) if cfg.pair_text_weight else []
+    if not pairs:
+        return None
+    return (torch.as_tensor(encoder.encode([x for _, x in pairs])),
+            torch.as_tensor([tasks.index(t) for t, _ in pairs]))
+
+
 def _new_gate(cfg: GateTrainConfig, encoder: TextEncoder, embeddings: list[torch.Tensor],
               k: int) -> GatingNetwork:
     # A task-classes gate routes task i to expert i mod k until the bandit knows better.
@@ -343,7 +359,7 @@ def refit_gate(cfg: GateTrainConfig, statistics: str | Path) -> GatedPolicy:
         episodes = int(state["episodes_done"].min())
     encoder, _, embeddings = _training_texts(cfg, tasks)
     gate = _new_gate(cfg, encoder, embeddings, experts.k)
-    _fit_to_best(gate, embeddings, bandit, cfg)
+    _fit_to_best(gate, embeddings, bandit, cfg, _pair_texts(cfg, encoder, tasks))
     return GatedPolicy(experts, gate, encoder.encoder_id, tasks,
                        {"config": asdict(cfg), "trainer": "gate-reinforce",
                         "refit_from": str(statistics), "episodes_per_task": episodes})
@@ -440,7 +456,8 @@ class ExpertBandit:
 
 
 def _fit_to_best(gate: GatingNetwork, embeddings: list[torch.Tensor], bandit: ExpertBandit,
-                 cfg: GateTrainConfig) -> None:
+                 cfg: GateTrainConfig,
+                 pairs: tuple[torch.Tensor, torch.Tensor] | None = None) -> None:
     """Fit the gate towards each task's best expert, on all its texts: ``cfg.fit_steps``
     full-batch cross-entropy steps (fresh Adam), or with ``fit: l2`` the penalised linear fit."""
     best = bandit.best()
@@ -450,7 +467,13 @@ def _fit_to_best(gate: GatingNetwork, embeddings: list[torch.Tensor], bandit: Ex
     if cfg.gate_classes == "tasks":
         ctx = torch.cat(embeddings)
         target = torch.cat([torch.full((len(e),), t) for t, e in enumerate(embeddings)])
-        gate.fit_linear(ctx, target, cfg.fit_l2, cfg.sharpen)
+        weights = None
+        if cfg.pair_text_weight and pairs is not None:
+            pair_ctx, pair_target = pairs
+            weights = torch.cat([torch.ones(len(ctx)),
+                                 torch.full((len(pair_ctx),), cfg.pair_text_weight)])
+            ctx, target = torch.cat([ctx, pair_ctx]), torch.cat([target, pair_target])
+        gate.fit_linear(ctx, target, cfg.fit_l2, cfg.sharpen, weights)
         gate.route_classes(np.where(best >= 0, best, gate.class_expert.numpy()))
         return
     ctx = torch.cat([embeddings[t] for t in known])

@@ -358,17 +358,17 @@ class GatingNetwork(ContextNormalizer, nn.Module):
 
     @torch.no_grad()
     def fit_linear(self, ctx: torch.Tensor, target: torch.Tensor, l2: float,
-                   sharpen: float) -> None:
+                   sharpen: float, sample_weights: torch.Tensor | None = None) -> None:
         """Fit a linear gate (no hidden layers, head or state) to labels ``target`` on contexts
         ``ctx`` (experts, or a class-factored gate's classes) by :func:`fit_softmax_regression`
         on the standardised contexts, then scale its logits by ``sharpen`` (an inverse softmax
         temperature: the penalty keeps the fitted logits small, the scale makes the weights near
-        one-hot again)."""
+        one-hot again); ``sample_weights`` weigh the rows as in that fit."""
         if self.hidden or self.head is not None or self.state_dim:
             raise ValueError("fit_linear needs a linear gate: no hidden layers "
                              f"(gate_hidden is {list(self.hidden)}), no head, no state input")
         w, b = fit_softmax_regression(self.normalize_context(ctx), target,
-                                      self.n_classes or self.k, l2)
+                                      self.n_classes or self.k, l2, sample_weights)
         layer = self.mlp[0]
         layer.weight.copy_(sharpen * w.T)
         layer.bias.copy_(sharpen * b)
