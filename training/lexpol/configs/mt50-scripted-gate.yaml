@@ -16,6 +16,9 @@ gate_hidden: []
 fit: l2
 # a task classifier, each task routed to its best expert (not one class per expert)
 gate_classes: tasks
+# the task classifier also fits the near-opposite pair texts, at the context node's weight: the
+# direction a text asks for outweighs the objects the two tasks share
+pair_text_weight: 0.25
 paraphrases: true
 episodes_per_task: 150
 eval_every: 50
