@@ -468,7 +468,7 @@ def _fit_to_best(gate: GatingNetwork, embeddings: list[torch.Tensor], bandit: Ex
         ctx = torch.cat(embeddings)
         target = torch.cat([torch.full((len(e),), t) for t, e in enumerate(embeddings)])
         weights = None
-        if cfg.pair_text_weight and pairs is not None:
+        if pairs is not None:  # None where pair_text_weight is 0
             pair_ctx, pair_target = pairs
             weights = torch.cat([torch.ones(len(ctx)),
                                  torch.full((len(pair_ctx),), cfg.pair_text_weight)])

@@ -134,8 +134,8 @@ def _state_clause(words: list[str]) -> _StateClause | None:
     """A clause that only describes a thing's state ("the drawer is out", "the nut is off the
     peg"), also an absolute or subordinate one ("with the drawer pulled out", "once the door is
     shut"), or None."""
-    if words[:2] in (["right", "now"], ["just", "now"]):
-        words = words[2:]  # "right now the door's lock is open"
+    if when := _TIME_PHRASES.match(" ".join(words)):
+        words = words[len(when[0].split()):]  # "right now the door's lock is open"
     if words[:2] == ["now", "that"]:
         words = words[2:]
     elif words and words[0] in _SUBORDINATORS:
@@ -197,7 +197,7 @@ def _less_state_conjuncts(words: list[str]) -> tuple[list[str], list[str]] | Non
     kept = [c for c in conjuncts if not _is_state_predicate(c)]
     if not kept or len(kept) == len(conjuncts):
         return None
-    rest = [w for c in kept for w in (c if c is kept[0] else ["and", *c])]
+    rest = " and ".join(" ".join(c) for c in kept).split()
     verb = [words[i]] if rest[0].endswith("ing") or rest[0] in _PREPOSITIONS else []
     return words[:i] + verb + rest, words[:i]
 
