@@ -81,6 +81,8 @@ def test_the_start_state_is_dropped(text, goal):
     "let's open the door",
     "push the door until it is shut",                  # a copula later is not a state clause
     "that's open: close it",                           # a pronoun names no thing to stand in
+    "Drawer out, now.",                                # a clause of a time phrase only
+    "press it from above, just now",
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

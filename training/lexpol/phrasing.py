@@ -149,6 +149,8 @@ def _state_clause(words: list[str]) -> _StateClause | None:
                 if (place := _placed_state(words[i:])) is not None:
                     return _StateClause(words[:i], place, True)
         return None
+    if not words:  # a clause of a time phrase only ("drawer out, now")
+        return None
     bare = words[0] not in _DETERMINERS  # a subject of one word: "water's off", "tap is on"
     if len(words) < (2 if bare else 3):
         return None
