@@ -1,0 +1,80 @@
+"""Appends drafted training paraphrases to the task catalogue (``lexpol/data/tasks.yaml``),
+decontaminated against the held-out sets (``python scripts/add_training_texts.py DRAFT.tsv ...``,
+ROS env sourced). A draft is ``task<TAB>text`` lines, written by an author who saw only
+``check_heldout_draft.py --brief``. A line is dropped when it repeats, up to case and punctuation
+(``text_key``), a training text, a pair text, a held-out line or an earlier draft line, or when it
+is within sentence cosine 0.95 (all-MiniLM-L6-v2) of a held-out line, so that no held-out set
+is trained on. The kept lines go at the end of their task's paraphrase list, in draft order.
+Prints what each draft kept and dropped; ``--dry-run`` writes nothing."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+from collections import Counter
+from importlib import resources
+
+import yaml
+
+from lexpol.catalogue import load_catalogue, load_heldout_sets, read_task_texts, text_key
+from lexpol.encoder import TextEncoder
+
+MAX_COSINE = 0.95
+
+
+def insert_paraphrases(yaml_text: str, new: dict[str, list[str]]) -> str:
+    """``yaml_text`` (tasks.yaml) with ``new[task]`` appended to each task's paraphrase list,
+    comments and layout kept."""
+    lines = yaml_text.splitlines(keepends=True)
+    out, task = [], None
+    for line, nxt in zip(lines, [*lines[1:], ""], strict=True):
+        out.append(line)
+        if re.match(r"  [a-z0-9-]+:$", line.rstrip()):
+            task = line.strip()[:-1]
+        if line.startswith("      - ") and not nxt.startswith("      - "):  # a list's last item
+            out += [f"      - {json.dumps(x, ensure_ascii=False)}\n" for x in new.get(task, [])]
+    return "".join(out)
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("drafts", nargs="+", help="task<TAB>text files")
+    p.add_argument("--dry-run", action="store_true", help="print what would be kept; write nothing")
+    args = p.parse_args()
+    cat = load_catalogue()
+    held = [x for lines in load_heldout_sets().values() for _, x in lines]
+    seen = {text_key(x) for t in cat.tasks.values() for x in t.training_texts}
+    seen |= {text_key(x) for _, x in cat.pair_texts(tuple(cat.tasks))} | {text_key(x) for x in held}
+    encoder = TextEncoder("all-MiniLM-L6-v2", cache=False)
+    held_vectors = encoder.encode(held)
+    new: dict[str, list[str]] = {}
+    for path in args.drafts:
+        draft = read_task_texts(path)
+        cosine = (encoder.encode([x for _, x in draft]) @ held_vectors.T).max(1)
+        dropped = Counter()
+        for (task, text), c in zip(draft, cosine, strict=True):
+            if text_key(text) in seen:
+                dropped["repeat"] += 1
+                print(f"  drop (repeat)        {task}\t{text}")
+            elif c >= MAX_COSINE:
+                dropped["near held-out"] += 1
+                print(f"  drop (cosine {c:.3f}) {task}\t{text}")
+            else:
+                new.setdefault(task, []).append(text)
+            seen.add(text_key(text))
+        kept = len(draft) - sum(dropped.values())
+        print(f"{path}: {len(draft)} lines, kept {kept}, dropped {dict(dropped)}")
+    print(f"{sum(map(len, new.values()))} paraphrases for {len(new)} tasks")
+    if args.dry_run:
+        return
+    path = resources.files("lexpol.data").joinpath("tasks.yaml")
+    text = insert_paraphrases(path.read_text(), new)
+    raw = yaml.safe_load(text)
+    for task, texts in new.items():  # the file reads back with the lines where they belong
+        assert raw["tasks"][task]["paraphrases"][-len(texts):] == texts, task
+    path.write_text(text)
+
+
+if __name__ == "__main__":
+    main()
