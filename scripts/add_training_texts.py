@@ -17,7 +17,7 @@ from importlib import resources
 
 import yaml
 
-from lexpol.catalogue import load_catalogue, load_heldout_sets, read_task_texts, text_key
+from lexpol.catalogue import known_texts, load_heldout_sets, read_task_texts, text_key
 from lexpol.encoder import TextEncoder
 
 MAX_COSINE = 0.95
@@ -42,10 +42,8 @@ def main() -> None:
     p.add_argument("drafts", nargs="+", help="task<TAB>text files")
     p.add_argument("--dry-run", action="store_true", help="print what would be kept; write nothing")
     args = p.parse_args()
-    cat = load_catalogue()
     held = [x for lines in load_heldout_sets().values() for _, x in lines]
-    seen = {text_key(x) for t in cat.tasks.values() for x in t.training_texts}
-    seen |= {text_key(x) for _, x in cat.pair_texts(tuple(cat.tasks))} | {text_key(x) for x in held}
+    seen = {text_key(x) for x in known_texts()}
     encoder = TextEncoder("all-MiniLM-L6-v2", cache=False)
     held_vectors = encoder.encode(held)
     new: dict[str, list[str]] = {}

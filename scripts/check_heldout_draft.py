@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 from collections import Counter
 
-from lexpol.catalogue import load_catalogue, load_heldout_sets, read_task_texts, text_key
+from lexpol.catalogue import known_texts, load_catalogue, read_task_texts, text_key
 from lexpol.encoder import TextEncoder
 
 LINES_PER_TASK = 6
@@ -35,8 +35,7 @@ def main() -> None:
                  for t in tasks if count[t] != LINES_PER_TASK]
     train = [x for t in tasks for x in cat.task(t).training_texts]
     pairs = [x for _, x in cat.pair_texts(tuple(cat.tasks))]
-    held = [x for lines in load_heldout_sets().values() for _, x in lines]
-    seen = {text_key(x) for x in train + pairs + held}
+    seen = {text_key(x) for x in known_texts()}
     own = Counter(text_key(x) for _, x in draft)
     for t, x in draft:
         if text_key(x) in seen:

@@ -17,8 +17,8 @@ from pathlib import Path
 
 import yaml
 
-__all__ = ["Task", "TaskCatalogue", "TaskTextsError", "UnknownTaskError", "load_catalogue",
-           "load_heldout", "load_heldout_sets", "read_task_texts", "text_key"]
+__all__ = ["Task", "TaskCatalogue", "TaskTextsError", "UnknownTaskError", "known_texts",
+           "load_catalogue", "load_heldout", "load_heldout_sets", "read_task_texts", "text_key"]
 
 
 class TaskTextsError(ValueError):
@@ -157,6 +157,16 @@ def load_heldout_sets() -> dict[str, tuple[tuple[str, str], ...]]:
         letter = name.removeprefix("heldout_mt50_").removesuffix(".tsv").upper()
         sets[letter] = tuple(read_task_texts(data.joinpath(name)))
     return sets
+
+
+def known_texts() -> tuple[str, ...]:
+    """Every text the packaged data holds: each task's training texts, the pair texts and every
+    held-out line, for checking that a new text repeats none of them (compare by
+    :func:`text_key`)."""
+    cat = load_catalogue()
+    return (*(x for task in cat.tasks.values() for x in task.training_texts),
+            *(x for _, x in cat.pair_texts(tuple(cat.tasks))),
+            *(x for lines in load_heldout_sets().values() for _, x in lines))
 
 
 def text_key(text: str) -> str:
