@@ -55,6 +55,22 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     # one spelling for "counter-clockwise": the subword "clockwise" reads as the opposite
     ("Turn the door lock anticlockwise.", "turn the door lock counter-clockwise"),
     ("rotate the tap counter clockwise", "rotate the tap counter-clockwise"),
+    # what is said not to be there goes, with the words that lead into it
+    ("Press the button from the front; no wall.", "press the button from the front"),
+    ("Reach the goal point, no wall present, nothing to grab.", "reach the goal point"),
+    ("the puck is on the table with no wall around; lift it and set it at the goal",
+     "lift the puck and set the puck at the goal"),
+    ("there's nothing in the way, so push the puck to the goal", "push the puck to the goal"),
+    ("close the faucet so no water comes out", "close the faucet"),
+    ("The mug should end up clear of the machine, no longer under it.",
+     "the mug should end up clear of the machine"),
+    # ... as does a contrast, up to the next conjunction, and a negated imperative
+    ("lift the handle, the one facing you, not from the side",
+     "lift the handle the one facing you"),
+    ("slide the plate in not forward but sideways", "slide the plate in but sideways"),
+    ("lift the block into the hole (dont sweep it)", "lift the block into the hole"),
+    ("Do not pick it up; sweep the block into the hole.", "sweep the block into the hole"),
+    ("unlatch nothing, just pull the door open", "just pull the door open"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -83,6 +99,9 @@ def test_the_start_state_is_dropped(text, goal):
     "that's open: close it",                           # a pronoun names no thing to stand in
     "Drawer out, now.",                                # a clause of a time phrase only
     "press it from above, just now",
+    "Please reach the goal, but don't hit the wall.",     # a negated contact: the wall is there
+    "Without bumping the barrier, carry the puck to the goal.",
+    "push the puck to the goal without lifting it",    # "without" a verb says how
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

@@ -61,9 +61,9 @@ def test_the_goal_phrasing_resolves_texts_that_name_the_start_state():
     assert got["all-MiniLM-L6-v2+goal+words"] == [t for t, _ in START_STATE_PHRASINGS]
 
 
-DIRECTION_PHRASINGS = [  # set K's near-opposite misses before the pair texts (a development set)
+DIRECTION_PHRASINGS = [  # near-opposite misses without the pair texts (development sets K and I)
     ("coffee-push-v3", "shove the mug away from you into the coffee maker"),
-    ("door-close-v3", "swing the door in against its frame"),
+    ("faucet-close-v3", "cut the water by twisting the faucet"),
     ("push-back-v3", "slide the puck backward to the goal"),
 ]
 

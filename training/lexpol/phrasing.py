@@ -25,6 +25,14 @@ the two ways an English imperative names the state it starts from:
   *that is open*"). After a preposition a state word names the goal ("turn the lock to the
   *locked* position"), and stays.
 
+It also drops what a text says is *not* there or not to be done, since the encoder pools "no wall"
+with "wall" and "not from the side" with "side": a negated thing ("*no wall* present", "*nothing*
+in the way", "*with no* obstacle", "the one facing you, *not from the side*", "*no longer* under
+it") and a negated imperative ("*don't* sweep it", "*do not* pick it up"), up to the next
+conjunction or the clause's end. A negated verb of contact stays ("don't *hit* the wall": the wall
+is there), as does "without" before a verb ("push it *without lifting* it" says how: along the
+table).
+
 Three rewrites say the goal in the catalogue's words: a goal clause of motion ("slide the plate
 sideways *until it leaves* the cabinet" -> "... *out of* the cabinet"), a negated state as its
 opposite ("so the door *is no longer locked*" -> "... *is unlocked*", "the door *isn't locked*"
@@ -82,6 +90,42 @@ _NEGATED_STATE = re.compile(r"\b(?:(is|are)(?:n't| not| no longer)|no longer|not
 _OPPOSITE_STATE = {"locked": "unlocked", "unlocked": "locked", "open": "closed",
                    "closed": "open", "shut": "open", "on": "off", "off": "on"}
 """A negated state says its opposite ("so the door is *no longer locked*" -> "is unlocked")."""
+
+_NEGATORS = frozenset("no not nothing nothing's never without don't dont".split())
+_CONTACT = re.compile(r"(?:hit|bump|touch|knock|crash|strik|collid|brush|scrap|graz)")
+"""Verbs of contact: what they negate is there ("don't *hit* the wall", "without *bumping* the
+barrier"), so the negation says which task it is and stays."""
+_NEGATION_ENDS = frozenset("but and so then instead rather".split())
+_NEGATION_LEAD_INS = frozenset("with there there's is are so and but it's careful".split())
+"""Words before a negator that go with it ("*with* no wall", "*there's* nothing in the way",
+"close it *so* no water comes out")."""
+
+
+def _less_negations(words: list[str]) -> list[str]:
+    """``words`` less what they say is not there or not to be done (see the module doc): from a
+    negator and the words that lead into it up to the next conjunction or the clause's end."""
+    out = list(words)
+    i = 0
+    while i < len(out):
+        n = 2 if out[i:i + 2] == ["do", "not"] else 1
+        if n == 1 and out[i] not in _NEGATORS:
+            i += 1
+            continue
+        j = i + n + (out[i] == "no" and out[i + 1:i + 2] == ["longer"])
+        follows = out[j] if j < len(out) else ""
+        if _CONTACT.match(follows) or out[i] == "without" and follows.endswith("ing"):
+            i = j
+            continue
+        end = next((k for k in range(j, len(out)) if out[k] in _NEGATION_ENDS), len(out))
+        start = i
+        while start > 0 and out[start - 1] in _NEGATION_LEAD_INS:
+            start -= 1
+        if start == 1 and out[i].startswith("nothing"):
+            start = 0  # "unlatch nothing": the verb goes with its negated object
+        out = out[:start] + out[end:]
+        i = start
+    return out
+
 
 _CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b)\s*")
 _WORD = re.compile(r"[a-z']+(?:-[a-z']+)*")
@@ -265,7 +309,13 @@ def goal_phrasing(text: str) -> str:
     said = _clauses(text.lower())
     rewritten = _NEGATED_STATE.sub(_opposite_state, _SPELLINGS.sub("counter-clockwise",
                                                                     text.lower()))
-    clauses = [_goal_of_motion(c) for c in _clauses(rewritten)]
+    clauses, dropped = [], False
+    for words in map(_less_negations, map(_goal_of_motion, _clauses(rewritten))):
+        if dropped and len(words) > 1 and words[0] in _CONJUNCTIONS:
+            words = words[1:]  # "there's nothing in the way, *so* push it"
+        if words:
+            clauses.append(words)
+        dropped = not words
     kept, subject, places = [], None, []  # places: one per state clause dropped
     for n, words in enumerate(clauses):
         state = _state_clause(words)
