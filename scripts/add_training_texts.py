@@ -44,8 +44,8 @@ def main() -> None:
     args = p.parse_args()
     held = [x for lines in load_heldout_sets().values() for _, x in lines]
     seen = {text_key(x) for x in known_texts()}
-    encoder = TextEncoder("all-MiniLM-L6-v2", cache=False)
-    held_vectors = encoder.encode(held)
+    held_vectors = TextEncoder("all-MiniLM-L6-v2").encode(held)  # cached: the sets change rarely
+    encoder = TextEncoder("all-MiniLM-L6-v2", cache=False)  # drafts stay out of the cache
     new: dict[str, list[str]] = {}
     for path in args.drafts:
         draft = read_task_texts(path)
