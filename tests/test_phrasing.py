@@ -45,7 +45,8 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("right now the tap's handle is on; turn it off", "turn the tap's handle off"),
     # a place joined to a state by "and" goes with it
     ("the handle is mounted on the side and up; press it down", "press the handle down the side"),
-    # a negated state is its opposite
+    # a negated state is its opposite; a state joined to another by "but" is a state too
+    ("the door is shut but not locked: lock it", "lock the door"),
     ("the door isn't locked yet: lock it", "lock the door"),
     ("turn the tap so the water is no longer on", "turn the tap so the water is off"),
     # a goal clause of motion says its place with the catalogue's preposition

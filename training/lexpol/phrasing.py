@@ -62,9 +62,9 @@ _RELATIVES = frozenset("that which".split())
 _PREPOSITIONS = frozenset("to into toward towards onto in at on from of for over under with by "
                           "until till".split())
 _DEGREE = frozenset("already still yet fully partly partially now currently wide halfway "
-                    "completely and".split())
-"""Words a state predicate may carry besides state words ("is already wide open"; "all the way"
-too, but "in the way" says where a thing is)."""
+                    "completely and but".split())
+"""Words a state predicate may carry besides state words ("is already wide open", "is shut but
+unlocked"; "all the way" too, but "in the way" says where a thing is)."""
 _PLACE_PARTICLES = frozenset("off on in out".split())
 """State words that may take a place ("the nut is off the peg", "the peg is out of its hole")."""
 _POSTURES = frozenset("lying sitting resting standing sticking hanging".split())
