@@ -72,6 +72,12 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("lift the block into the hole (dont sweep it)", "lift the block into the hole"),
     ("Do not pick it up; sweep the block into the hole.", "sweep the block into the hole"),
     ("unlatch nothing, just pull the door open", "just pull the door open"),
+    # a correction says what was done wrong, not what to do
+    ("No, you pulled it out; slide the peg sideways into the hole.",
+     "slide the peg sideways into the hole"),
+    ("wrong way, that's taking it apart: put the nut on the peg", "put the nut on the peg"),
+    ("Last run you opened the drawer. Close the drawer.", "close the drawer"),
+    ("it's sticking out, so push the drawer in", "push the drawer in"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -103,6 +109,7 @@ def test_the_start_state_is_dropped(text, goal):
     "Please reach the goal, but don't hit the wall.",     # a negated contact: the wall is there
     "Without bumping the barrier, carry the puck to the goal.",
     "push the puck to the goal without lifting it",    # "without" a verb says how
+    "No, the other way.",                              # a correction only: nothing would be left
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

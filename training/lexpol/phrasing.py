@@ -25,13 +25,15 @@ the two ways an English imperative names the state it starts from:
   *that is open*"). After a preposition a state word names the goal ("turn the lock to the
   *locked* position"), and stays.
 
-It also drops what a text says is *not* there or not to be done, since the encoder pools "no wall"
-with "wall" and "not from the side" with "side": a negated thing ("*no wall* present", "*nothing*
-in the way", "*with no* obstacle", "the one facing you, *not from the side*", "*no longer* under
-it") and a negated imperative ("*don't* sweep it", "*do not* pick it up"), up to the next
-conjunction or the clause's end. A negated verb of contact stays ("don't *hit* the wall": the wall
-is there), as does "without" before a verb ("push it *without lifting* it" says how: along the
-table).
+It also drops a correction, a clause that says what was done wrong ("no, *you pulled it out*;
+push it in", "*last run you opened it*", "wrong way, *that's taking it apart*") or only that it
+was wrong ("*wrong direction*"), and what a text says is *not* there or not to be done, since the
+encoder pools "no wall" with "wall" and "not from the side" with "side": a negated thing ("*no
+wall* present", "*nothing* in the way", "*with no* obstacle", "the one facing you, *not from the
+side*", "*no longer* under it") and a negated imperative ("*don't* sweep it", "*do not* pick it
+up"), up to the next conjunction or the clause's end. A negated verb of contact stays ("don't
+*hit* the wall": the wall is there), as does "without" before a verb ("push it *without
+lifting* it" says how: along the table).
 
 Three rewrites say the goal in the catalogue's words: a goal clause of motion ("slide the plate
 sideways *until it leaves* the cabinet" -> "... *out of* the cabinet"), a negated state as its
@@ -125,6 +127,29 @@ def _less_negations(words: list[str]) -> list[str]:
         out = out[:start] + out[end:]
         i = start
     return out
+
+
+_IRREGULAR_PAST = frozenset("took put did went made left got brought drew threw swung spun set "
+                            "shut ran stuck".split())
+_CORRECTION_OPENERS = frozenset("no nope oops wait wrong way direction one the other last time run "
+                                "try earlier before again just".split())
+"""Words a correction may open with ("*no, wrong way*, you pulled it out", "*last time* you
+opened it"); a clause of these alone says nothing of the task."""
+
+
+def _is_correction(words: list[str]) -> bool:
+    """Whether a clause says what was done wrong ("you pulled it out", "last run you opened it",
+    "that's taking it apart") or only that it was wrong ("wrong direction")."""
+    for i, w in enumerate(words):
+        follows = next((x for x in words[i + 1:] if x not in ("just", "already")), "")
+        if w in ("you", "you've", "it") and (follows in _IRREGULAR_PAST or len(follows) > 3
+                                      and follows.endswith("ed")):
+            return True
+        if w in ("that's", "you're", "it's") and follows.endswith("ing"):
+            return True
+        if w not in _CORRECTION_OPENERS:
+            return False
+    return True
 
 
 _CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b)\s*")
@@ -313,9 +338,9 @@ def goal_phrasing(text: str) -> str:
     for words in map(_less_negations, map(_goal_of_motion, _clauses(rewritten))):
         if dropped and len(words) > 1 and words[0] in _CONJUNCTIONS:
             words = words[1:]  # "there's nothing in the way, *so* push it"
-        if words:
+        if words and not _is_correction(words):
             clauses.append(words)
-        dropped = not words
+        dropped = not words or _is_correction(words)
     kept, subject, places = [], None, []  # places: one per state clause dropped
     for n, words in enumerate(clauses):
         state = _state_clause(words)
