@@ -78,6 +78,17 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("wrong way, that's taking it apart: put the nut on the peg", "put the nut on the peg"),
     ("Last run you opened the drawer. Close the drawer.", "close the drawer"),
     ("it's sticking out, so push the drawer in", "push the drawer in"),
+    # ... and its thing stands in for "it"
+    ("Last try you pulled the drawer out. It went the wrong way; push it closed.",
+     "push the drawer closed"),
+    # a comparison with another task goes; a compared action's thing stands in for "it"
+    ("Like unlocking the door, but the other way: rotate clockwise to lock it.",
+     "rotate clockwise to lock the door"),
+    ("Same as the stick push, except pull the box toward you.", "pull the box toward you"),
+    ("Like a crane game, lift the puck and drop it in the other bin.",
+     "lift the puck and drop it in the other bin"),
+    ("press the handle down from the front rather than from the side",
+     "press the handle down from the front"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -110,6 +121,7 @@ def test_the_start_state_is_dropped(text, goal):
     "Without bumping the barrier, carry the puck to the goal.",
     "push the puck to the goal without lifting it",    # "without" a verb says how
     "No, the other way.",                              # a correction only: nothing would be left
+    "Last try you bumped the wall. Go around it to the goal.",  # a wrong contact: the wall is there
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

@@ -25,14 +25,18 @@ the two ways an English imperative names the state it starts from:
   *that is open*"). After a preposition a state word names the goal ("turn the lock to the
   *locked* position"), and stays.
 
-It also drops a correction, a clause that says what was done wrong ("no, *you pulled it out*;
-push it in", "*last run you opened it*", "wrong way, *that's taking it apart*") or only that it
-was wrong ("*wrong direction*"), and what a text says is *not* there or not to be done, since the
-encoder pools "no wall" with "wall" and "not from the side" with "side": a negated thing ("*no
-wall* present", "*nothing* in the way", "*with no* obstacle", "the one facing you, *not from the
-side*", "*no longer* under it") and a negated imperative ("*don't* sweep it", "*do not* pick it
-up"), up to the next conjunction or the clause's end. A negated verb of contact stays ("don't
-*hit* the wall": the wall is there), as does "without" before a verb ("push it *without
+It also drops a correction, a clause that says what was done wrong ("no, *you pulled it out*; push
+it in", "*last run you opened it*", "wrong way, *that's taking it apart*") or only that it was
+wrong ("*wrong direction*"), its thing standing in for "it" in the rest, as a state's does (but
+"last try you *bumped* the wall" says the wall is there, and stays); a comparison with another task
+("*like unlocking the door*, but the other way: lock it", "*same as the stick push*, except ..."; a
+compared action's thing stands in for "it", a likeness's does not: "like a crane game"); and what a
+text says is *not* there or not to be done, since the encoder pools "no wall" with "wall" and "not
+from the side" with "side": a negated thing ("*no wall* present", "*nothing* in the way", "*with
+no* obstacle", "the one facing you, *not from the side*", "*no longer* under it") and a negated
+imperative ("*don't* sweep it", "*do not* pick it up") or a contrast ("from the front *rather than*
+from the side"), up to the next conjunction or the clause's end. A negated verb of contact stays
+("don't *hit* the wall": the wall is there), as does "without" before a verb ("push it *without
 lifting* it" says how: along the table).
 
 Three rewrites say the goal in the catalogue's words: a goal clause of motion ("slide the plate
@@ -94,7 +98,7 @@ _OPPOSITE_STATE = {"locked": "unlocked", "unlocked": "locked", "open": "closed",
 """A negated state says its opposite ("so the door is *no longer locked*" -> "is unlocked")."""
 
 _NEGATORS = frozenset("no not nothing nothing's never without don't dont".split())
-_CONTACT = re.compile(r"(?:hit|bump|touch|knock|crash|strik|collid|brush|scrap|graz)")
+_CONTACT = re.compile(r"(?:hit|bump|touch|knock|crash|strik|collid|brush|scrap|graz|ran$|run$)")
 """Verbs of contact: what they negate is there ("don't *hit* the wall", "without *bumping* the
 barrier"), so the negation says which task it is and stays."""
 _NEGATION_ENDS = frozenset("but and so then instead rather".split())
@@ -109,7 +113,7 @@ def _less_negations(words: list[str]) -> list[str]:
     out = list(words)
     i = 0
     while i < len(out):
-        n = 2 if out[i:i + 2] == ["do", "not"] else 1
+        n = 2 if out[i:i + 2] in (["do", "not"], ["rather", "than"], ["instead", "of"]) else 1
         if n == 1 and out[i] not in _NEGATORS:
             i += 1
             continue
@@ -130,11 +134,13 @@ def _less_negations(words: list[str]) -> list[str]:
 
 
 _IRREGULAR_PAST = frozenset("took put did went made left got brought drew threw swung spun set "
-                            "shut ran stuck".split())
+                            "shut ran stuck swept slid held broke bent tore fell caught".split())
 _CORRECTION_OPENERS = frozenset("no nope oops wait wrong way direction one the other last time run "
-                                "try earlier before again just".split())
+                                "try earlier before again just reversed round around redo retry do "
+                                "it".split())
 """Words a correction may open with ("*no, wrong way*, you pulled it out", "*last time* you
-opened it"); a clause of these alone says nothing of the task."""
+opened it"); a clause of these alone says nothing of the task ("*redo it*", "*the other way
+round*")."""
 
 
 def _is_correction(words: list[str]) -> bool:
@@ -143,13 +149,46 @@ def _is_correction(words: list[str]) -> bool:
     for i, w in enumerate(words):
         follows = next((x for x in words[i + 1:] if x not in ("just", "already")), "")
         if w in ("you", "you've", "it") and (follows in _IRREGULAR_PAST or len(follows) > 3
-                                      and follows.endswith("ed")):
-            return True
+                                              and follows.endswith("ed")):
+            return not _CONTACT.match(follows)  # "you ran into the wall": the wall is there
         if w in ("that's", "you're", "it's") and follows.endswith("ing"):
             return True
         if w not in _CORRECTION_OPENERS:
             return False
     return True
+
+
+_COMPARISON = re.compile(r"(?:just |much |exactly )?(?:like|unlike|similar to|(?:the )?same as|"
+                         r"(?:the )?(?:opposite|reverse) of|as with)\b")
+"""How a comparison with another task opens ("*like* unlocking the door, but the other way: ...",
+"*the opposite of* shutting the faucet off: ...")."""
+_OBJECT_ENDS = frozenset("further farther deeper harder higher lower wider closer tighter back "
+                         "again instead too more less all way".split())
+
+
+def _object_of(words: list[str]) -> list[str] | None:
+    """The determiner and head noun of the first noun phrase in ``words`` ("the drawer"; "the
+    wall version" -> "the version": a modifier may name the other task), not counting the
+    comparison's own ("*the* opposite of ...")."""
+    for i, w in enumerate(words):
+        if w not in _DETERMINERS or words[i + 1:i + 2] in (["opposite"], ["reverse"], ["same"],
+                                                            ["other"]):
+            continue
+        phrase = [w]
+        for x in words[i + 1:i + 3]:
+            if x in _PREPOSITIONS or x in _OBJECT_ENDS or is_state_word(x):
+                break
+            phrase.append(x)
+        if len(phrase) > 1:
+            return [phrase[0], phrase[-1]]
+    return None
+
+
+def _acts_on(compared: re.Match, words: list[str]) -> bool:
+    """Whether a comparison is with an action on a thing ("like *unlocking* the door"), whose
+    thing the rest's "it" means, not with a likeness ("like a crane game")."""
+    after = words[len(compared[0].split()):]
+    return bool(after) and after[0].endswith("ing")
 
 
 _CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b)\s*")
@@ -334,14 +373,17 @@ def goal_phrasing(text: str) -> str:
     said = _clauses(text.lower())
     rewritten = _NEGATED_STATE.sub(_opposite_state, _SPELLINGS.sub("counter-clockwise",
                                                                     text.lower()))
-    clauses, dropped = [], False
+    clauses, dropped, stand_in = [], False, None
     for words in map(_less_negations, map(_goal_of_motion, _clauses(rewritten))):
-        if dropped and len(words) > 1 and words[0] in _CONJUNCTIONS:
+        if dropped and len(words) > 1 and words[0] in _CONJUNCTIONS | {"but", "except"}:
             words = words[1:]  # "there's nothing in the way, *so* push it"
-        if words and not _is_correction(words):
+        compared = _COMPARISON.match(" ".join(words))
+        dropped = not words or _is_correction(words) or bool(compared)
+        if not dropped:
             clauses.append(words)
-        dropped = not words or _is_correction(words)
-    kept, subject, places = [], None, []  # places: one per state clause dropped
+        elif stand_in is None and (not compared or _acts_on(compared, words)):
+            stand_in = _object_of(words)  # "you pulled *the drawer* out: push it in"
+    kept, subject, places = [], stand_in, []  # places: one per state clause dropped
     for n, words in enumerate(clauses):
         state = _state_clause(words)
         if state is None and (described := _less_state_conjuncts(words)) is not None:
