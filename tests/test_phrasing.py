@@ -45,6 +45,8 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("right now the tap's handle is on; turn it off", "turn the tap's handle off"),
     # a place joined to a state by "and" goes with it
     ("the handle is mounted on the side and up; press it down", "press the handle down the side"),
+    # "starts" says the start state as "is" does
+    ("The drawer starts pulled out; push it in.", "push the drawer in"),
     # a negated state is its opposite; a state joined to another by "but" is a state too
     ("the door is shut but not locked: lock it", "lock the door"),
     ("the door isn't locked yet: lock it", "lock the door"),
@@ -78,6 +80,8 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("wrong way, that's taking it apart: put the nut on the peg", "put the nut on the peg"),
     ("Last run you opened the drawer. Close the drawer.", "close the drawer"),
     ("it's sticking out, so push the drawer in", "push the drawer in"),
+    ("You keep pulling the drawer out. Push it in.", "push the drawer in"),
+    ("someone left the drawer hanging out, bump it back in", "bump the drawer back in"),
     # ... and its thing stands in for "it"
     ("Last try you pulled the drawer out. It went the wrong way; push it closed.",
      "push the drawer closed"),
@@ -87,6 +91,7 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("Same as the stick push, except pull the box toward you.", "pull the box toward you"),
     ("Like a crane game, lift the puck and drop it in the other bin.",
      "lift the puck and drop it in the other bin"),
+    ("press the coffee button, neither pulling nor pushing the cup", "press the coffee button"),
     ("press the handle down from the front rather than from the side",
      "press the handle down from the front"),
 ])

@@ -26,18 +26,18 @@ the two ways an English imperative names the state it starts from:
   *locked* position"), and stays.
 
 It also drops a correction, a clause that says what was done wrong ("no, *you pulled it out*; push
-it in", "*last run you opened it*", "wrong way, *that's taking it apart*") or only that it was
-wrong ("*wrong direction*"), its thing standing in for "it" in the rest, as a state's does (but
-"last try you *bumped* the wall" says the wall is there, and stays); a comparison with another task
-("*like unlocking the door*, but the other way: lock it", "*same as the stick push*, except ..."; a
-compared action's thing stands in for "it", a likeness's does not: "like a crane game"); and what a
-text says is *not* there or not to be done, since the encoder pools "no wall" with "wall" and "not
-from the side" with "side": a negated thing ("*no wall* present", "*nothing* in the way", "*with
-no* obstacle", "the one facing you, *not from the side*", "*no longer* under it") and a negated
-imperative ("*don't* sweep it", "*do not* pick it up") or a contrast ("from the front *rather than*
-from the side"), up to the next conjunction or the clause's end. A negated verb of contact stays
-("don't *hit* the wall": the wall is there), as does "without" before a verb ("push it *without
-lifting* it" says how: along the table).
+it in", "*last run you opened it*", "*you keep pulling it out*", "wrong way, *that's taking it
+apart*") or only that it was wrong ("*wrong direction*"), its thing standing in for "it" in the
+rest, as a state's does (but "last try you *bumped* the wall" says the wall is there, and stays); a
+comparison with another task ("*like unlocking the door*, but the other way: lock it", "*same as
+the stick push*, except ..."; a compared action's thing stands in for "it", a likeness's does not:
+"like a crane game"); and what a text says is *not* there or not to be done, since the encoder
+pools "no wall" with "wall" and "not from the side" with "side": a negated thing ("*no wall*
+present", "*nothing* in the way", "*with no* obstacle", "the one facing you, *not from the side*",
+"*no longer* under it") and a negated imperative ("*don't* sweep it", "*do not* pick it up") or a
+contrast ("from the front *rather than* from the side"), up to the next conjunction or the clause's
+end. A negated verb of contact stays ("don't *hit* the wall": the wall is there), as does "without"
+before a verb ("push it *without lifting* it" says how: along the table).
 
 Three rewrites say the goal in the catalogue's words: a goal clause of motion ("slide the plate
 sideways *until it leaves* the cabinet" -> "... *out of* the cabinet"), a negated state as its
@@ -63,7 +63,7 @@ STATE_WORDS = frozenset("open shut ajar out in on off up down".split())
 """Words that name a state on their own (participles in ``-ed`` are state words too)."""
 
 _DETERMINERS = frozenset("the a an this that its your my our".split())
-_COPULAS = frozenset("is are was were stands sits remains stays looks seems".split())
+_COPULAS = frozenset("is are was were stands sits remains stays looks seems starts begins".split())
 _RELATIVES = frozenset("that which".split())
 _PREPOSITIONS = frozenset("to into toward towards onto in at on from of for over under with by "
                           "until till".split())
@@ -97,7 +97,7 @@ _OPPOSITE_STATE = {"locked": "unlocked", "unlocked": "locked", "open": "closed",
                    "closed": "open", "shut": "open", "on": "off", "off": "on"}
 """A negated state says its opposite ("so the door is *no longer locked*" -> "is unlocked")."""
 
-_NEGATORS = frozenset("no not nothing nothing's never without don't dont".split())
+_NEGATORS = frozenset("no not nothing nothing's never neither nor without don't dont".split())
 _CONTACT = re.compile(r"(?:hit|bump|touch|knock|crash|strik|collid|brush|scrap|graz|ran$|run$)")
 """Verbs of contact: what they negate is there ("don't *hit* the wall", "without *bumping* the
 barrier"), so the negation says which task it is and stays."""
@@ -137,7 +137,7 @@ _IRREGULAR_PAST = frozenset("took put did went made left got brought drew threw 
                             "shut ran stuck swept slid held broke bent tore fell caught".split())
 _CORRECTION_OPENERS = frozenset("no nope oops wait wrong way direction one the other last time run "
                                 "try earlier before again just reversed round around redo retry do "
-                                "it".split())
+                                "it opposite reverse".split())
 """Words a correction may open with ("*no, wrong way*, you pulled it out", "*last time* you
 opened it"); a clause of these alone says nothing of the task ("*redo it*", "*the other way
 round*")."""
@@ -148,9 +148,11 @@ def _is_correction(words: list[str]) -> bool:
     "that's taking it apart") or only that it was wrong ("wrong direction")."""
     for i, w in enumerate(words):
         follows = next((x for x in words[i + 1:] if x not in ("just", "already")), "")
-        if w in ("you", "you've", "it") and (follows in _IRREGULAR_PAST or len(follows) > 3
-                                              and follows.endswith("ed")):
+        if w in ("you", "you've", "it", "someone", "somebody") and (
+                follows in _IRREGULAR_PAST or len(follows) > 3 and follows.endswith("ed")):
             return not _CONTACT.match(follows)  # "you ran into the wall": the wall is there
+        if w == "you" and follows in ("keep", "always"):  # "you keep pulling it out"
+            return True
         if w in ("that's", "you're", "it's") and follows.endswith("ing"):
             return True
         if w not in _CORRECTION_OPENERS:
@@ -163,7 +165,8 @@ _COMPARISON = re.compile(r"(?:just |much |exactly )?(?:like|unlike|similar to|(?
 """How a comparison with another task opens ("*like* unlocking the door, but the other way: ...",
 "*the opposite of* shutting the faucet off: ...")."""
 _OBJECT_ENDS = frozenset("further farther deeper harder higher lower wider closer tighter back "
-                         "again instead too more less all way".split())
+                         "again instead too more less all way away along across around toward "
+                         "towards over forward sideways".split())
 
 
 def _object_of(words: list[str]) -> list[str] | None:
@@ -176,7 +179,8 @@ def _object_of(words: list[str]) -> list[str] | None:
             continue
         phrase = [w]
         for x in words[i + 1:i + 3]:
-            if x in _PREPOSITIONS or x in _OBJECT_ENDS or is_state_word(x):
+            if x in _PREPOSITIONS or x in _OBJECT_ENDS or len(phrase) > 1 and (
+                    is_state_word(x) or x.endswith("ing")):  # "the drawer *out*"
                 break
             phrase.append(x)
         if len(phrase) > 1:
