@@ -30,6 +30,7 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("with the nut on the peg, lift it off", "lift the nut off the peg"),
     ("the peg is in the hole: pull it out sideways", "pull the peg out of the hole sideways"),
     ("the block is on the table: set it on the shelf", "set the block on the shelf"),
+    ("the nut is fitted over the peg; take it off", "take the nut off the peg"),
     # a posture or a participle before the state belongs to the state, a conjunction to the clause
     ("with the nut resting on the peg, pull it off", "pull the nut off the peg"),
     ("with the lid screwed on the jar, lift it off", "lift the lid off the jar"),

@@ -73,6 +73,9 @@ _DEGREE = frozenset("already still yet fully partly partially now currently wide
 unlocked"; "all the way" too, but "in the way" says where a thing is)."""
 _PLACE_PARTICLES = frozenset("off on in out".split())
 """State words that may take a place ("the nut is off the peg", "the peg is out of its hole")."""
+_STATE_PLACES = frozenset("over into onto under around inside".split())
+"""Prepositions besides those particles that a state holds at ("the nut is fitted *over* the peg",
+"the mug is *under* the machine"; not "behind": "the button is behind a wall" names the task)."""
 _POSTURES = frozenset("lying sitting resting standing sticking hanging".split())
 """Verbs of posture a state predicate may begin with ("the nut is *lying* off the peg", "with the
 drawer *sticking* out")."""
@@ -223,7 +226,7 @@ def _placed_state(words: list[str]) -> list[str] | None:
     rest = [w for w in words if w not in _DEGREE and w not in _POSTURES]
     while rest and rest[0] not in _PLACE_PARTICLES and is_state_word(rest[0]):
         rest = rest[1:]  # "seated on the peg"
-    if len(rest) < 3 or rest[0] not in _PLACE_PARTICLES:
+    if len(rest) < 3 or rest[0] not in _PLACE_PARTICLES | _STATE_PLACES:
         return None
     place = rest[2:] if rest[1] == "of" else rest[1:]
     if (len(place) >= 2 and place[0] in _DETERMINERS and place[-1] != "way"
