@@ -15,6 +15,7 @@ import re
 from collections import Counter
 from importlib import resources
 
+import numpy as np
 import yaml
 
 from lexpol.catalogue import known_texts, load_heldout_sets, read_task_texts, text_key
@@ -37,6 +38,27 @@ def insert_paraphrases(yaml_text: str, new: dict[str, list[str]]) -> str:
     return "".join(out)
 
 
+def decontaminate(draft: list[tuple[str, str]], held_vectors: np.ndarray, seen: set[str],
+                  encoder: TextEncoder) -> tuple[list[tuple[str, str]], Counter]:
+    """The ``(task, text)`` lines of ``draft`` to keep, and a count of those dropped by reason:
+    a repeat (of ``seen``'s text keys, which grows with each line) or a line within cosine
+    :data:`MAX_COSINE` of a held-out line (``held_vectors``: the encoder's unit vectors of the
+    held-out lines)."""
+    cosine = (encoder.encode([x for _, x in draft]) @ held_vectors.T).max(1)
+    kept, dropped = [], Counter()
+    for (task, text), c in zip(draft, cosine, strict=True):
+        if text_key(text) in seen:
+            dropped["repeat"] += 1
+            print(f"  drop (repeat)        {task}\t{text}")
+        elif c >= MAX_COSINE:
+            dropped["near held-out"] += 1
+            print(f"  drop (cosine {c:.3f}) {task}\t{text}")
+        else:
+            kept.append((task, text))
+        seen.add(text_key(text))
+    return kept, dropped
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("drafts", nargs="+", help="task<TAB>text files")
@@ -49,20 +71,10 @@ def main() -> None:
     new: dict[str, list[str]] = {}
     for path in args.drafts:
         draft = read_task_texts(path)
-        cosine = (encoder.encode([x for _, x in draft]) @ held_vectors.T).max(1)
-        dropped = Counter()
-        for (task, text), c in zip(draft, cosine, strict=True):
-            if text_key(text) in seen:
-                dropped["repeat"] += 1
-                print(f"  drop (repeat)        {task}\t{text}")
-            elif c >= MAX_COSINE:
-                dropped["near held-out"] += 1
-                print(f"  drop (cosine {c:.3f}) {task}\t{text}")
-            else:
-                new.setdefault(task, []).append(text)
-            seen.add(text_key(text))
-        kept = len(draft) - sum(dropped.values())
-        print(f"{path}: {len(draft)} lines, kept {kept}, dropped {dict(dropped)}")
+        kept, dropped = decontaminate(draft, held_vectors, seen, encoder)
+        for task, text in kept:
+            new.setdefault(task, []).append(text)
+        print(f"{path}: {len(draft)} lines, kept {len(kept)}, dropped {dict(dropped)}")
     print(f"{sum(map(len, new.values()))} paraphrases for {len(new)} tasks")
     if args.dry_run:
         return

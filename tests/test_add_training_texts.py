@@ -2,13 +2,12 @@
 line."""
 
 import importlib.util
-import subprocess
-import sys
 
 import yaml
 from conftest import ROOT
 
-from lexpol.catalogue import load_catalogue, load_heldout_sets
+from lexpol.catalogue import load_catalogue, load_heldout_sets, text_key
+from lexpol.encoder import TextEncoder
 
 SCRIPT = ROOT / "scripts" / "add_training_texts.py"
 TASKS_YAML = ROOT / "training" / "lexpol" / "data" / "tasks.yaml"
@@ -32,15 +31,16 @@ def test_new_paraphrases_go_at_the_end_of_their_tasks_list_comments_kept():
     assert [line for line in out.splitlines() if line.lstrip().startswith("#")] == comments
 
 
-def test_a_draft_line_that_repeats_a_known_text_or_nears_a_heldout_line_is_dropped(tmp_path):
-    task, held = load_heldout_sets()["T"][0]
+def test_a_draft_line_that_repeats_a_known_text_or_nears_a_heldout_line_is_dropped():
+    held = [x for _, x in load_heldout_sets()["T"][:3]]
     trained = load_catalogue().task("reach-v3").paraphrases[0]
-    draft = tmp_path / "draft.tsv"
-    draft.write_text(f"{task}\t{held.upper()}\n"             # a held-out line, up to case
-                     f"reach-v3\t{trained}\n"                 # a training text
-                     f"{task}\t{held} Thanks.\n"             # near a held-out line
-                     "reach-v3\tgo and tap the floating marker with your fingertips\n")
-    out = subprocess.run([sys.executable, str(SCRIPT), str(draft), "--dry-run"], check=True,
-                         capture_output=True, text=True, timeout=300).stdout
-    assert "4 lines, kept 1, dropped {'repeat': 2, 'near held-out': 1}" in out
-    assert "1 paraphrases for 1 tasks" in out
+    encoder = TextEncoder("all-MiniLM-L6-v2", cache=False)
+    seen = {text_key(x) for x in [*held, trained]}
+    draft = [("assembly-v3", held[0].upper()),             # a held-out line, up to case
+             ("reach-v3", trained),                        # a training text
+             ("assembly-v3", f"{held[1]} Thanks."),        # near a held-out line
+             ("reach-v3", "go and tap the floating marker with your fingertips"),
+             ("reach-v3", "go and tap the floating marker with your fingertips!")]  # a repeat
+    kept, dropped = _script().decontaminate(draft, encoder.encode(held), seen, encoder)
+    assert kept == [draft[3]]
+    assert dropped == {"repeat": 3, "near held-out": 1}
