@@ -42,8 +42,9 @@ def main() -> None:
             problems.append(f"REPEAT {t}\t{x}   (an existing text says exactly this: rewrite)")
         if own[text_key(x)] > 1:
             problems.append(f"DUPLICATE {t}\t{x}   (twice in the draft)")
-    encoder = TextEncoder("all-MiniLM-L6-v2", cache=False)
-    cosine = (encoder.encode([x for _, x in draft]) @ encoder.encode(train + pairs).T).max(1)
+    known = TextEncoder("all-MiniLM-L6-v2").encode(train + pairs)  # cached: they change rarely
+    encoder = TextEncoder("all-MiniLM-L6-v2", cache=False)  # drafts stay out of the cache
+    cosine = (encoder.encode([x for _, x in draft]) @ known.T).max(1)
     problems += [f"TOO CLOSE {t}\t{x}   (cosine {c:.3f} >= {MAX_COSINE} to a training text: "
                  "reword it more)" for (t, x), c in zip(draft, cosine, strict=True)
                  if c >= MAX_COSINE]
