@@ -86,6 +86,12 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     # ... and its thing stands in for "it"
     ("Last try you pulled the drawer out. It went the wrong way; push it closed.",
      "push the drawer closed"),
+    ("You keep turning the lock clockwise. Turn it the other way.",  # a direction ends the thing
+     "turn the lock the other way"),
+    # a gerund clause right after a correction goes on with it ("swing" is no gerund)
+    ("You keep opening the drawer, leaving it out. Push it in.", "push the drawer in"),
+    ("Last try you pushed the door shut. It went the wrong way; swing it open.",
+     "swing the door open"),
     # a comparison with another task goes; a compared action's thing stands in for "it"
     ("Like unlocking the door, but the other way: rotate clockwise to lock it.",
      "rotate clockwise to lock the door"),

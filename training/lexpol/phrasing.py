@@ -27,7 +27,8 @@ the two ways an English imperative names the state it starts from:
 
 It also drops a correction, a clause that says what was done wrong ("no, *you pulled it out*; push
 it in", "*last run you opened it*", "*you keep pulling it out*", "wrong way, *that's taking it
-apart*") or only that it was wrong ("*wrong direction*"), its thing standing in for "it" in the
+apart*") or only that it was wrong ("*wrong direction*"), with a gerund clause that goes on with it
+("you keep turning the tap clockwise, *shutting it off*"), its thing standing in for "it" in the
 rest, as a state's does (but "last try you *bumped* the wall" says the wall is there, and stays); a
 comparison with another task ("*like unlocking the door*, but the other way: lock it", "*same as
 the stick push*, except ..."; a compared action's thing stands in for "it", a likeness's does not:
@@ -110,6 +111,15 @@ _NEGATION_LEAD_INS = frozenset("with there there's is are so and but it's carefu
 "close it *so* no water comes out")."""
 
 
+_NOT_GERUNDS = frozenset("bring swing string spring fling sling wring ring sing thing king "
+                         "nothing something anything everything ceiling".split())
+
+
+def _is_gerund(word: str) -> bool:
+    """Whether ``word`` is a verb's -ing form ("pulling", not "swing" or "string")."""
+    return len(word) > 4 and word.endswith("ing") and word not in _NOT_GERUNDS
+
+
 def _less_negations(words: list[str]) -> list[str]:
     """``words`` less what they say is not there or not to be done (see the module doc): from a
     negator and the words that lead into it up to the next conjunction or the clause's end."""
@@ -122,7 +132,7 @@ def _less_negations(words: list[str]) -> list[str]:
             continue
         j = i + n + (out[i] == "no" and out[i + 1:i + 2] == ["longer"])
         follows = out[j] if j < len(out) else ""
-        if _CONTACT.match(follows) or out[i] == "without" and follows.endswith("ing"):
+        if _CONTACT.match(follows) or out[i] == "without" and _is_gerund(follows):
             i = j
             continue
         end = next((k for k in range(j, len(out)) if out[k] in _NEGATION_ENDS), len(out))
@@ -156,7 +166,7 @@ def _is_correction(words: list[str]) -> bool:
             return not _CONTACT.match(follows)  # "you ran into the wall": the wall is there
         if w == "you" and follows in ("keep", "always"):  # "you keep pulling it out"
             return True
-        if w in ("that's", "you're", "it's") and follows.endswith("ing"):
+        if w in ("that's", "you're", "it's") and _is_gerund(follows):
             return True
         if w not in _CORRECTION_OPENERS:
             return False
@@ -169,7 +179,8 @@ _COMPARISON = re.compile(r"(?:just |much |exactly )?(?:like|unlike|similar to|(?
 "*the opposite of* shutting the faucet off: ...")."""
 _OBJECT_ENDS = frozenset("further farther deeper harder higher lower wider closer tighter back "
                          "again instead too more less all way away along across around toward "
-                         "towards over forward sideways".split())
+                         "towards over forward sideways clockwise counter-clockwise left right "
+                         "upward downward".split())
 
 
 def _object_of(words: list[str]) -> list[str] | None:
@@ -183,7 +194,7 @@ def _object_of(words: list[str]) -> list[str] | None:
         phrase = [w]
         for x in words[i + 1:i + 3]:
             if x in _PREPOSITIONS or x in _OBJECT_ENDS or len(phrase) > 1 and (
-                    is_state_word(x) or x.endswith("ing")):  # "the drawer *out*"
+                    is_state_word(x) or _is_gerund(x)):  # "the drawer *out*"
                 break
             phrase.append(x)
         if len(phrase) > 1:
@@ -195,7 +206,7 @@ def _acts_on(compared: re.Match, words: list[str]) -> bool:
     """Whether a comparison is with an action on a thing ("like *unlocking* the door"), whose
     thing the rest's "it" means, not with a likeness ("like a crane game")."""
     after = words[len(compared[0].split()):]
-    return bool(after) and after[0].endswith("ing")
+    return bool(after) and _is_gerund(after[0])
 
 
 _CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b)\s*")
@@ -315,7 +326,7 @@ def _less_state_conjuncts(words: list[str]) -> tuple[list[str], list[str]] | Non
     if not kept or len(kept) == len(conjuncts):
         return None
     rest = " and ".join(" ".join(c) for c in kept).split()
-    verb = [words[i]] if rest[0].endswith("ing") or rest[0] in _PREPOSITIONS else []
+    verb = [words[i]] if _is_gerund(rest[0]) or rest[0] in _PREPOSITIONS else []
     return words[:i] + verb + rest, words[:i]
 
 
@@ -380,12 +391,14 @@ def goal_phrasing(text: str) -> str:
     said = _clauses(text.lower())
     rewritten = _NEGATED_STATE.sub(_opposite_state, _SPELLINGS.sub("counter-clockwise",
                                                                     text.lower()))
-    clauses, dropped, stand_in = [], False, None
+    clauses, dropped, corrected, stand_in = [], False, False, None
     for words in map(_less_negations, map(_goal_of_motion, _clauses(rewritten))):
         if dropped and len(words) > 1 and words[0] in _CONJUNCTIONS | {"but", "except"}:
             words = words[1:]  # "there's nothing in the way, *so* push it"
         compared = _COMPARISON.match(" ".join(words))
-        dropped = not words or _is_correction(words) or bool(compared)
+        continues = corrected and bool(words) and _is_gerund(words[0])
+        corrected = bool(words) and _is_correction(words) or continues
+        dropped = not words or corrected or bool(compared)
         if not dropped:
             clauses.append(words)
         elif stand_in is None and (not compared or _acts_on(compared, words)):
