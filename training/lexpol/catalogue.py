@@ -149,13 +149,15 @@ def load_heldout() -> dict[str, tuple[str, ...]]:
 
 @cache
 def load_heldout_sets() -> dict[str, tuple[tuple[str, str], ...]]:
-    """Every held-out set by its letter, as ``(task, text)`` pairs, for evaluation only: A is
-    ``heldout_paraphrases.yaml``, B, C, ... are ``heldout_mt50_<letter>.tsv``."""
+    """Every held-out set by its name, as ``(task, text)`` pairs, for evaluation only: A is
+    ``heldout_paraphrases.yaml``, B to Z, then AA, AB, ... (as spreadsheet columns) are
+    ``heldout_mt50_<name>.tsv``, in that order."""
     sets = {"A": tuple((t, x) for t, texts in load_heldout().items() for x in texts)}
     data = resources.files("lexpol.data")
-    for name in sorted(f.name for f in data.iterdir() if f.name.startswith("heldout_mt50_")):
-        letter = name.removeprefix("heldout_mt50_").removesuffix(".tsv").upper()
-        sets[letter] = tuple(read_task_texts(data.joinpath(name)))
+    names = [f.name.removeprefix("heldout_mt50_").removesuffix(".tsv")
+             for f in data.iterdir() if f.name.startswith("heldout_mt50_")]
+    for name in sorted(names, key=lambda n: (len(n), n)):
+        sets[name.upper()] = tuple(read_task_texts(data.joinpath(f"heldout_mt50_{name}.tsv")))
     return sets
 
 

@@ -43,6 +43,8 @@ def main() -> None:
                    help="then a per-pair two-task classifier (pair texts at WEIGHT) decides "
                         "between a pair's tasks")
     p.add_argument("--sets", default="ABCDEFGHIJKLM", help="held-out sets by letter")
+    p.add_argument("--set", action="append", default=[], metavar="NAME",
+                   help="a held-out set by name (AA, ...); repeat for more")
     args = p.parse_args()
     cat = load_catalogue()
     encoders = [TextEncoder(e) for e in (args.encoder or ["all-MiniLM-L6-v2+goal+words"])]
@@ -74,8 +76,8 @@ def main() -> None:
                                                                            sample_weights=w))
     total = near_total = lines = 0
     per_set = []
-    for name, heldout in sorted(load_heldout_sets().items()):
-        if name not in args.sets:
+    for name, heldout in load_heldout_sets().items():
+        if name not in {*args.sets, *args.set}:
             continue
         own = near = 0
         for task, text in heldout:
