@@ -18,6 +18,8 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("Close the pulled-out drawer.", "close the drawer"),
     ("get the closed door open", "get the door open"),
     ("close the drawer that is open", "close the drawer"),
+    ("Slide the window that's shut along its track until it's open.",
+     "slide the window along its track until it's open"),
     ("the drawer is all the way out, push it in", "push the drawer in"),
     # an absolute or subordinate clause that describes the state goes the same way
     ("with the drawer pulled out, close it", "close the drawer"),
@@ -127,6 +129,7 @@ def test_the_start_state_is_dropped(text, goal):
     "let's open the door",
     "push the door until it is shut",                  # a copula later is not a state clause
     "that's open: close it",                           # a pronoun names no thing to stand in
+    "pick up the puck that's on the table",            # a relative that says where, not how
     "Drawer out, now.",                                # a clause of a time phrase only
     "press it from above, just now",
     "Please reach the goal, but don't hit the wall.",     # a negated contact: the wall is there

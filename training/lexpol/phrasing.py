@@ -330,16 +330,38 @@ def _less_state_conjuncts(words: list[str]) -> tuple[list[str], list[str]] | Non
     return words[:i] + verb + rest, words[:i]
 
 
+def _relative_state_end(words: list[str], i: int) -> int:
+    """Where a relative clause at ``words[i]`` that only describes a state ends ("that is open",
+    "*that's shut* along its track", "which is already pulled out"), or ``i`` where none starts;
+    not where its state word takes a place ("that's on the table")."""
+    if i == 0:
+        return i  # "that's open: close it": a pronoun, not a relative
+    if words[i] in ("that's", "which's"):
+        start = i + 1
+    elif words[i] in _RELATIVES and words[i + 1:i + 2] and words[i + 1] in _COPULAS:
+        start = i + 2
+    else:
+        return i
+    for end in range(len(words), start, -1):
+        if _is_state_predicate(words[start:end]) and (
+                end == len(words) or words[end] not in _DETERMINERS and words[end] != "of"):
+            return end
+    return i
+
+
 def _drop_state_modifiers(words: list[str], subject: list[str] | None) -> list[str]:
     out: list[str] = []
-    for i, w in enumerate(words):
-        if w in _RELATIVES and i + 1 < len(words) and words[i + 1] in _COPULAS \
-                and _is_state_predicate(words[i + 2:]):
-            break  # "... the drawer that is open"
+    i = 0
+    while i < len(words):
+        w = words[i]
+        if (end := _relative_state_end(words, i)) > i:
+            i = end  # "... the drawer that is open", "the window that's shut along its track"
+            continue
+        i += 1
         if w == "it" and subject:
             out.extend(subject)
             continue
-        attributive = (i + 1 < len(words) and out and out[-1] in _DETERMINERS
+        attributive = (i < len(words) and out and out[-1] in _DETERMINERS
                        and not (len(out) > 1 and out[-2] in _PREPOSITIONS))
         if attributive and is_state_word(w):
             continue
