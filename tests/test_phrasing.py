@@ -20,6 +20,9 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("close the drawer that is open", "close the drawer"),
     ("Slide the window that's shut along its track until it's open.",
      "slide the window along its track until it's open"),
+    ("lock the door lock which is turned to unlocked", "lock the door lock"),
+    ("The plate that's in the cabinet, slide it out sideways.",
+     "slide the plate out of the cabinet sideways"),
     ("the drawer is all the way out, push it in", "push the drawer in"),
     # an absolute or subordinate clause that describes the state goes the same way
     ("with the drawer pulled out, close it", "close the drawer"),
@@ -58,6 +61,8 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("tug the plate sideways until it leaves the cabinet",
      "tug the plate sideways out of the cabinet"),
     ("push the peg until the peg enters the hole", "push the peg into the hole"),
+    ("draw the plate sideways until it has left the cabinet",
+     "draw the plate sideways out of the cabinet"),
     # one spelling for "counter-clockwise": the subword "clockwise" reads as the opposite
     ("Turn the door lock anticlockwise.", "turn the door lock counter-clockwise"),
     ("rotate the tap counter clockwise", "rotate the tap counter-clockwise"),

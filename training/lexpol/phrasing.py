@@ -22,8 +22,9 @@ the two ways an English imperative names the state it starts from:
   description stays ("the handle is raised and facing you" -> "the handle is facing you");
 - a state word between the determiner and the noun of what the verb acts on ("open the *shut*
   door", "close the *pulled-out* drawer"), or in a relative clause after it ("close the drawer
-  *that is open*"). After a preposition a state word names the goal ("turn the lock to the
-  *locked* position"), and stays.
+  *that is open*", "slide the window *that's shut* along its track", "the lock *which is turned to
+  unlocked*"; not "the puck that's *on the table*": a place). After a preposition a state word
+  names the goal ("turn the lock to the *locked* position"), and stays.
 
 It also drops a correction, a clause that says what was done wrong ("no, *you pulled it out*; push
 it in", "*last run you opened it*", "*you keep pulling it out*", "wrong way, *that's taking it
@@ -41,9 +42,9 @@ end. A negated verb of contact stays ("don't *hit* the wall": the wall is there)
 before a verb ("push it *without lifting* it" says how: along the table).
 
 Three rewrites say the goal in the catalogue's words: a goal clause of motion ("slide the plate
-sideways *until it leaves* the cabinet" -> "... *out of* the cabinet"), a negated state as its
-opposite ("so the door *is no longer locked*" -> "... *is unlocked*", "the door *isn't locked*"
--> "*is unlocked*"), and one spelling for a word spelt several ways ("anticlockwise",
+sideways *until it leaves* (or *has left*) the cabinet" -> "... *out of* the cabinet"), a negated
+state as its opposite ("so the door *is no longer locked*" -> "... *is unlocked*", "the door *isn't
+locked*" -> "*is unlocked*"), and one spelling for a word spelt several ways ("anticlockwise",
 "counterclockwise" -> "counter-clockwise": a subword encoder reads "anti" "clock" "wise" as close
 to "clockwise", the opposite). When a state holds ("*right now*", "*at the moment*", "yet") is a
 degree of it, like "already".
@@ -87,9 +88,11 @@ _CONJUNCTIONS = frozenset("so and".split())
 """What may join a state clause to the rest ("the door is shut, *so* open it"): it goes with it."""
 _SUBORDINATORS = frozenset("once when whenever if since as because now while".split())
 
-_GOAL_OF_MOTION = {"leaves": ["out", "of"], "exits": ["out", "of"], "enters": ["into"]}
+_GOAL_OF_MOTION = {"leaves": ["out", "of"], "exits": ["out", "of"], "enters": ["into"],
+                   "left": ["out", "of"], "exited": ["out", "of"], "entered": ["into"]}
 """A goal clause's verb of motion, and the preposition that says the same ("until it *leaves* the
-cabinet" -> "*out of* the cabinet")."""
+cabinet" -> "*out of* the cabinet"; "until it *has left* ...": an auxiliary before it goes too)."""
+_AUXILIARIES = frozenset("has have had is was".split())
 _SPELLINGS = re.compile(r"\b(?:anti-?clockwise|counter ?clockwise)\b")
 """Spellings of "counter-clockwise", the catalogue's."""
 
@@ -284,6 +287,8 @@ def _state_clause(words: list[str]) -> _StateClause | None:
     for i, w in enumerate(words):
         if w in _COPULAS:
             subject, predicate = words[:i], words[i + 1:]
+        elif w in ("that's", "which's") and not copula:  # "the plate that's in the cabinet"
+            subject, predicate = words[:i], words[i + 1:]
         elif w.endswith("'s") and not copula:  # "the drawer's open"
             subject, predicate = words[:i] + [w[:-2]], words[i + 1:]
         else:
@@ -343,7 +348,8 @@ def _relative_state_end(words: list[str], i: int) -> int:
     else:
         return i
     for end in range(len(words), start, -1):
-        if _is_state_predicate(words[start:end]) and (
+        state = [w for w in words[start:end] if w not in ("to", "at")]  # "turned *to* unlocked"
+        if _is_state_predicate(state) and (
                 end == len(words) or words[end] not in _DETERMINERS and words[end] != "of"):
             return end
     return i
@@ -382,8 +388,10 @@ def _goal_of_motion(words: list[str]) -> list[str]:
             continue
         for j in range(i + 2, min(i + 5, len(words) - 1)):
             subject = words[i + 1:j]
-            if words[j] in _GOAL_OF_MOTION and (subject == ["it"] or subject[0] in _DETERMINERS):
-                return words[:i] + _GOAL_OF_MOTION[words[j]] + words[j + 1:]
+            verb = j + 1 if words[j] in _AUXILIARIES and j + 2 < len(words) else j
+            if words[verb] in _GOAL_OF_MOTION and (subject == ["it"]
+                                                   or subject[0] in _DETERMINERS):
+                return words[:i] + _GOAL_OF_MOTION[words[verb]] + words[verb + 1:]
     return words
 
 
