@@ -261,7 +261,7 @@ def main() -> None:
 
 def scene_switch_times(rounds: int = 3) -> tuple[float, float]:
     """Median seconds of a switch with no cache (every scene built again) and with the cache."""
-    from lexpol.serving import EpisodeRunner
+    from lexpol.episodes import EpisodeRunner
 
     tasks = ("reach-v3", "push-v3", "drawer-open-v3", "window-close-v3")
     uncached, cached = EpisodeRunner(tasks[0], cached_scenes=1), EpisodeRunner(tasks[0])

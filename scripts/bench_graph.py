@@ -42,7 +42,8 @@ def in_process(bundle: str, seconds: float) -> tuple[float, float]:
     from lexpol.bundle import load_bundle
     from lexpol.catalogue import load_catalogue
     from lexpol.encoder import TextEncoder
-    from lexpol.serving import ContextResolver, EpisodeRunner
+    from lexpol.episodes import EpisodeRunner
+    from lexpol.serving import ContextResolver
 
     policy = load_bundle(bundle)  # the encoder and tasks its graph's context node gets
     ctx = ContextResolver(TextEncoder(policy.encoder_id),

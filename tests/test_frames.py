@@ -9,6 +9,7 @@ from scipy.spatial.transform import Rotation
 
 from lexpol.catalogue import load_catalogue
 from lexpol.envs import make_single_env
+from lexpol.episodes import EpisodeRunner
 from lexpol.frames import (
     WXYZ_TASKS,
     XYZW_TASKS,
@@ -16,7 +17,6 @@ from lexpol.frames import (
     object_quaternion,
     scene_frames,
 )
-from lexpol.serving import EpisodeRunner
 
 
 def _quat(xmat) -> np.ndarray:

@@ -1,12 +1,16 @@
 """The library behind the nodes: task resolution and the episode runner (no ROS)."""
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
 from lexpol.catalogue import UnknownTaskError, load_catalogue, load_heldout
 from lexpol.encoder import InvalidTaskTextError, TextEncoder
+from lexpol.episodes import EpisodeRunner, LoopStats
 from lexpol.experts import ScriptedExperts
-from lexpol.serving import PAIR_TEXT_WEIGHT, ContextResolver, EpisodeRunner, LoopStats
+from lexpol.serving import PAIR_TEXT_WEIGHT, ContextResolver
 
 
 def test_heldout_phrasings_resolve_to_their_own_task(encoder, capsys):
@@ -151,3 +155,15 @@ def test_loop_stats_time_each_observation_to_its_first_answer_and_count_holds():
     quiet = stats.report(3.0)  # a new window: nothing happened in it
     assert quiet["actions"] == 0 and quiet["steps_per_s"] == 0
     assert np.isnan(quiet["round_trip_p99_ms"]) and LoopStats.summary(quiet) == (False, "0 steps/s")
+
+
+def test_the_simulator_node_loads_without_torch():
+    """The simulator's side (lexpol.episodes and the node) imports no torch, the slowest import
+    of a node's start-up: the episodes need MuJoCo only."""
+    code = ("import sys, lexpol_nodes.simulator_node\n"
+            "from lexpol.episodes import EpisodeRunner\n"
+            "EpisodeRunner('reach-v3').reset()\n"
+            "print('torch' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.strip().splitlines()[-1] == "False"

@@ -32,8 +32,8 @@ from sensor_msgs.msg import CameraInfo, Image, JointState
 from tf2_msgs.msg import TFMessage
 
 from lexpol.catalogue import UnknownTaskError, load_catalogue
+from lexpol.episodes import EpisodeRunner, LoopStats, StepRecord
 from lexpol.frames import CAMERA_OPTICAL, Frame, scene_frames
-from lexpol.serving import EpisodeRunner, LoopStats, StepRecord
 from lexpol_nodes.params import declare
 from lexpol_nodes.qos import (
     CLOCK_QOS,
