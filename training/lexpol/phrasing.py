@@ -67,6 +67,8 @@ STATE_WORDS = frozenset("open shut ajar out in on off up down".split())
 _DETERMINERS = frozenset("the a an this that its your my our".split())
 _COPULAS = frozenset("is are was were stands sits remains stays looks seems starts begins".split())
 _RELATIVES = frozenset("that which".split())
+_RELATIVE_COPULAS = frozenset("that's which's".split())
+"""A relative with its copula in one word ("the window *that's* shut")."""
 _PREPOSITIONS = frozenset("to into toward towards onto in at on from of for over under with by "
                           "until till".split())
 _DEGREE = frozenset("already still yet fully partly partially now currently wide halfway "
@@ -287,7 +289,7 @@ def _state_clause(words: list[str]) -> _StateClause | None:
     for i, w in enumerate(words):
         if w in _COPULAS:
             subject, predicate = words[:i], words[i + 1:]
-        elif w in ("that's", "which's") and not copula:  # "the plate that's in the cabinet"
+        elif w in _RELATIVE_COPULAS and not copula:  # "the plate that's in the cabinet"
             subject, predicate = words[:i], words[i + 1:]
         elif w.endswith("'s") and not copula:  # "the drawer's open"
             subject, predicate = words[:i] + [w[:-2]], words[i + 1:]
@@ -341,7 +343,7 @@ def _relative_state_end(words: list[str], i: int) -> int:
     not where its state word takes a place ("that's on the table")."""
     if i == 0:
         return i  # "that's open: close it": a pronoun, not a relative
-    if words[i] in ("that's", "which's"):
+    if words[i] in _RELATIVE_COPULAS:
         start = i + 1
     elif words[i] in _RELATIVES and words[i + 1:i + 2] and words[i + 1] in _COPULAS:
         start = i + 2
