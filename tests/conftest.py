@@ -23,3 +23,17 @@ def mt10():
     from lexpol.catalogue import load_catalogue
 
     return load_catalogue().benchmark("MT10")
+
+
+def fewer_paraphrases(keep: int):
+    """The packaged catalogue with each task's first ``keep`` training paraphrases only. Catalogue
+    1.8's ~200 texts per MT50 task resolve on their own the phrasings that show what the goal
+    phrasing and the pair texts do, so the tests of those mechanisms fit on fewer."""
+    import dataclasses
+
+    from lexpol.catalogue import load_catalogue
+
+    cat = load_catalogue()
+    return dataclasses.replace(cat, tasks={
+        name: dataclasses.replace(task, paraphrases=task.paraphrases[:keep])
+        for name, task in cat.tasks.items()})

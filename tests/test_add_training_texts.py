@@ -2,6 +2,8 @@
 line."""
 
 import importlib.util
+import subprocess
+import sys
 
 import yaml
 from conftest import ROOT
@@ -32,7 +34,7 @@ def test_new_paraphrases_go_at_the_end_of_their_tasks_list_comments_kept():
 
 
 def test_a_draft_line_that_repeats_a_known_text_or_nears_a_heldout_line_is_dropped():
-    held = [x for _, x in load_heldout_sets()["T"][:3]]
+    held = [x for _, x in load_heldout_sets()["AD"][:3]]
     trained = load_catalogue().task("reach-v3").paraphrases[0]
     encoder = TextEncoder("all-MiniLM-L6-v2", cache=False)
     seen = {text_key(x) for x in [*held, trained]}
@@ -44,3 +46,12 @@ def test_a_draft_line_that_repeats_a_known_text_or_nears_a_heldout_line_is_dropp
     kept, dropped = _script().decontaminate(draft, encoder.encode(held), seen, encoder)
     assert kept == [draft[3]]
     assert dropped == {"repeat": 3, "near held-out": 1}
+
+
+def test_set_a_and_unknown_sets_are_refused_by_name_before_anything_is_written():
+    before = TASKS_YAML.read_text()
+    for name in ["A", "ZZ"]:
+        run = subprocess.run([sys.executable, str(SCRIPT), "--heldout-set", name],
+                             capture_output=True, text=True, timeout=120)
+        assert run.returncode == 2 and f"--heldout-set {name}: not a held-out set" in run.stderr
+    assert TASKS_YAML.read_text() == before

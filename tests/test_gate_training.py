@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 import torch
-from conftest import COMMITTED_BUNDLE
+from conftest import COMMITTED_BUNDLE, fewer_paraphrases
 
 from lexpol.bundle import load_bundle
 from lexpol.catalogue import load_catalogue
@@ -114,11 +114,16 @@ def test_unknown_exploration_is_refused_by_name(tmp_path):
         train_gate(GateTrainConfig(gate_classes="tasks", out_dir=str(tmp_path)), progress=False)
 
 
-def test_the_pair_texts_teach_the_task_classes_gate_the_direction_a_text_asks_for():
-    """The committed MT50 gate refit from its bandit statistics: without the near-opposite pair
-    texts its task classifier sends the three direction phrasings to the pair's other task, with
-    them (``pair_text_weight``, as the context node's resolver fits them) each to its own."""
+def test_the_pair_texts_teach_the_task_classes_gate_the_direction_a_text_asks_for(monkeypatch):
+    """The committed MT50 gate refit from its bandit statistics on the descriptions: without the
+    near-opposite pair texts its task classifier sends the three direction phrasings to the
+    pair's other task, with them (``pair_text_weight``, as the context node's resolver fits them)
+    each to its own (with all of catalogue 1.8's paraphrases, the three route either way)."""
     from test_serving import DIRECTION_PHRASINGS
+
+    import lexpol.gate_training as gate_training
+
+    monkeypatch.setattr(gate_training, "load_catalogue", lambda: fewer_paraphrases(0))
 
     from lexpol.config import load_config
     from lexpol.encoder import TextEncoder

@@ -5,6 +5,7 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import fewer_paraphrases
 
 from lexpol.catalogue import UnknownTaskError, load_catalogue, load_heldout
 from lexpol.encoder import InvalidTaskTextError, TextEncoder
@@ -51,9 +52,13 @@ START_STATE_PHRASINGS = [  # each names its near-opposite's goal as the state it
 ]
 
 
-def test_the_goal_phrasing_resolves_texts_that_name_the_start_state():
+def test_the_goal_phrasing_resolves_texts_that_name_the_start_state(monkeypatch):
     """With +goal the resolver reads "open the shut door" as door-open; without it, the start
-    state's word pulls all five to the near-opposite. The descriptions still resolve as before."""
+    state's word pulls all five to the near-opposite. The descriptions still resolve as before.
+    Fit on each task's first 10 paraphrases: all of catalogue 1.8 resolves the five either way."""
+    import lexpol.serving as serving
+
+    monkeypatch.setattr(serving, "load_catalogue", lambda: fewer_paraphrases(10))
     got = {}
     for encoder_id in ("all-MiniLM-L6-v2+words", "all-MiniLM-L6-v2+goal+words"):
         resolver = ContextResolver(TextEncoder(encoder_id), "MT50")
@@ -72,10 +77,14 @@ DIRECTION_PHRASINGS = [  # near-opposite misses without the pair texts (developm
 ]
 
 
-def test_the_pair_texts_teach_the_classifier_the_direction_a_text_asks_for():
-    """Fit without the near-opposite pair texts, the classifier sends all three to the pair's
-    other task; with them (the default weight), each to its own. MT10 fits on the pairs it holds
+def test_the_pair_texts_teach_the_classifier_the_direction_a_text_asks_for(monkeypatch):
+    """Fit on the descriptions without the near-opposite pair texts, the classifier sends all
+    three to the pair's other task; with them (the default weight), each to its own (with all of
+    catalogue 1.8's paraphrases, the three resolve either way). MT10 fits on the pairs it holds
     both tasks of only."""
+    import lexpol.serving as serving
+
+    monkeypatch.setattr(serving, "load_catalogue", lambda: fewer_paraphrases(0))
     encoder = TextEncoder("all-MiniLM-L6-v2+goal+words")
     got = {w: [ContextResolver(encoder, "MT50", pair_weight=w).resolve(text).task
                for _, text in DIRECTION_PHRASINGS] for w in (0.0, PAIR_TEXT_WEIGHT)}
@@ -87,9 +96,13 @@ def test_the_pair_texts_teach_the_classifier_the_direction_a_text_asks_for():
         "drawer-open-v3", "drawer-close-v3", "window-open-v3", "window-close-v3"}
 
 
-def test_a_resolved_context_says_how_its_text_was_read():
+def test_a_resolved_context_says_how_its_text_was_read(monkeypatch):
     """The resolver reports the text its encoder encoded: the goal phrasing with +goal, the text
-    itself without it or where there is no start state to drop."""
+    itself without it or where there is no start state to drop (fit on the descriptions: the
+    reading does not depend on the fit)."""
+    import lexpol.serving as serving
+
+    monkeypatch.setattr(serving, "load_catalogue", lambda: fewer_paraphrases(0))
     goal = ContextResolver(TextEncoder("all-MiniLM-L6-v2+goal+words"), "MT50")
     plain = ContextResolver(TextEncoder("all-MiniLM-L6-v2+words"), "MT50")
     assert goal.resolve("the door is shut: swing it open").read_as == "swing the door open"
@@ -167,3 +180,29 @@ def test_the_simulator_node_loads_without_torch():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.strip().splitlines()[-1] == "False"
+
+
+def test_a_classifier_fit_is_kept_and_read_back_for_the_same_data_only(tmp_path, monkeypatch):
+    """The context node's classifier is fit once per data: a second one on the same embeddings
+    reads the kept fit (the fit function is not called), and any change to the data fits anew."""
+    import lexpol.serving as serving
+
+    monkeypatch.setenv("LEXPOL_CACHE", str(tmp_path))
+    rng = np.random.default_rng(0)
+    x, y = rng.normal(size=(60, 8)), np.arange(60) % 3
+    first = serving.TaskClassifier(x, y, 3)
+    assert len(list((tmp_path / "classifiers").glob("*.npz"))) == 1
+    fresh = serving.TaskClassifier(x, y, 3, cache=False)
+    np.testing.assert_array_equal(first.w, fresh.w)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("fit again")
+
+    monkeypatch.setattr(serving, "fit_softmax_regression", refuse)
+    again = serving.TaskClassifier(x, y, 3)
+    np.testing.assert_array_equal(again.w, first.w)
+    np.testing.assert_array_equal(again.b, first.b)
+    for changed in [dict(x=x + 1e-3 * (np.arange(60) % 2)[:, None]), dict(y=(y + 1) % 3),
+                    dict(l2=1e-2), dict(sample_weights=np.linspace(0.5, 1, 60))]:
+        with pytest.raises(AssertionError, match="fit again"):
+            serving.TaskClassifier(**{"x": x, "y": y, "n_tasks": 3, **changed})

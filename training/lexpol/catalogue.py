@@ -4,7 +4,9 @@ One data file (``data/tasks.yaml``) is the home of every task's description and 
 ``data/pair_texts.tsv`` (written by ``scripts/pair_texts.py`` from its templates) holds the
 near-opposite pairs' template texts, which only the context node's classifier fits on. The
 held-out phrasings used to evaluate routing live in ``data/heldout_paraphrases.yaml`` and
-``data/heldout_mt50_*.tsv`` and are never read by training code.
+``data/heldout_mt50_*.tsv`` and are never read by training code; a held-out set that training
+should learn from joins ``tasks.yaml`` by ``scripts/add_training_texts.py --heldout-set``, and
+its file goes.
 """
 
 from __future__ import annotations
@@ -106,7 +108,8 @@ class TaskCatalogue:
 @cache
 def load_catalogue() -> TaskCatalogue:
     """Load and validate the packaged task catalogue (cached)."""
-    raw = yaml.safe_load(resources.files("lexpol.data").joinpath("tasks.yaml").read_text())
+    raw = yaml.load(resources.files("lexpol.data").joinpath("tasks.yaml").read_text(),
+                    Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))  # ~10k lines
     tasks = {
         name: Task(
             name=name,
@@ -150,8 +153,9 @@ def load_heldout() -> dict[str, tuple[str, ...]]:
 @cache
 def load_heldout_sets() -> dict[str, tuple[tuple[str, str], ...]]:
     """Every held-out set by its name, as ``(task, text)`` pairs, for evaluation only: A is
-    ``heldout_paraphrases.yaml``, B to Z, then AA, AB, ... (as spreadsheet columns) are
-    ``heldout_mt50_<name>.tsv``, in that order."""
+    ``heldout_paraphrases.yaml``, the others (B to Z, then AA, AB, ... as spreadsheet columns)
+    ``heldout_mt50_<name>.tsv``, in that order. B to AC are training texts since catalogue 1.8;
+    AD is the first set held out from it."""
     sets = {"A": tuple((t, x) for t, texts in load_heldout().items() for x in texts)}
     data = resources.files("lexpol.data")
     names = [f.name.removeprefix("heldout_mt50_").removesuffix(".tsv")

@@ -64,6 +64,9 @@ STOP_WORDS = frozenset("a an the to of it its and please can you could would you
 MAX_TEXT_CHARS = 2000
 """Longest task description accepted; longer strings are refused, not truncated silently."""
 
+ENCODE_BATCH = 64
+"""Texts per forward pass of the model when encoding many (sorted by length first)."""
+
 
 class InvalidTaskTextError(ValueError):
     """A task description that cannot be encoded (empty, too long, not text)."""
@@ -120,12 +123,16 @@ def _resolve_model(model: str) -> tuple[str, Path]:
     return path.resolve().name, path
 
 
+def cache_root() -> Path:
+    """The folder of lexpol's derived-data caches: ``$LEXPOL_CACHE``, else ``~/.cache/lexpol``."""
+    return Path(os.environ.get("LEXPOL_CACHE", Path.home() / ".cache" / "lexpol"))
+
+
 class EmbeddingCache:
     """On-disk cache of embeddings, one ``.npy`` file per (model, text) key."""
 
     def __init__(self, root: str | Path | None = None) -> None:
-        default = Path(os.environ.get("LEXPOL_CACHE", Path.home() / ".cache" / "lexpol"))
-        self.root = Path(root) if root is not None else default / "embeddings"
+        self.root = Path(root) if root is not None else cache_root() / "embeddings"
         self.hits = 0
         self.misses = 0
 
@@ -198,12 +205,20 @@ class TextEncoder:
     def _encode_uncached(self, texts: list[str]) -> np.ndarray:
         if self._model is None:
             self._load()
-        batch = self._tokenizer(texts, padding=True, truncation=True, return_tensors="pt")
-        batch = {k: v.to(self.device) for k, v in batch.items()}
-        tokens = self._model(**batch).last_hidden_state
-        mask = batch["attention_mask"].unsqueeze(-1).to(tokens.dtype)
-        pooled = (tokens * mask).sum(1) / mask.sum(1).clamp(min=1e-9)
-        return torch.nn.functional.normalize(pooled, dim=-1).cpu().numpy().astype(np.float32)
+        # Batches of similar length: one batch padded to the longest of thousands wastes most of
+        # its work on padding.
+        order = sorted(range(len(texts)), key=lambda i: len(texts[i]))
+        out = np.empty((len(texts), self._hidden), np.float32)
+        for start in range(0, len(order), ENCODE_BATCH):
+            rows = order[start:start + ENCODE_BATCH]
+            batch = self._tokenizer([texts[i] for i in rows], padding=True, truncation=True,
+                                    return_tensors="pt")
+            batch = {k: v.to(self.device) for k, v in batch.items()}
+            tokens = self._model(**batch).last_hidden_state
+            mask = batch["attention_mask"].unsqueeze(-1).to(tokens.dtype)
+            pooled = (tokens * mask).sum(1) / mask.sum(1).clamp(min=1e-9)
+            out[rows] = torch.nn.functional.normalize(pooled, dim=-1).cpu().numpy()
+        return out
 
     def read_as(self, text: str) -> str:
         """``text`` as this encoder encodes it: its goal phrasing with :data:`GOAL_SUFFIX`, else

@@ -6,13 +6,16 @@ the simulator's episodes are in :mod:`lexpol.episodes`.
 
 from __future__ import annotations
 
+import hashlib
+import os
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import torch
 
 from lexpol.catalogue import load_catalogue
-from lexpol.encoder import TextEncoder, check_task_text
+from lexpol.encoder import TextEncoder, cache_root, check_task_text
 from lexpol.models import fit_softmax_regression
 
 __all__ = ["RESOLUTIONS", "ContextResolver", "ResolvedContext", "TaskClassifier"]
@@ -38,6 +41,8 @@ RESOLUTIONS = ("classifier", "nearest")
 # A pair text's weight in the resolver's fit, against 1 for a catalogue training text: chosen on
 # held-out sets A-K (0.25, 0.5 and 1 tried; 0.25 fewest misses), tested on L and M.
 PAIR_TEXT_WEIGHT = 0.25
+# Part of a cached classifier's key: change it when fit_softmax_regression changes its answer.
+FIT_VERSION = "softmax-regression-lbfgs-300"
 
 
 class ContextResolver:
@@ -102,24 +107,51 @@ class ContextResolver:
 class TaskClassifier:
     """Multinomial logistic regression on standardised embeddings (L-BFGS, L2 penalty).
 
+    The fit is convex, so its answer is a function of the data: it is kept in
+    ``cache_root()/classifiers``, keyed by a hash of everything it depends on, and a context
+    node that starts on the same texts reads it back instead of fitting again (seconds for
+    MT50's ~10k texts).
+
     :param x: training embeddings ``(N, dim)``.
     :param y: their task indices ``(N,)``.
     :param n_tasks: number of tasks.
     :param l2: weight of the squared-weight penalty.
     :param sample_weights: each row's weight in the fit ``(N,)``; ``None``: all 1.
+    :param cache: keep and reuse fits on disk.
     """
 
     def __init__(self, x: np.ndarray, y: np.ndarray, n_tasks: int, l2: float = 1e-3,
-                 sample_weights: np.ndarray | None = None) -> None:
+                 sample_weights: np.ndarray | None = None, cache: bool = True) -> None:
         self.mean, self.std = x.mean(0), x.std(0) + 1e-6
-        feats = torch.as_tensor((x - self.mean) / self.std, dtype=torch.float32)
-        weights = None if sample_weights is None else torch.as_tensor(sample_weights,
-                                                                      dtype=torch.float32)
-        w, b = fit_softmax_regression(feats, torch.as_tensor(y), n_tasks, l2, weights)
+        feats = np.ascontiguousarray((x - self.mean) / self.std, dtype=np.float32)
+        labels = np.ascontiguousarray(y, dtype=np.int64)
+        weights = None if sample_weights is None else np.ascontiguousarray(sample_weights,
+                                                                           dtype=np.float32)
+        path = _fit_path(feats, labels, n_tasks, l2, weights) if cache else None
+        if path is not None and path.is_file():
+            with np.load(path) as fit:
+                self.w, self.b = fit["w"], fit["b"]
+            return
+        w, b = fit_softmax_regression(torch.from_numpy(feats), torch.from_numpy(labels), n_tasks,
+                                      l2, None if weights is None else torch.from_numpy(weights))
         self.w, self.b = w.numpy(), b.numpy()
+        if path is not None:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(f".{os.getpid()}.tmp")
+            with open(tmp, "wb") as f:
+                np.savez(f, w=self.w, b=self.b)
+            tmp.replace(path)  # atomic: concurrent nodes never read a torn file
 
     def probabilities(self, emb: np.ndarray) -> np.ndarray:
         """Probability of each task for one embedding ``(dim,)``."""
         logits = ((emb - self.mean) / self.std) @ self.w + self.b
         e = np.exp(logits - logits.max())
         return e / e.sum()
+
+
+def _fit_path(feats: np.ndarray, labels: np.ndarray, n_tasks: int, l2: float,
+              weights: np.ndarray | None) -> Path:
+    digest = hashlib.sha256(f"{FIT_VERSION}|{feats.shape}|{n_tasks}|{l2!r}".encode())
+    for array in (feats, labels, weights):
+        digest.update(b"-" if array is None else array.tobytes())
+    return cache_root() / "classifiers" / f"{digest.hexdigest()}.npz"
