@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from lexpol.catalogue import load_catalogue, load_heldout_sets, read_task_texts, text_key
+from lexpol.catalogue import known_texts, load_heldout_sets, read_task_texts, text_key
 from lexpol.encoder import TextEncoder
 
 MAX_COSINE = 0.95
@@ -79,11 +79,8 @@ def main() -> None:
                 f"(A stays held out; the others are {', '.join(n for n in sets if n != 'A')})")
     if not args.drafts and not promoted:
         p.error("give draft files or --heldout-set")
-    catalogue = load_catalogue()
     held = [x for name, lines in sets.items() if name not in promoted for _, x in lines]
-    seen = {text_key(x) for x in (*(x for t in catalogue.tasks.values() for x in t.training_texts),
-                                  *(x for _, x in catalogue.pair_texts(tuple(catalogue.tasks))),
-                                  *held)}
+    seen = {text_key(x) for x in known_texts(except_sets=tuple(promoted))}
     held_vectors = TextEncoder("all-MiniLM-L6-v2").encode(held)  # cached: the sets change rarely
     encoder = TextEncoder("all-MiniLM-L6-v2", cache=False)  # drafts stay out of the cache
     drafts = [(path, read_task_texts(path)) for path in args.drafts]

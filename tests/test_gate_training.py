@@ -122,13 +122,11 @@ def test_the_pair_texts_teach_the_task_classes_gate_the_direction_a_text_asks_fo
     from test_serving import DIRECTION_PHRASINGS
 
     import lexpol.gate_training as gate_training
-
-    monkeypatch.setattr(gate_training, "load_catalogue", lambda: fewer_paraphrases(0))
-
     from lexpol.config import load_config
     from lexpol.encoder import TextEncoder
     from lexpol.serving import PAIR_TEXT_WEIGHT
 
+    monkeypatch.setattr(gate_training, "load_catalogue", lambda: fewer_paraphrases(0))
     cfg = load_config(GateTrainConfig, "training/lexpol/configs/mt50-scripted-gate.yaml")
     ctx = TextEncoder(cfg.encoder).encode([text for _, text in DIRECTION_PHRASINGS])
     opposites = load_catalogue().opposites

@@ -165,14 +165,15 @@ def load_heldout_sets() -> dict[str, tuple[tuple[str, str], ...]]:
     return sets
 
 
-def known_texts() -> tuple[str, ...]:
+def known_texts(except_sets: tuple[str, ...] = ()) -> tuple[str, ...]:
     """Every text the packaged data holds: each task's training texts, the pair texts and every
-    held-out line, for checking that a new text repeats none of them (compare by
-    :func:`text_key`)."""
+    held-out line (but those of the sets named in ``except_sets``), for checking that a new text
+    repeats none of them (compare by :func:`text_key`)."""
     cat = load_catalogue()
     return (*(x for task in cat.tasks.values() for x in task.training_texts),
             *(x for _, x in cat.pair_texts(tuple(cat.tasks))),
-            *(x for lines in load_heldout_sets().values() for _, x in lines))
+            *(x for name, lines in load_heldout_sets().items() if name not in except_sets
+              for _, x in lines))
 
 
 def text_key(text: str) -> str:

@@ -24,8 +24,9 @@ from __future__ import annotations
 import hashlib
 import os
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import BinaryIO
 
 import numpy as np
 import torch
@@ -128,6 +129,16 @@ def cache_root() -> Path:
     return Path(os.environ.get("LEXPOL_CACHE", Path.home() / ".cache" / "lexpol"))
 
 
+def save_to_cache(path: Path, save: Callable[[BinaryIO], None]) -> None:
+    """Write a cache file by ``save(file)``, atomically: concurrent writers and readers never see
+    a torn file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".{os.getpid()}.tmp")
+    with open(tmp, "wb") as f:
+        save(f)
+    tmp.replace(path)
+
+
 class EmbeddingCache:
     """On-disk cache of embeddings, one ``.npy`` file per (model, text) key."""
 
@@ -149,12 +160,7 @@ class EmbeddingCache:
         return None
 
     def put(self, model_key: str, text: str, vector: np.ndarray) -> None:
-        path = self._path(model_key, text)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        with open(tmp, "wb") as f:
-            np.save(f, vector)
-        tmp.replace(path)  # atomic: concurrent writers never leave a torn file
+        save_to_cache(self._path(model_key, text), lambda f: np.save(f, vector))
 
 
 class TextEncoder:

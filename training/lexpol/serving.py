@@ -7,7 +7,6 @@ the simulator's episodes are in :mod:`lexpol.episodes`.
 from __future__ import annotations
 
 import hashlib
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -15,7 +14,7 @@ import numpy as np
 import torch
 
 from lexpol.catalogue import load_catalogue
-from lexpol.encoder import TextEncoder, cache_root, check_task_text
+from lexpol.encoder import TextEncoder, cache_root, check_task_text, save_to_cache
 from lexpol.models import fit_softmax_regression
 
 __all__ = ["RESOLUTIONS", "ContextResolver", "ResolvedContext", "TaskClassifier"]
@@ -136,11 +135,7 @@ class TaskClassifier:
                                       l2, None if weights is None else torch.from_numpy(weights))
         self.w, self.b = w.numpy(), b.numpy()
         if path is not None:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_suffix(f".{os.getpid()}.tmp")
-            with open(tmp, "wb") as f:
-                np.savez(f, w=self.w, b=self.b)
-            tmp.replace(path)  # atomic: concurrent nodes never read a torn file
+            save_to_cache(path, lambda f: np.savez(f, w=self.w, b=self.b))
 
     def probabilities(self, emb: np.ndarray) -> np.ndarray:
         """Probability of each task for one embedding ``(dim,)``."""
