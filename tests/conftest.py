@@ -8,6 +8,25 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("LEXPOL_CACHE", str(ROOT / ".cache" / "lexpol"))
 # bf16 tests run bf16 on every CPU (emulated where it has no bf16 in hardware: slow, but tiny)
 os.environ.setdefault("LEXPOL_BF16", "emulated")
+# Under pytest-xdist (`-n 2`, what `make test` runs) each worker gets one compute thread, it and the
+# processes its tests start, so two workers share the two cores instead of four threads fighting
+# over them.
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
+
+
+def _private_domain_id() -> str:
+    """A DDS domain for this test process alone: from its pid and, under xdist, its worker
+    number, so two workers of one run never share a domain."""
+    count = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    worker = int(os.environ.get("PYTEST_XDIST_WORKER", "gw0").removeprefix("gw"))
+    return str(1 + os.getpid() % (100 // count) * count + worker)
+
+
+# Set before any rclpy use; graph_helpers' use_private_domain() keeps it and adds localhost-only
+# discovery.
+os.environ["ROS_DOMAIN_ID"] = _private_domain_id()
 COMMITTED_BUNDLE = ROOT / "training" / "bundles" / "mt10-scripted-gate"
 
 

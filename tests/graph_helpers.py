@@ -9,7 +9,7 @@ import time
 
 from lexpol_nodes.runtime import BackgroundNode, use_private_domain
 
-use_private_domain(override=True)  # one DDS domain per test run, before any rclpy use
+use_private_domain()  # conftest chose this run's domain; this adds localhost-only discovery
 
 from conftest import ROOT  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402

@@ -109,3 +109,21 @@ def test_every_mt50_task_constructs_and_steps_with_its_controller():
             assert len(np.asarray(infos["success"])) == 50
     finally:
         envs.close()
+
+
+def test_an_episode_longer_than_metaworlds_500_steps_runs_to_its_length():
+    """MetaWorld truncates at its own 500 steps whatever the TimeLimit says; a longer
+    ``episode_steps`` (the simulator node's parameter) is the episode's length all the same."""
+    env = make_single_env("reach-v3", seed=0, episode_steps=520)
+    env.reset()
+    steps, trunc = 0, False
+    while not trunc and steps < 600:
+        _, _, _, trunc, _ = env.step(np.zeros(4))
+        steps += 1
+    assert steps == 520
+    env.close()
+    envs = make_vector_env("MT10", seed=0, episode_steps=520)
+    for step in range(1, 521):
+        _, _, _, truncs, _ = envs.step(np.zeros((10, 4)))
+        assert truncs.all() == (step == 520), step
+    envs.close()

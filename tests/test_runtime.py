@@ -17,7 +17,7 @@ from lexpol_nodes.runtime import (
     use_private_domain,
 )
 
-use_private_domain(override=True)
+use_private_domain()  # keeps conftest's domain for this run, adds localhost-only discovery
 
 import rclpy  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
@@ -160,9 +160,12 @@ def test_executor_choice(monkeypatch):
 
 
 NODE_WITH_A_LONG_CALLBACK = """
-import sys, time
+import signal, sys, time
 from lexpol_nodes.runtime import run_node
 from rclpy.node import Node
+
+# Ctrl-C as in a terminal: a pytest-xdist worker ignores SIGINT, and its children inherit that
+signal.signal(signal.SIGINT, signal.default_int_handler)
 
 log = open(sys.argv[1], "a", buffering=1)
 

@@ -51,6 +51,17 @@ def rewind(envs: gym.vector.VectorEnv, point: tuple) -> None:
     envs.call("load_checkpoint", list(point))
 
 
+def _run_to(env: gym.Env, episode_steps: int) -> None:
+    """Let a MetaWorld env run ``episode_steps`` steps. MetaWorld wraps its env in a TimeLimit of
+    its own and the env has a limit too (``max_path_length``), both 500, each of which would
+    truncate a longer episode there, under the outer TimeLimit's."""
+    while isinstance(env, gym.Wrapper):
+        if isinstance(env, gym.wrappers.TimeLimit):
+            env._max_episode_steps = max(env._max_episode_steps, episode_steps)
+        env = env.env
+    env.max_path_length = max(env.max_path_length, episode_steps)
+
+
 def _register() -> None:
     import metaworld  # noqa: F401  (registers the Meta-World/* ids)
 
@@ -91,6 +102,8 @@ def make_vector_env(
             max_episode_steps=episode_steps,
             terminate_on_success=terminate_on_success,
         )
+    for env in envs.envs:
+        _run_to(env, episode_steps)
     names = vector_task_names(envs)
     if list(names) != list(tasks):
         raise RuntimeError(f"MetaWorld env order {names} differs from the catalogue's {tasks}")
@@ -140,6 +153,7 @@ def make_single_env(
         width=width,
         height=height,
     )
+    _run_to(env, episode_steps)
     env.reset(seed=seed)
     if not resample_goals:
         env.get_wrapper_attr("toggle_sample_tasks_on_reset")(False)
