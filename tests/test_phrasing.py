@@ -57,6 +57,16 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("the door is shut but not locked: lock it", "lock the door"),
     ("the door isn't locked yet: lock it", "lock the door"),
     ("turn the tap so the water is no longer on", "turn the tap so the water is off"),
+    ("the window won't be open", "the window will be closed"),
+    ("The window must not be open; slide it.", "the window must be closed slide it"),
+    # ... as does a wish that a state not hold
+    ("I don't want that door standing open anymore.", "i want that door standing closed"),
+    ("I no longer want the faucet on.", "i want the faucet off"),
+    ("we don't need the window open any longer", "we need the window closed"),
+    # a change written "A -> B" or "from A to B": A's state words go, its thing stays
+    ("Door (hinged): open -> closed.", "door hinged closed"),
+    ("drawer closed -> open", "drawer open"),
+    ("slide the window from open to closed", "slide the window to closed"),
     # a goal clause of motion says its place with the catalogue's preposition
     ("tug the plate sideways until it leaves the cabinet",
      "tug the plate sideways out of the cabinet"),
@@ -118,6 +128,7 @@ def test_the_start_state_is_dropped(text, goal):
     "turn the lock to the locked position",            # after a preposition it is the goal
     "the button is behind a wall: press it from above",  # where a thing is names the task
     "the door is shut",                                # nothing would be left
+    "I don't want the puck in the bin",                # nothing it asks for would be left
     "the box is open and the lid is off; put the lid on the box",   # two clauses joined by "and"
     "the handle points sideways and is down; pull it up",           # not a subject and a state
     "the nut is on the peg and loose; take it off",                 # a place, then no state

@@ -41,17 +41,21 @@ contrast ("from the front *rather than* from the side"), up to the next conjunct
 end. A negated verb of contact stays ("don't *hit* the wall": the wall is there), as does "without"
 before a verb ("push it *without lifting* it" says how: along the table).
 
-Three rewrites say the goal in the catalogue's words: a goal clause of motion ("slide the plate
-sideways *until it leaves* (or *has left*) the cabinet" -> "... *out of* the cabinet"), a negated
-state as its opposite ("so the door *is no longer locked*" -> "... *is unlocked*", "the door *isn't
-locked*" -> "*is unlocked*"), and one spelling for a word spelt several ways ("anticlockwise",
-"counterclockwise" -> "counter-clockwise": a subword encoder reads "anti" "clock" "wise" as close
-to "clockwise", the opposite). When a state holds ("*right now*", "*at the moment*", "yet") is a
-degree of it, like "already".
+A change written from its start ("open -> closed", "drawer closed => open", "slide it *from open*
+to closed") loses the start's state words. Four rewrites say the goal in the catalogue's words: a
+goal clause of motion ("slide the plate sideways *until it leaves* (or *has left*) the cabinet" ->
+"... *out of* the cabinet"), a negated state as its opposite ("so the door *is no longer locked*"
+-> "... *is unlocked*", "the door *isn't locked*" -> "*is unlocked*", "*shouldn't be* open" ->
+"should be closed"), a wish that a state not hold as a wish for its opposite ("I *don't want* the
+door open anymore" -> "I want the door closed"), and one spelling for a word spelt several ways
+("anticlockwise", "counterclockwise" -> "counter-clockwise": a subword encoder reads "anti" "clock"
+"wise" as close to "clockwise", the opposite). When a state holds ("*right now*", "*at the
+moment*", "yet") is a degree of it, like "already".
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`. These are rules for
 imperatives, not a parser: a text none of them matches comes back unchanged, character for
-character (so its embedding, and the embedding cache, are those of the original).
+character (so its embedding, and the embedding cache, are those of the original), as does one
+they would leave with nothing it asks for ("I don't want the puck in the bin").
 """
 
 from __future__ import annotations
@@ -100,10 +104,15 @@ _SPELLINGS = re.compile(r"\b(?:anti-?clockwise|counter ?clockwise)\b")
 
 _TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|for now)\b")
 """When a state holds ("the window is shut *right now*"): a degree, like "already"."""
-_NEGATED_STATE = re.compile(r"\b(?:(is|are)(?:n't| not| no longer)|no longer|not) "
-                            r"(locked|unlocked|open|closed|shut|on|off)\b")
+_STATES = "locked|unlocked|open|closed|shut|on|off|out|in"
+_NEGATED_STATE = re.compile(
+    r"\b(?:(is|are|should|must|will)(?:n't| not| no longer)( be)?|(won't|wont)( be)?|no longer"
+    r"|not) "
+    rf"((?:lying |sitting |standing |sticking |hanging |left )?)({_STATES})\b"
+    r"(?! (?:the|a|an|its|of|my|your|this|that)\b)")
 _OPPOSITE_STATE = {"locked": "unlocked", "unlocked": "locked", "open": "closed",
-                   "closed": "open", "shut": "open", "on": "off", "off": "on"}
+                   "closed": "open", "shut": "open", "on": "off", "off": "on", "out": "in",
+                   "in": "out"}
 """A negated state says its opposite ("so the door is *no longer locked*" -> "is unlocked")."""
 
 _NEGATORS = frozenset("no not nothing nothing's never neither nor without don't dont".split())
@@ -114,6 +123,11 @@ _NEGATION_ENDS = frozenset("but and so then instead rather".split())
 _NEGATION_LEAD_INS = frozenset("with there there's is are so and but it's careful".split())
 """Words before a negator that go with it ("*with* no wall", "*there's* nothing in the way",
 "close it *so* no water comes out")."""
+
+
+_FUNCTION_WORDS = frozenset("i me we us you it they them please just now so and but the a an "
+                            "this that".split())
+"""Words that ask for nothing on their own: a goal phrasing of these only is no goal."""
 
 
 _NOT_GERUNDS = frozenset("bring swing string spring fling sling wring ring sing thing king "
@@ -378,7 +392,40 @@ def _drop_state_modifiers(words: list[str], subject: list[str] | None) -> list[s
 
 
 def _opposite_state(match: re.Match) -> str:
-    return " ".join(filter(None, [match[1], _OPPOSITE_STATE[match[2]]]))
+    verb = "will" if match[3] else match[1]
+    be = match[2] or match[4]
+    return " ".join(filter(None, [verb, be and "be", match[5].strip(),
+                                  _OPPOSITE_STATE[match[6]]]))
+
+
+_NEGATED_WISH = re.compile(
+    r"\b(?:don't|dont|do not|no longer|never) (want|need|like)\b([^,:;.!?]*?)"
+    rf"\b({_STATES})\b(?! (?:the|a|an|its|of|my|your|this|that)\b)( any ?more| any longer)?")
+"""A wish that a state not hold says the opposite is wanted ("I don't want that door standing
+open anymore" -> "I want that door standing closed")."""
+
+
+def _opposite_wish(match: re.Match) -> str:
+    return f"{match[1]}{match[2]} {_OPPOSITE_STATE[match[3]]}"
+
+
+_ARROW = re.compile(r"\s*(?:->|=>|→|⟶|-->)\s*")
+_FROM_STATE = re.compile(rf"\bfrom (?:(?:fully|partly|wide|all the way) )?(?:{_STATES}) (?=to\b)")
+"""A start state said as where a change starts ("from open to closed")."""
+
+
+def _less_start_of_change(text: str) -> str:
+    """``text`` less the start of a change it writes as ``A -> B`` (the state words of ``A``'s
+    clause go with the arrow; its thing stays: "drawer closed -> open" -> "drawer open") or
+    "from A to B" ("slide it from open to closed" -> "slide it to closed")."""
+    text = _FROM_STATE.sub("", text)
+    while (arrow := _ARROW.search(text)) is not None:
+        before, after = text[:arrow.start()], text[arrow.end():]
+        cut = max((m.end() for m in _CLAUSE_BREAK.finditer(before)), default=0)
+        kept = [w for w in before[cut:].split()
+                if not (is_state_word(w) or w in _DEGREE)]
+        text = before[:cut] + " ".join(kept) + (" " if kept else "") + after
+    return text
 
 
 def _goal_of_motion(words: list[str]) -> list[str]:
@@ -421,8 +468,8 @@ def goal_phrasing(text: str) -> str:
     """``text`` less the start state it names (see the module doc); unchanged where it names
     none, or where nothing but a state description would be left."""
     said = _clauses(text.lower())
-    rewritten = _NEGATED_STATE.sub(_opposite_state, _SPELLINGS.sub("counter-clockwise",
-                                                                    text.lower()))
+    rewritten = _less_start_of_change(_NEGATED_WISH.sub(_opposite_wish, _NEGATED_STATE.sub(
+        _opposite_state, _SPELLINGS.sub("counter-clockwise", text.lower()))))
     clauses, dropped, corrected, stand_in = [], False, False, None
     for words in map(_less_negations, map(_goal_of_motion, _clauses(rewritten))):
         if dropped and len(words) > 1 and words[0] in _CONJUNCTIONS | {"but", "except"}:
@@ -447,9 +494,9 @@ def goal_phrasing(text: str) -> str:
         else:
             subject = state.subject
             places.append(state.place)
-    if not kept:
-        return text
     out = [w for words in kept for w in _drop_state_modifiers(words, subject)]
+    if all(w in _FUNCTION_WORDS for w in out):
+        return text  # nothing of what it asks would be left
     for place in places:
         if place:
             out = _with_place(out, place)
