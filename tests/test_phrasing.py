@@ -24,6 +24,8 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("The plate that's in the cabinet, slide it out sideways.",
      "slide the plate out of the cabinet sideways"),
     ("the drawer is all the way out, push it in", "push the drawer in"),
+    ("the drawer is flush and shut; tug it toward you", "tug the drawer toward you"),
+    ("shove the half-open drawer shut", "shove the drawer shut"),
     # an absolute or subordinate clause that describes the state goes the same way
     ("with the drawer pulled out, close it", "close the drawer"),
     ("once the door is shut, open it", "open the door"),
@@ -59,10 +61,12 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("turn the tap so the water is no longer on", "turn the tap so the water is off"),
     ("the window won't be open", "the window will be closed"),
     ("The window must not be open; slide it.", "the window must be closed slide it"),
+    ("The door shouldn't stay closed; swing it open.", "the door should stay open swing it open"),
     # ... as does a wish that a state not hold
     ("I don't want that door standing open anymore.", "i want that door standing closed"),
     ("I no longer want the faucet on.", "i want the faucet off"),
     ("we don't need the window open any longer", "we need the window closed"),
+    ("No more door hanging wide open, please.", "door hanging wide closed please"),
     # a change written "A -> B" or "from A to B": A's state words go, its thing stays
     ("Door (hinged): open -> closed.", "door hinged closed"),
     ("drawer closed -> open", "drawer open"),
@@ -129,6 +133,10 @@ def test_the_start_state_is_dropped(text, goal):
     "the button is behind a wall: press it from above",  # where a thing is names the task
     "the door is shut",                                # nothing would be left
     "I don't want the puck in the bin",                # nothing it asks for would be left
+    # a negated wish with no state to turn says where things are, which names them
+    "I don't want the mug left under the coffee machine anymore; pull it out.",
+    "raise that side-mounted handle",                  # a compound's place part names the task
+    "pick up the ring-shaped nut",
     "the box is open and the lid is off; put the lid on the box",   # two clauses joined by "and"
     "the handle points sideways and is down; pull it up",           # not a subject and a state
     "the nut is on the peg and loose; take it off",                 # a place, then no state
@@ -159,5 +167,7 @@ def test_texts_that_name_no_start_state_come_back_unchanged(text):
 
 
 def test_state_words():
-    assert all(map(is_state_word, ["open", "closed", "pulled-out", "locked", "off"]))
-    assert not any(map(is_state_word, ["door", "red", "bed", "press", "side"]))
+    assert all(map(is_state_word, ["open", "closed", "pulled-out", "locked", "off", "flush",
+                                   "half-open", "sticking-out"]))
+    assert not any(map(is_state_word, ["door", "red", "bed", "press", "side", "side-mounted",
+                                       "ring-shaped", "head-on"]))

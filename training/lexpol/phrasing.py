@@ -45,15 +45,19 @@ A change written from its start ("open -> closed", "drawer closed => open", "sli
 to closed") loses the start's state words. Four rewrites say the goal in the catalogue's words: a
 goal clause of motion ("slide the plate sideways *until it leaves* (or *has left*) the cabinet" ->
 "... *out of* the cabinet"), a negated state as its opposite ("so the door *is no longer locked*"
--> "... *is unlocked*", "the door *isn't locked*" -> "*is unlocked*", "*shouldn't be* open" ->
-"should be closed"), a wish that a state not hold as a wish for its opposite ("I *don't want* the
-door open anymore" -> "I want the door closed"), and one spelling for a word spelt several ways
+-> "... *is unlocked*", "the door *isn't locked*" -> "*is unlocked*", "*shouldn't be* (or *stay*)
+open" -> "should be closed"), a wish that a state not hold as a wish for its opposite ("I *don't
+want* the door open anymore" -> "I want the door closed", "*no more* door hanging open" -> "door
+hanging closed"; a negated wish with no state to turn stays: "I don't want the mug left under the
+machine" names the mug and the machine), and one spelling for a word spelt several ways
 ("anticlockwise", "counterclockwise" -> "counter-clockwise": a subword encoder reads "anti" "clock"
 "wise" as close to "clockwise", the opposite). When a state holds ("*right now*", "*at the
 moment*", "yet") is a degree of it, like "already".
 
-A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`. These are rules for
-imperatives, not a parser: a text none of them matches comes back unchanged, character for
+A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
+where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
+not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
+rules for imperatives, not a parser: a text none of them matches comes back unchanged, character for
 character (so its embedding, and the embedding cache, are those of the original), as does one
 they would leave with nothing it asks for ("I don't want the puck in the bin").
 """
@@ -65,7 +69,7 @@ from typing import NamedTuple
 
 __all__ = ["STATE_WORDS", "goal_phrasing", "is_state_word"]
 
-STATE_WORDS = frozenset("open shut ajar out in on off up down".split())
+STATE_WORDS = frozenset("open shut ajar flush out in on off up down".split())
 """Words that name a state on their own (participles in ``-ed`` are state words too)."""
 
 _DETERMINERS = frozenset("the a an this that its your my our".split())
@@ -75,7 +79,7 @@ _RELATIVE_COPULAS = frozenset("that's which's".split())
 """A relative with its copula in one word ("the window *that's* shut")."""
 _PREPOSITIONS = frozenset("to into toward towards onto in at on from of for over under with by "
                           "until till".split())
-_DEGREE = frozenset("already still yet fully partly partially now currently wide halfway "
+_DEGREE = frozenset("already still yet fully partly partially now currently wide halfway half "
                     "completely and but".split())
 """Words a state predicate may carry besides state words ("is already wide open", "is shut but
 unlocked"; "all the way" too, but "in the way" says where a thing is)."""
@@ -106,8 +110,8 @@ _TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|fo
 """When a state holds ("the window is shut *right now*"): a degree, like "already"."""
 _STATES = "locked|unlocked|open|closed|shut|on|off|out|in"
 _NEGATED_STATE = re.compile(
-    r"\b(?:(is|are|should|must|will)(?:n't| not| no longer)( be)?|(won't|wont)( be)?|no longer"
-    r"|not) "
+    r"\b(?:(is|are|should|must|will)(?:n't| not| no longer)( be| stay| remain)?|(won't|wont)"
+    r"( be| stay| remain)?|no longer|not) "
     rf"((?:lying |sitting |standing |sticking |hanging |left )?)({_STATES})\b"
     r"(?! (?:the|a|an|its|of|my|your|this|that)\b)")
 _OPPOSITE_STATE = {"locked": "unlocked", "unlocked": "locked", "open": "closed",
@@ -119,6 +123,9 @@ _NEGATORS = frozenset("no not nothing nothing's never neither nor without don't 
 _CONTACT = re.compile(r"(?:hit|bump|touch|knock|crash|strik|collid|brush|scrap|graz|ran$|run$)")
 """Verbs of contact: what they negate is there ("don't *hit* the wall", "without *bumping* the
 barrier"), so the negation says which task it is and stays."""
+_WISHES = frozenset("want wants need needs like".split())
+"""What a negated wish (that has no state to turn: "I don't want the mug left under the
+machine") does not want is where things are now, and names them: it stays."""
 _NEGATION_ENDS = frozenset("but and so then instead rather".split())
 _NEGATION_LEAD_INS = frozenset("with there there's is are so and but it's careful".split())
 """Words before a negator that go with it ("*with* no wall", "*there's* nothing in the way",
@@ -151,7 +158,8 @@ def _less_negations(words: list[str]) -> list[str]:
             continue
         j = i + n + (out[i] == "no" and out[i + 1:i + 2] == ["longer"])
         follows = out[j] if j < len(out) else ""
-        if _CONTACT.match(follows) or out[i] == "without" and _is_gerund(follows):
+        if (_CONTACT.match(follows) or out[i] == "without" and _is_gerund(follows)
+                or follows in _WISHES and out[i] in ("don't", "dont", "do", "never")):
             i = j
             continue
         end = next((k for k in range(j, len(out)) if out[k] in _NEGATION_ENDS), len(out))
@@ -199,7 +207,7 @@ _COMPARISON = re.compile(r"(?:just |much |exactly )?(?:like|unlike|similar to|(?
 _OBJECT_ENDS = frozenset("further farther deeper harder higher lower wider closer tighter back "
                          "again instead too more less all way away along across around toward "
                          "towards over forward sideways clockwise counter-clockwise left right "
-                         "upward downward".split())
+                         "upward downward head-on".split())
 
 
 def _object_of(words: list[str]) -> list[str] | None:
@@ -233,8 +241,17 @@ _WORD = re.compile(r"[a-z']+(?:-[a-z']+)*")
 
 
 def is_state_word(word: str) -> bool:
-    """Whether ``word`` (or a part of a hyphenated one: "pulled-out") names a state."""
-    return any(p in STATE_WORDS or (len(p) > 3 and p.endswith("ed")) for p in word.split("-"))
+    """Whether ``word`` names a state (a hyphenated one: each of its parts a state word or a
+    degree)."""
+    parts = word.split("-")
+    if len(parts) > 1:  # "pulled-out", "half-open"; not "side-mounted": the side names a task
+        return all(_is_state_part(p) or p in _DEGREE or p in _POSTURES for p in parts) and any(
+            map(_is_state_part, parts))
+    return _is_state_part(word)
+
+
+def _is_state_part(word: str) -> bool:
+    return word in STATE_WORDS or (len(word) > 3 and word.endswith("ed"))
 
 
 def _is_state_predicate(words: list[str]) -> bool:
@@ -393,20 +410,19 @@ def _drop_state_modifiers(words: list[str], subject: list[str] | None) -> list[s
 
 def _opposite_state(match: re.Match) -> str:
     verb = "will" if match[3] else match[1]
-    be = match[2] or match[4]
-    return " ".join(filter(None, [verb, be and "be", match[5].strip(),
-                                  _OPPOSITE_STATE[match[6]]]))
+    be = (match[2] or match[4] or "").strip()
+    return " ".join(filter(None, [verb, be, match[5].strip(), _OPPOSITE_STATE[match[6]]]))
 
 
 _NEGATED_WISH = re.compile(
-    r"\b(?:don't|dont|do not|no longer|never) (want|need|like)\b([^,:;.!?]*?)"
+    r"\b(?:(?:don't|dont|do not|no longer|never) (want|need|like)|no more)\b([^,:;.!?]*?)"
     rf"\b({_STATES})\b(?! (?:the|a|an|its|of|my|your|this|that)\b)( any ?more| any longer)?")
 """A wish that a state not hold says the opposite is wanted ("I don't want that door standing
 open anymore" -> "I want that door standing closed")."""
 
 
 def _opposite_wish(match: re.Match) -> str:
-    return f"{match[1]}{match[2]} {_OPPOSITE_STATE[match[3]]}"
+    return f"{match[1] or ''}{match[2]} {_OPPOSITE_STATE[match[3]]}".strip()
 
 
 _ARROW = re.compile(r"\s*(?:->|=>|→|⟶|-->)\s*")
