@@ -67,10 +67,17 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("I no longer want the faucet on.", "i want the faucet off"),
     ("we don't need the window open any longer", "we need the window closed"),
     ("No more door hanging wide open, please.", "door hanging wide closed please"),
+    ("Enough of the handle sitting down low; pull it up.", "the handle sitting up low pull it up"),
+    # a state after a clause's own verb is the goal of it, not a state clause
+    ("The lock should be turned so the door is no longer locked.",
+     "the lock should be turned so the door is unlocked"),
     # a change written "A -> B" or "from A to B": A's state words go, its thing stays
     ("Door (hinged): open -> closed.", "door hinged closed"),
     ("drawer closed -> open", "drawer open"),
     ("slide the window from open to closed", "slide the window to closed"),
+    ("Precondition: peg plugged in; postcondition: peg withdrawn sideways.",
+     "peg postcondition peg withdrawn sideways"),
+    ("Before: drawer open. After: drawer shut.", "drawer after drawer shut"),
     # a goal clause of motion says its place with the catalogue's preposition
     ("tug the plate sideways until it leaves the cabinet",
      "tug the plate sideways out of the cabinet"),
@@ -137,6 +144,7 @@ def test_the_start_state_is_dropped(text, goal):
     "I don't want the mug left under the coffee machine anymore; pull it out.",
     "raise that side-mounted handle",                  # a compound's place part names the task
     "pick up the ring-shaped nut",
+    "The arm ought to twist the door latch clockwise until it is locked, okay?",
     "the box is open and the lid is off; put the lid on the box",   # two clauses joined by "and"
     "the handle points sideways and is down; pull it up",           # not a subject and a state
     "the nut is on the peg and loose; take it off",                 # a place, then no state

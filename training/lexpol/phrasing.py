@@ -19,7 +19,9 @@ the two ways an English imperative names the state it starts from:
   where "it" refers back, since "with the stick in the gripper, pull the box" names a tool. A
   clause that says where a thing is ("the button is behind a wall", "the wall is in the way")
   says which task it is, and stays. A state joined to such a description by "and" goes and the
-  description stays ("the handle is raised and facing you" -> "the handle is facing you");
+  description stays ("the handle is raised and facing you" -> "the handle is facing you"). A
+  copula after a modal or "so" or "until" ends a goal, not a state clause ("the lock should be
+  turned so *the door is unlocked*");
 - a state word between the determiner and the noun of what the verb acts on ("open the *shut*
   door", "close the *pulled-out* drawer"), or in a relative clause after it ("close the drawer
   *that is open*", "slide the window *that's shut* along its track", "the lock *which is turned to
@@ -42,14 +44,15 @@ end. A negated verb of contact stays ("don't *hit* the wall": the wall is there)
 before a verb ("push it *without lifting* it" says how: along the table).
 
 A change written from its start ("open -> closed", "drawer closed => open", "slide it *from open*
-to closed") loses the start's state words. Four rewrites say the goal in the catalogue's words: a
-goal clause of motion ("slide the plate sideways *until it leaves* (or *has left*) the cabinet" ->
-"... *out of* the cabinet"), a negated state as its opposite ("so the door *is no longer locked*"
--> "... *is unlocked*", "the door *isn't locked*" -> "*is unlocked*", "*shouldn't be* (or *stay*)
-open" -> "should be closed"), a wish that a state not hold as a wish for its opposite ("I *don't
-want* the door open anymore" -> "I want the door closed", "*no more* door hanging open" -> "door
-hanging closed"; a negated wish with no state to turn stays: "I don't want the mug left under the
-machine" names the mug and the machine), and one spelling for a word spelt several ways
+to closed", "*precondition:* peg plugged in; postcondition: ...", "*was:* ... / want: ...") loses
+the start's state words. Four rewrites say the goal in the catalogue's words: a goal clause of
+motion ("slide the plate sideways *until it leaves* (or *has left*) the cabinet" -> "... *out of*
+the cabinet"), a negated state as its opposite ("so the door *is no longer locked*" -> "... *is
+unlocked*", "the door *isn't locked*" -> "*is unlocked*", "*shouldn't be* (or *stay*) open" ->
+"should be closed"), a wish that a state not hold as a wish for its opposite ("I *don't want* the
+door open anymore" -> "I want the door closed", "*no more* (or *enough of*) door hanging open" ->
+"door hanging closed"; a negated wish with no state to turn stays: "I don't want the mug left under
+the machine" names the mug and the machine), and one spelling for a word spelt several ways
 ("anticlockwise", "counterclockwise" -> "counter-clockwise": a subword encoder reads "anti" "clock"
 "wise" as close to "clockwise", the opposite). When a state holds ("*right now*", "*at the
 moment*", "yet") is a degree of it, like "already".
@@ -97,6 +100,8 @@ _GOAL_PREPOSITIONS = frozenset("to into toward towards onto in at on off out ove
 _CONJUNCTIONS = frozenset("so and".split())
 """What may join a state clause to the rest ("the door is shut, *so* open it"): it goes with it."""
 _SUBORDINATORS = frozenset("once when whenever if since as because now while".split())
+_JOINS_CLAUSES = frozenset("so until till unless".split()) | {"should", "must", "will", "can"}
+"""Words in what comes before a copula that make it no state clause's subject."""
 
 _GOAL_OF_MOTION = {"leaves": ["out", "of"], "exits": ["out", "of"], "enters": ["into"],
                    "left": ["out", "of"], "exited": ["out", "of"], "entered": ["into"]}
@@ -116,7 +121,7 @@ _NEGATED_STATE = re.compile(
     r"(?! (?:the|a|an|its|of|my|your|this|that)\b)")
 _OPPOSITE_STATE = {"locked": "unlocked", "unlocked": "locked", "open": "closed",
                    "closed": "open", "shut": "open", "on": "off", "off": "on", "out": "in",
-                   "in": "out"}
+                   "in": "out", "up": "down", "down": "up"}
 """A negated state says its opposite ("so the door is *no longer locked*" -> "is unlocked")."""
 
 _NEGATORS = frozenset("no not nothing nothing's never neither nor without don't dont".split())
@@ -330,6 +335,9 @@ def _state_clause(words: list[str]) -> _StateClause | None:
             continue
         if "and" in subject:
             return None  # two clauses ("the handle points sideways and is down")
+        if set(subject) & _JOINS_CLAUSES:
+            return None  # the copula's clause is the goal of another ("turn the lock *so* the
+            # door is unlocked"), or its verb comes first ("the lock should be turned ... *so*")
         if bare:
             if len(subject) > 1 or subject[0] in _DETERMINERS or subject[0] == "it":
                 return None  # a copula later ("push it until it is shut"), or a pronoun
@@ -415,8 +423,10 @@ def _opposite_state(match: re.Match) -> str:
 
 
 _NEGATED_WISH = re.compile(
-    r"\b(?:(?:don't|dont|do not|no longer|never) (want|need|like)|no more)\b([^,:;.!?]*?)"
-    rf"\b({_STATES})\b(?! (?:the|a|an|its|of|my|your|this|that)\b)( any ?more| any longer)?")
+    r"\b(?:(?:don't|dont|do not|no longer|never) (want|need|like)|no more|(?:enough|tired|sick)"
+    r" of)\b([^,:;.!?]*?)"
+    rf"\b({_STATES}|up|down)\b(?! (?:the|a|an|its|of|my|your|this|that)\b)"
+    r"( any ?more| any longer)?")
 """A wish that a state not hold says the opposite is wanted ("I don't want that door standing
 open anymore" -> "I want that door standing closed")."""
 
@@ -428,19 +438,31 @@ def _opposite_wish(match: re.Match) -> str:
 _ARROW = re.compile(r"\s*(?:->|=>|→|⟶|-->)\s*")
 _FROM_STATE = re.compile(rf"\bfrom (?:(?:fully|partly|wide|all the way) )?(?:{_STATES}) (?=to\b)")
 """A start state said as where a change starts ("from open to closed")."""
+_START_LABEL = re.compile(
+    r"\b(?:precondition|before|was|current(?:ly)?|initial(?:ly)?(?: state)?|start(?:ing)?"
+    r"(?: state)?|from)\s*:\s*(.*?)(?=[;/|.]|\b(?:postcondition|after|want|goal|target|to|"
+    r"desired|end state)\s*:|$)")
+"""A note's label for the start state, and what it labels ("*precondition: peg plugged in*;
+postcondition: ...", "*was: ball on the table* / want: ...")."""
+
+
+def _things_only(text: str) -> str:
+    """``text`` less its state words and degrees."""
+    return " ".join(w for w in text.split()
+                    if not (is_state_word(w.strip(",.()")) or w.strip(",.()") in _DEGREE))
 
 
 def _less_start_of_change(text: str) -> str:
     """``text`` less the start of a change it writes as ``A -> B`` (the state words of ``A``'s
-    clause go with the arrow; its thing stays: "drawer closed -> open" -> "drawer open") or
-    "from A to B" ("slide it from open to closed" -> "slide it to closed")."""
-    text = _FROM_STATE.sub("", text)
+    clause go with the arrow; its thing stays: "drawer closed -> open" -> "drawer open"), as
+    "from A to B" ("slide it from open to closed" -> "slide it to closed") or as a labelled note
+    ("precondition: peg plugged in; postcondition: ..." -> "peg; postcondition: ...")."""
+    text = _START_LABEL.sub(lambda m: _things_only(m[1]) + " ", _FROM_STATE.sub("", text))
     while (arrow := _ARROW.search(text)) is not None:
         before, after = text[:arrow.start()], text[arrow.end():]
         cut = max((m.end() for m in _CLAUSE_BREAK.finditer(before)), default=0)
-        kept = [w for w in before[cut:].split()
-                if not (is_state_word(w) or w in _DEGREE)]
-        text = before[:cut] + " ".join(kept) + (" " if kept else "") + after
+        kept = _things_only(before[cut:])
+        text = before[:cut] + kept + (" " if kept else "") + after
     return text
 
 
