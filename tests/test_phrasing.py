@@ -145,6 +145,7 @@ def test_the_start_state_is_dropped(text, goal):
     "raise that side-mounted handle",                  # a compound's place part names the task
     "pick up the ring-shaped nut",
     "The arm ought to twist the door latch clockwise until it is locked, okay?",
+    "End result: the handle is pressed all the way down.",   # a labelled goal, not a start state
     "the box is open and the lid is off; put the lid on the box",   # two clauses joined by "and"
     "the handle points sideways and is down; pull it up",           # not a subject and a state
     "the nut is on the peg and loose; take it off",                 # a place, then no state

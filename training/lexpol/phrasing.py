@@ -21,7 +21,8 @@ the two ways an English imperative names the state it starts from:
   says which task it is, and stays. A state joined to such a description by "and" goes and the
   description stays ("the handle is raised and facing you" -> "the handle is facing you"). A
   copula after a modal or "so" or "until" ends a goal, not a state clause ("the lock should be
-  turned so *the door is unlocked*");
+  turned so *the door is unlocked*"), and so does one after a goal's label ("*end result:* the
+  handle is pressed down");
 - a state word between the determiner and the noun of what the verb acts on ("open the *shut*
   door", "close the *pulled-out* drawer"), or in a relative clause after it ("close the drawer
   *that is open*", "slide the window *that's shut* along its track", "the lock *which is turned to
@@ -137,6 +138,11 @@ _NEGATION_LEAD_INS = frozenset("with there there's is are so and but it's carefu
 "close it *so* no water comes out")."""
 
 
+_GOAL_LABELS = frozenset(["end result", "result", "goal", "target", "target state", "end state",
+                          "desired state", "wanted", "want", "after", "postcondition", "outcome",
+                          "expected"])
+"""Labels of a note's goal: the state clause after one is what is wanted ("*target state:* the
+handle raised"), not where things start."""
 _FUNCTION_WORDS = frozenset("i me we us you it they them please just now so and but the a an "
                             "this that".split())
 """Words that ask for nothing on their own: a goal phrasing of these only is no goal."""
@@ -522,7 +528,8 @@ def goal_phrasing(text: str) -> str:
             stand_in = _object_of(words)  # "you pulled *the drawer* out: push it in"
     kept, subject, places = [], stand_in, []  # places: one per state clause dropped
     for n, words in enumerate(clauses):
-        state = _state_clause(words)
+        labelled = n > 0 and " ".join(clauses[n - 1]) in _GOAL_LABELS  # "end result: the ..."
+        state = None if labelled else _state_clause(words)
         if state is None and (described := _less_state_conjuncts(words)) is not None:
             words, subject = described
         if state is None or state.needs_it and "it" not in sum(clauses[n + 1:], []):
