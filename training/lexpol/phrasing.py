@@ -252,8 +252,8 @@ _WORD = re.compile(r"[a-z']+(?:-[a-z']+)*")
 
 
 def is_state_word(word: str) -> bool:
-    """Whether ``word`` names a state (a hyphenated one: each of its parts a state word or a
-    degree)."""
+    """Whether ``word`` names a state (a hyphenated one: each of its parts a state word, a degree
+    or a posture, one of them a state word)."""
     parts = word.split("-")
     if len(parts) > 1:  # "pulled-out", "half-open"; not "side-mounted": the side names a task
         return all(_is_state_part(p) or p in _DEGREE or p in _POSTURES for p in parts) and any(
