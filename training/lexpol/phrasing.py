@@ -453,9 +453,9 @@ postcondition: ...", "*was: ball on the table* / want: ...")."""
 
 
 def _things_only(text: str) -> str:
-    """``text`` less its state words and degrees."""
+    """``text`` less its state words and degrees (punctuation around a word aside)."""
     return " ".join(w for w in text.split()
-                    if not (is_state_word(w.strip(",.()")) or w.strip(",.()") in _DEGREE))
+                    if not (is_state_word(bare := w.strip(",.()")) or bare in _DEGREE))
 
 
 def _less_start_of_change(text: str) -> str:
