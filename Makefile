@@ -15,11 +15,11 @@ setup:
 demo: setup
 	$(ROS) lexpol demo $(if $(BUNDLE),--bundle $(BUNDLE))
 
-## Default test suite (CI): lint plus every test not marked slow. `pytest -n 2` (pytest-xdist) runs
-## it in ~13 min warm, but a cold-cache graph start beside the other worker can exceed its 90 s.
+## Default test suite (CI): lint plus every test not marked slow, on two workers (pytest-xdist;
+## each its own DDS domain and one compute thread). setup warms the caches a graph start reads.
 test: setup
 	.venv/bin/ruff check .
-	$(ROS) python -m pytest -q -m "not slow" tests
+	$(ROS) python -m pytest -q -n 2 -m "not slow" tests
 
 lint: setup
 	.venv/bin/ruff check .

@@ -8,4 +8,6 @@ export AMENT_PREFIX_PATH=$VIRTUAL_ENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}
 source "$_lexpol_root/ros_ws/install/local_setup.bash"
 export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
 export MUJOCO_GL=${MUJOCO_GL:-egl}
+# the caches setup.sh warms (embeddings, task classifiers); the library's default is ~/.cache/lexpol
+export LEXPOL_CACHE=${LEXPOL_CACHE:-$_lexpol_root/.cache/lexpol}
 unset _lexpol_root

@@ -96,4 +96,15 @@ if [ "$(cat "$STAMPS/ros-build" 2>/dev/null)" != "$src_hash" ] || [ ! -f ros_ws/
   )
   echo "$src_hash" > "$STAMPS/ros-build"
 fi
+# 6. The caches a graph start reads (the catalogue's texts embedded and the task classifier fitted
+#    for every committed bundle's encoder): about a minute once, so that `lexpol up` starts in
+#    seconds. Redone when the catalogue, the encoder's or resolver's code, or a bundle changes.
+export LEXPOL_CACHE=${LEXPOL_CACHE:-$ROOT/.cache/lexpol}
+cache_hash=$( (echo "$LEXPOL_CACHE"; cat training/lexpol/data/* training/bundles/*/manifest.json \
+  training/lexpol/{catalogue,encoder,phrasing,serving,models}.py) | sha256sum | cut -d' ' -f1)
+if [ "$(cat "$STAMPS/warm-cache" 2>/dev/null)" != "$cache_hash" ] || [ ! -d "$LEXPOL_CACHE/embeddings" ]; then
+  log "warming $LEXPOL_CACHE for the committed bundles (lexpol warm-cache)"
+  HF_HUB_DISABLE_PROGRESS_BARS=1 "$VENV/bin/lexpol" warm-cache
+  echo "$cache_hash" > "$STAMPS/warm-cache"
+fi
 log "ready: $VENV (ROS 2 workspace: ros_ws/install)"

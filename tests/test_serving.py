@@ -206,3 +206,45 @@ def test_a_classifier_fit_is_kept_and_read_back_for_the_same_data_only(tmp_path,
                     dict(l2=1e-2), dict(sample_weights=np.linspace(0.5, 1, 60))]:
         with pytest.raises(AssertionError, match="fit again"):
             serving.TaskClassifier(**{"x": x, "y": y, "n_tasks": 3, **changed})
+
+
+def test_warming_the_caches_serves_a_bundles_resolver_without_encoding_or_fitting(
+        tmp_path, monkeypatch):
+    """`lexpol warm-cache` leaves a context node serving the bundle nothing to compute: after
+    it, the bundle's resolver (its encoder, its tasks) is built without running the text model
+    or fitting the classifier, and resolves texts as one built cold does."""
+    import torch
+
+    import lexpol.serving as serving
+    from lexpol.bundle import GatedPolicy, save_bundle
+    from lexpol.catalogue import load_catalogue
+    from lexpol.encoder import TextEncoder
+    from lexpol.experts import ScriptedExperts
+    from lexpol.models import GatingNetwork
+
+    tasks = ("door-lock-v3", "door-unlock-v3", "window-open-v3")
+    gate = GatingNetwork(768, len(tasks))
+    gate.fit_normalizer(torch.randn(4, 768))
+    bundle = save_bundle(GatedPolicy(ScriptedExperts(tasks), gate, "all-MiniLM-L6-v2+words",
+                                     tasks), tmp_path / "b")
+    assert serving.context_settings(bundle) == ("all-MiniLM-L6-v2+words", ",".join(tasks))
+    monkeypatch.setenv("LEXPOL_CACHE", str(tmp_path / "cache"))
+    lines = []
+    assert serving.warm_caches([bundle, bundle], progress=lines.append) == [
+        ("all-MiniLM-L6-v2+words", ",".join(tasks))]
+    assert len(lines) == 1 and "texts" in lines[0]
+
+    cold = serving.ContextResolver(TextEncoder("all-MiniLM-L6-v2+words", cache=False),
+                                   ",".join(tasks))
+    texts = [load_catalogue().task(name).training_texts[-1] for name in tasks]
+    cold_tasks = [cold.resolve(text).task for text in texts]
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("computed again")
+
+    monkeypatch.setattr(serving, "fit_softmax_regression", refuse)
+    monkeypatch.setattr(TextEncoder, "_encode_uncached", refuse)
+    warm = serving.ContextResolver(TextEncoder("all-MiniLM-L6-v2+words"), ",".join(tasks))
+    np.testing.assert_allclose(warm._classifier.w, cold._classifier.w)
+    # catalogue texts, which the warming embedded too
+    assert [warm.resolve(text).task for text in texts] == cold_tasks == list(tasks)

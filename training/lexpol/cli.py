@@ -212,6 +212,17 @@ def cmd_route(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_warm_cache(args: argparse.Namespace) -> int:
+    from lexpol.bundle import committed_bundles
+    from lexpol.encoder import cache_root
+    from lexpol.serving import warm_caches
+
+    bundles = args.bundles or committed_bundles()
+    print(f"warming {cache_root()} for {len(bundles)} bundles")
+    warm_caches(bundles, progress=lambda line: print(f"  {line}", flush=True))
+    return 0
+
+
 def cmd_bag(args: argparse.Namespace) -> int:
     from lexpol.bags import bag_info, repair
 
@@ -368,6 +379,13 @@ def build_parser() -> argparse.ArgumentParser:
                         "per-line success and the mean")
     e.add_argument("--report", help="write everything measured as JSON here")
     e.set_defaults(func=cmd_eval)
+
+    w = sub.add_parser("warm-cache", help="embed the catalogue's texts and fit the task "
+                                          "classifier each bundle is served with, so a graph "
+                                          "starts in seconds")
+    w.add_argument("bundles", nargs="*", metavar="BUNDLE",
+                   help="bundle directories or committed names (default: every committed one)")
+    w.set_defaults(func=cmd_warm_cache)
 
     b = sub.add_parser("bag", help="inspect or repair a recorded bag")
     b.add_argument("action", choices=["info", "repair"])

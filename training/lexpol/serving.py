@@ -7,17 +7,28 @@ the simulator's episodes are in :mod:`lexpol.episodes`.
 from __future__ import annotations
 
 import hashlib
+import time
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import torch
 
+from lexpol.bundle import read_manifest
 from lexpol.catalogue import load_catalogue
-from lexpol.encoder import TextEncoder, cache_root, check_task_text, save_to_cache
+from lexpol.encoder import (
+    DEFAULT_ENCODER,
+    TextEncoder,
+    cache_root,
+    check_task_text,
+    save_to_cache,
+    split_encoder_id,
+)
 from lexpol.models import fit_softmax_regression
 
-__all__ = ["RESOLUTIONS", "ContextResolver", "ResolvedContext", "TaskClassifier"]
+__all__ = ["DEFAULT_TASKS", "RESOLUTIONS", "ContextResolver", "ResolvedContext", "TaskClassifier",
+           "context_settings", "warm_caches"]
 
 
 @dataclass(frozen=True)
@@ -37,6 +48,8 @@ class ResolvedContext:
 
 
 RESOLUTIONS = ("classifier", "nearest")
+DEFAULT_TASKS = "MT10"
+"""The tasks a text resolves to when a bundle names none (the context node's default)."""
 # A pair text's weight in the resolver's fit, against 1 for a catalogue training text: chosen on
 # held-out sets A-K (0.25, 0.5 and 1 tried; 0.25 fewest misses), tested on L and M.
 PAIR_TEXT_WEIGHT = 0.25
@@ -150,3 +163,43 @@ def _fit_path(feats: np.ndarray, labels: np.ndarray, n_tasks: int, l2: float,
     for array in (feats, labels, weights):
         digest.update(b"-" if array is None else array.tobytes())
     return cache_root() / "classifiers" / f"{digest.hexdigest()}.npz"
+
+
+def context_settings(bundle: str | Path) -> tuple[str, str]:
+    """``(encoder, tasks)``: the encoder and the benchmark a context node serving ``bundle``
+    resolves texts with. The encoder is the bundle's when it is the default model with or
+    without feature suffixes (+goal, +words); a local model folder's id is not its path, so the
+    default model stands in. The tasks are the benchmark made of the bundle's tasks (TMAZE for
+    the T-maze's). Raises :class:`~lexpol.bundle.BundleError` when the manifest is unreadable."""
+    manifest = read_manifest(bundle)
+    tasks = tuple(manifest.get("tasks", ()))
+    if any(t.startswith("tmaze-") for t in tasks):
+        benchmark = "TMAZE"
+    else:
+        benchmark = load_catalogue().benchmark_of(tasks) if tasks else DEFAULT_TASKS
+    encoder = manifest.get("encoder", {}).get("id") or DEFAULT_ENCODER
+    if split_encoder_id(encoder)[0] != DEFAULT_ENCODER:
+        encoder = DEFAULT_ENCODER
+    return encoder, benchmark
+
+
+def warm_caches(bundles: Iterable[str | Path],
+                progress: Callable[[str], None] = print) -> list[tuple[str, str]]:
+    """Embed the catalogue's texts and fit the task classifier for each ``(encoder, tasks)`` the
+    ``bundles`` are served with, into the on-disk caches, so that a context node serving any of
+    them starts in seconds (MT50's ~10,000 texts take about a minute to embed on two cores).
+    Returns the settings warmed, each once."""
+    done: list[tuple[str, str]] = []
+    encoders: dict[str, TextEncoder] = {}
+    for bundle in bundles:
+        settings = context_settings(bundle)
+        if settings in done:
+            continue
+        encoder_id, tasks = settings
+        start = time.monotonic()
+        encoder = encoders.setdefault(encoder_id, TextEncoder(encoder_id))
+        resolver = ContextResolver(encoder, tasks)
+        progress(f"{encoder_id} x {tasks}: {len(resolver._index)} texts, "
+                 f"{time.monotonic() - start:.1f} s ({Path(bundle).name})")
+        done.append(settings)
+    return done

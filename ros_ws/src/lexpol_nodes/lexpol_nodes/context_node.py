@@ -17,7 +17,7 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from lexpol.encoder import DEFAULT_ENCODER, InvalidTaskTextError, TextEncoder
-from lexpol.serving import RESOLUTIONS, ContextResolver
+from lexpol.serving import DEFAULT_TASKS, RESOLUTIONS, ContextResolver
 from lexpol_nodes.params import declare
 from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_CONTEXT, TOPIC_TASK, deserialize_string
 from lexpol_nodes.runtime import run_node
@@ -31,8 +31,8 @@ class ContextNode(Node):
                           "phrasing, +words for the sentence-plus-words features (lexpol up "
                           "sets the bundle's)",
                           read_only=True)
-        tasks = declare(self, "tasks", "MT10", "benchmark or task names a text may resolve to",
-                        read_only=True)
+        tasks = declare(self, "tasks", DEFAULT_TASKS,
+                        "benchmark or task names a text may resolve to", read_only=True)
         resolution = declare(self, "resolution", "classifier",
                              "how a text picks its task: the classifier over the catalogue's "
                              "training texts, or the nearest training text",

@@ -61,27 +61,21 @@ def node_environment(node: str, realtime_priority: int | str, context_nice: int 
 
 
 def _context_parameters(bundle: str) -> dict:
-    """The context node's parameters that follow from the bundle's manifest: the benchmark its
-    texts resolve to (MT50, ...; MT10 is the node's default) and the encoder its gate reads (the
-    default model, or it with feature suffixes: +goal, +words). A bundle that cannot be read is
-    left to the gating node to refuse, by name."""
-    from lexpol.bundle import BundleError, read_manifest
-    from lexpol.catalogue import load_catalogue
-    from lexpol.encoder import DEFAULT_ENCODER, split_encoder_id
+    """The context node's parameters that follow from the bundle (those other than the node's
+    defaults): the encoder and the benchmark :func:`lexpol.serving.context_settings` gives. A
+    bundle that cannot be read is left to the gating node to refuse, by name."""
+    from lexpol.bundle import BundleError
+    from lexpol.encoder import DEFAULT_ENCODER
+    from lexpol.serving import DEFAULT_TASKS, context_settings
 
     try:
-        manifest = read_manifest(bundle)
+        encoder, tasks = context_settings(bundle)
     except BundleError:
         return {}
     params = {}
-    tasks = tuple(manifest.get("tasks", ()))
-    if tasks and not any(t.startswith("tmaze-") for t in tasks):
-        benchmark = load_catalogue().benchmark_of(tasks)
-        if benchmark != "MT10":
-            params["tasks"] = benchmark
-    encoder = manifest.get("encoder", {}).get("id")
-    # the default model with feature suffixes; a local model folder's id is not its path
-    if encoder and encoder != DEFAULT_ENCODER and split_encoder_id(encoder)[0] == DEFAULT_ENCODER:
+    if tasks != DEFAULT_TASKS:
+        params["tasks"] = tasks
+    if encoder != DEFAULT_ENCODER:
         params["encoder"] = encoder
     return params
 
