@@ -5,7 +5,9 @@ lockstep, the committed MT10 bundle). Prints, in one run:
    non-UTF-8 payloads), and their ratio (goal >= 0.5);
 2. the observation-to-action round trip during the storm as the simulator measures it (its
    once-a-second /diagnostics reports: the median of their p50s and p99s, and the worst p99);
-3. whether every node is still alive, and whether the last valid string is the context in force.
+3. whether every node is still alive, whether the last valid string is the context in force and
+   how long after the storm it took force, and how many contexts the storm's valid strings
+   became (the context node skips those superseded before their turn).
 Both figures come from the simulator's own reports: nothing but the storm's publisher and two
 light subscriptions (/diagnostics, the latched /task_context) joins the graph, so no observer
 takes a share of the two nodes' cores. ``--context-nice N`` and ``--realtime-priority N`` run the
@@ -28,6 +30,8 @@ use_private_domain()
 VALID = ["Open a drawer.", "Push the puck to a goal.", "Reach a goal position.",
          "Close the window.", "Press the button from the top.", "Insert a peg sideways."]
 BAD = [b"", b"   \t  ", b"x" * 50_000, b"\xff\xfeopen the drawer"]
+QUIET_S = 3.0
+"""No new context for this long after the storm: the context node has settled."""
 
 
 def main() -> int:
@@ -70,7 +74,7 @@ def main() -> int:
     node = probe.node
     lock = threading.Lock()
     reports: list[tuple[float, dict]] = []  # (time received, the simulator's loop figures)
-    contexts: list[TaskContext] = []
+    contexts: list[tuple[float, TaskContext]] = []  # (time received, the context)
 
     def on_diagnostics(m: DiagnosticArray) -> None:
         now = time.perf_counter()
@@ -78,7 +82,8 @@ def main() -> int:
             reports.extend((now, figures) for _, figures in loop_figures(m))
 
     node.create_subscription(DiagnosticArray, TOPIC_DIAGNOSTICS, on_diagnostics, STREAM)
-    node.create_subscription(TaskContext, TOPIC_CONTEXT, contexts.append, LATCHED)
+    node.create_subscription(TaskContext, TOPIC_CONTEXT,
+                             lambda m: contexts.append((time.perf_counter(), m)), LATCHED)
     pub = node.create_publisher(String, TOPIC_TASK, STREAM)
     probe.start()
 
@@ -111,12 +116,15 @@ def main() -> int:
             sent += 1
             time.sleep(max(0.0, t1 + sent / args.rate - time.perf_counter()))
         t2 = time.perf_counter()
-        # the context node works through what queued during the storm (a loaded machine needs
-        # more than the 2 s an idle one does); the last valid string must end up in force
-        while not (contexts and contexts[-1].text == last_valid) and \
-                time.perf_counter() - t2 < args.settle:
+        # the context node resolves what is left of the storm (the latest string only, or
+        # what queued); the last valid string must end up in force, and no context after it
+        # for QUIET_S (the same text recurs in the storm, so arriving is not enough)
+        while time.perf_counter() - t2 < args.settle and not (
+                contexts and contexts[-1][1].text == last_valid
+                and time.perf_counter() - contexts[-1][0] > QUIET_S):
             time.sleep(0.05)
-        settled = time.perf_counter() - t2
+        settled = max(0.0, contexts[-1][0] - t2) if contexts else float("nan")
+        resolved = sum(t > t1 for t, _ in contexts)
         t3 = t2 + settled
         # the loop serving again once the storm is over: --before seconds, and at least two of
         # the simulator's reports (a loaded machine delivers them late; no report is no figure)
@@ -129,7 +137,7 @@ def main() -> int:
         before, during = rate(window(t0, t1)), rate(storm)
         after = rate(recovered) if recovered else float("nan")
         alive = graph.alive()
-        last = contexts[-1].text if contexts else None
+        last = contexts[-1][1].text if contexts else None
     finally:
         probe.close()
         graph.stop()
@@ -146,7 +154,8 @@ def main() -> int:
               f"holds {sum(r['holds'] for r in storm):.0f}")
     print(f"nodes alive: {alive}")
     print(f"last context: {last!r}; the last valid string sent: {last_valid!r}; "
-          f"in force: {last == last_valid} ({settled:.1f} s after the storm)")
+          f"in force: {last == last_valid} ({settled:.1f} s after the storm); contexts "
+          f"published from the storm's {(sent + 1) // 2} valid strings: {resolved}")
     if not recovered:
         print(f"no loop report from the simulator in the {time.perf_counter() - t3:.1f} s after "
               f"the storm")

@@ -2,6 +2,7 @@
 
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -248,3 +249,44 @@ def test_warming_the_caches_serves_a_bundles_resolver_without_encoding_or_fittin
     np.testing.assert_allclose(warm._classifier.w, cold._classifier.w)
     # catalogue texts, which the warming embedded too
     assert [warm.resolve(text).task for text in texts] == cold_tasks == list(tasks)
+
+
+def test_a_latest_only_worker_handles_the_last_of_a_burst_and_names_what_it_skipped():
+    """Items submitted while one is handled collapse to the newest: a burst of 50 behind a slow
+    first item costs one more handling, that of the last item, which is told the 48 it
+    replaced in order; an item whose handling raises is reported and the worker goes on."""
+    import threading
+
+    from lexpol.serving import LatestOnlyWorker
+
+    release = threading.Event()
+    handled, errors = [], []
+
+    def handle(item, skipped):
+        if item == 0:
+            release.wait(10)
+        if item == "bad":
+            raise ValueError("bad item")
+        handled.append((item, skipped))
+
+    worker = LatestOnlyWorker(handle, errors.append)
+    try:
+        worker.submit(0)
+        deadline = time.monotonic() + 5
+        while not worker._busy and time.monotonic() < deadline:  # item 0 is being handled
+            time.sleep(0.01)
+        for i in range(1, 50):
+            worker.submit(i)
+        release.set()
+        assert worker.wait_idle(10)
+        assert handled == [(0, []), (49, list(range(1, 49)))]
+        worker.submit("bad")
+        worker.submit("bad")  # replaces the first if it is still waiting; raises either way
+        assert worker.wait_idle(10)
+        worker.submit(50)
+        assert worker.wait_idle(10)
+        assert handled[-1][0] == 50 and errors and all(str(e) == "bad item" for e in errors)
+    finally:
+        worker.close(5)
+    with pytest.raises(RuntimeError, match="closed"):
+        worker.submit(51)

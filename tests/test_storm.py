@@ -12,9 +12,9 @@ from conftest import ROOT
 
 
 def test_a_storm_of_good_and_bad_task_strings_keeps_the_graph_serving():
-    # --settle 60: the context node runs at nice 10 (so that it never starves the loop) and
-    # resolves every string the storm queued; beside another test worker's load it took over the
-    # default 15 s to reach the last one
+    # --settle 60: the context node runs at nice 10 (so that it never starves the loop); beside
+    # another test worker's load, resolving every queued string in order once took it 49 s to
+    # reach the last one (it now skips superseded strings, but a starved node is still slow)
     out = subprocess.run([sys.executable, str(ROOT / "scripts" / "bench_storm.py"), "--seconds",
                           "6", "--before", "3", "--settle", "60"], cwd=ROOT, capture_output=True,
                          text=True, timeout=300)

@@ -7,6 +7,7 @@ the simulator's episodes are in :mod:`lexpol.episodes`.
 from __future__ import annotations
 
 import hashlib
+import threading
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
@@ -28,7 +29,7 @@ from lexpol.encoder import (
 from lexpol.models import fit_softmax_regression
 
 __all__ = ["DEFAULT_TASKS", "RESOLUTIONS", "ContextResolver", "ResolvedContext", "TaskClassifier",
-           "context_settings", "warm_caches"]
+           "LatestOnlyWorker", "context_settings", "warm_caches"]
 
 
 @dataclass(frozen=True)
@@ -114,6 +115,68 @@ class ContextResolver:
         similarity = float(sims[self._owners == task].max())
         return ResolvedContext(clean, emb, self.tasks[task], similarity, confidence,
                                self.encoder.read_as(clean))
+
+
+class LatestOnlyWorker:
+    """Runs ``handle(item, skipped)`` on a thread of its own for the latest item submitted.
+
+    An item submitted while another is being handled waits; one submitted while an item is still
+    waiting replaces it, so a burst costs at most one handling after the current one and the last
+    item is always handled. ``skipped`` is the list of the items replaced since the last handling,
+    oldest first, for ``handle`` to report. An exception from ``handle`` goes to ``on_error`` and
+    the worker goes on with the next item.
+
+    :param handle: called with each item it reaches and the items it skipped for it.
+    :param on_error: called with an exception ``handle`` raised.
+    :param name: the thread's name.
+    """
+
+    def __init__(self, handle: Callable[[object, list], None],
+                 on_error: Callable[[BaseException], None], name: str = "latest-only") -> None:
+        self._handle, self._on_error = handle, on_error
+        self._cond = threading.Condition()
+        self._waiting: list = []  # the latest item last, those it replaced before it
+        self._busy = self._closed = False
+        self._thread = threading.Thread(target=self._run, name=name, daemon=True)
+        self._thread.start()
+
+    def submit(self, item: object) -> None:
+        with self._cond:
+            if self._closed:
+                raise RuntimeError("submit to a closed LatestOnlyWorker")
+            self._waiting.append(item)
+            self._cond.notify_all()
+
+    def wait_idle(self, timeout: float | None = None) -> bool:
+        """Block until nothing is waiting or being handled; False on timeout."""
+        with self._cond:
+            return self._cond.wait_for(lambda: not self._waiting and not self._busy, timeout)
+
+    def close(self, timeout: float | None = None) -> None:
+        """Stop after the item being handled (those waiting are dropped) and join the thread."""
+        with self._cond:
+            self._closed = True
+            self._waiting.clear()
+            self._cond.notify_all()
+        self._thread.join(timeout)
+
+    def _run(self) -> None:
+        while True:
+            with self._cond:
+                self._cond.wait_for(lambda: self._waiting or self._closed)
+                if self._closed:
+                    return
+                *skipped, item = self._waiting
+                self._waiting = []
+                self._busy = True
+            try:
+                self._handle(item, skipped)
+            except Exception as e:  # reported; the worker goes on with the next item
+                self._on_error(e)
+            finally:
+                with self._cond:
+                    self._busy = False
+                    self._cond.notify_all()
 
 
 class TaskClassifier:

@@ -9,15 +9,18 @@ Parameters: encoder (str, "all-MiniLM-L6-v2": encoder id or local model folder, 
             resolution (str, "classifier" or "nearest": how a text picks its task);
             all read-only
 A bad string (empty, whitespace, too long, not UTF-8) is rejected with a logged error and the
-last good context stays published.
+last good context stays published. Strings are checked as they arrive and resolved on a thread
+of the node's own, the latest first: one superseded by a newer string before its turn is not
+resolved (the next context's log line names it), so a burst of strings settles on the last one
+after one resolution.
 """
 
 from lexpol_msgs.msg import TaskContext
 from rclpy.node import Node
 from std_msgs.msg import String
 
-from lexpol.encoder import DEFAULT_ENCODER, InvalidTaskTextError, TextEncoder
-from lexpol.serving import DEFAULT_TASKS, RESOLUTIONS, ContextResolver
+from lexpol.encoder import DEFAULT_ENCODER, InvalidTaskTextError, TextEncoder, check_task_text
+from lexpol.serving import DEFAULT_TASKS, RESOLUTIONS, ContextResolver, LatestOnlyWorker
 from lexpol_nodes.params import declare
 from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_CONTEXT, TOPIC_TASK, deserialize_string
 from lexpol_nodes.runtime import run_node
@@ -40,18 +43,23 @@ class ContextNode(Node):
         self.resolver = ContextResolver(TextEncoder(encoder), tasks, resolution)
         self.revision = 0
         self.pub = self.create_publisher(TaskContext, TOPIC_CONTEXT, LATCHED)
+        self.worker = LatestOnlyWorker(self.publish_context, self.on_resolve_error,
+                                       name="context-resolver")
         # raw=True: the bytes arrive undecoded, so non-UTF-8 text is rejected here, not crashed on
         self.create_subscription(String, TOPIC_TASK, self.on_text, STREAM, raw=True)
         self.get_logger().info(f"ready: encoder {self.resolver.encoder.encoder_id}, "
                                f"resolving to {len(self.resolver.tasks)} tasks")
 
     def on_text(self, raw: bytes) -> None:
-        text = deserialize_string(raw)
         try:
-            ctx = self.resolver.resolve(text)
+            text = check_task_text(deserialize_string(raw))
         except InvalidTaskTextError as e:
             self.get_logger().error(f"rejected task description: {e}; keeping the last context")
             return
+        self.worker.submit(text)
+
+    def publish_context(self, text: str, skipped: list[str]) -> None:
+        ctx = self.resolver.resolve(text)
         self.revision += 1
         msg = TaskContext(text=ctx.text, encoder_id=self.resolver.encoder.encoder_id,
                           embedding=ctx.embedding.tolist(), resolved_task=ctx.task,
@@ -59,9 +67,19 @@ class ContextNode(Node):
         msg.header.stamp = self.get_clock().now().to_msg()
         self.pub.publish(msg)
         read_as = f" read as {ctx.read_as!r}" if ctx.read_as != ctx.text else ""
+        superseded = (f"; superseded before resolving: {', '.join(map(repr, skipped))}"
+                      if skipped else "")
         self.get_logger().info(f"context {self.revision}: {ctx.text!r}{read_as} -> {ctx.task} "
                                f"(confidence {ctx.confidence:.2f}, similarity "
-                               f"{ctx.similarity:.2f})")
+                               f"{ctx.similarity:.2f}){superseded}")
+
+    def on_resolve_error(self, error: BaseException) -> None:
+        self.get_logger().error(f"resolving a task description failed: {error!r}; keeping the "
+                                f"last context")
+
+    def destroy_node(self) -> None:
+        self.worker.close(timeout=5.0)
+        super().destroy_node()
 
 
 def main(args=None) -> None:
