@@ -129,6 +129,13 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("press the coffee button, neither pulling nor pushing the cup", "press the coffee button"),
     ("press the handle down from the front rather than from the side",
      "press the handle down from the front"),
+    # both sides of an opposite pair named, one after a goal cue: the other is the start
+    ("lock = unlocked; want = locked", "lock want locked"),
+    ("drawer status: shut | target: open", "drawer status target open"),
+    ("faucet on for now, wanted off", "faucet for now wanted off"),
+    ("The handle sticks up in front of the robot; I want it pushed down.",
+     "the handle sticks in front of the robot i want it pushed down"),
+    ("now: handle down / goal: handle up", "now handle goal handle up"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -170,6 +177,13 @@ def test_the_start_state_is_dropped(text, goal):
     "push the puck to the goal without lifting it",    # "without" a verb says how
     "No, the other way.",                              # a correction only: nothing would be left
     "Last try you bumped the wall. Go around it to the goal.",  # a wrong contact: the wall is there
+    # both sides of an opposite pair, neither or both after a goal cue; a particle before a
+    # determiner is a preposition; "end up" names no state
+    "pick up the nut and put it down on the peg",
+    "Lift the puck off the table and set it on the target.",
+    "The handle should end up pushed all the way down.",
+    "I want the top button pressed down, even though a wall stands in the way of it.",
+    "the lever shouldn't be down; lift it up",        # a negated cue says where it is now
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

@@ -452,6 +452,44 @@ _START_LABEL = re.compile(
 postcondition: ...", "*was: ball on the table* / want: ...")."""
 
 
+_OPPOSITE_SIDES = (({"open", "opened"}, {"closed", "shut"}), ({"on"}, {"off"}),
+                   ({"locked"}, {"unlocked"}), ({"up", "raised"}, {"down", "lowered"}))
+"""The two sides of each pair of opposite states (not "top" and "bottom": "the *top* button")."""
+_GOAL_CUES = frozenset("want wanted wants need needs needed target goal desired aim should be "
+                       "after finally expected outcome result".split())
+_PHRASAL_UP = frozenset("end ends ended ending pick picks picked picking".split())
+"""Words that put a state named right after them (within three words) as the goal: "drawer
+currently shut, *wanted* slid open", "handle: down now; *needs to be*: up"."""
+
+
+def _cues(before: list[str]) -> bool:
+    """Whether the words ``before`` a state put it as the goal: a goal cue, and no negation
+    ("the handle *shouldn't be* raised" says where it is)."""
+    return any(w in _GOAL_CUES for w in before) and not any(
+        w in _NEGATORS or w.endswith("n't") for w in before)
+
+
+def _less_uncued_opposite(words: list[str]) -> list[str]:
+    """``words`` less the start side of an opposite pair they name both sides of, where only the
+    other side follows a goal cue (:data:`_GOAL_CUES`): "window status open target closed" ->
+    "window status target closed". Both sides cued, or neither: unchanged. A particle before a
+    determiner is a preposition ("*on* the target"), and "end up" or "pick up" names no state."""
+    def states(side: set[str]) -> list[int]:
+        return [i for i, w in enumerate(words) if w in side
+                and (i + 1 == len(words) or words[i + 1] not in _DETERMINERS)
+                and not (w == "up" and i and words[i - 1] in _PHRASAL_UP)]
+
+    drop: set[int] = set()
+    for sides in _OPPOSITE_SIDES:
+        found = [states(side) for side in sides]
+        if not all(found):
+            continue
+        cued = [any(_cues(words[max(0, i - 3):i]) for i in side) for side in found]
+        if cued[0] != cued[1]:
+            drop |= set(found[1 if cued[0] else 0])
+    return [w for i, w in enumerate(words) if i not in drop]
+
+
 def _things_only(text: str) -> str:
     """``text`` less its state words and degrees (punctuation around a word aside)."""
     return " ".join(w for w in text.split()
@@ -463,7 +501,8 @@ def _less_start_of_change(text: str) -> str:
     clause go with the arrow; its thing stays: "drawer closed -> open" -> "drawer open"), as
     "from A to B" ("slide it from open to closed" -> "slide it to closed") or as a labelled note
     ("precondition: peg plugged in; postcondition: ..." -> "peg; postcondition: ...")."""
-    text = _START_LABEL.sub(lambda m: _things_only(m[1]) + " ", _FROM_STATE.sub("", text))
+    text = _START_LABEL.sub(lambda m: _things_only(m[1]) + " ",
+                            _FROM_STATE.sub("", text))
     while (arrow := _ARROW.search(text)) is not None:
         before, after = text[:arrow.start()], text[arrow.end():]
         cut = max((m.end() for m in _CLAUSE_BREAK.finditer(before)), default=0)
@@ -539,7 +578,8 @@ def goal_phrasing(text: str) -> str:
         else:
             subject = state.subject
             places.append(state.place)
-    out = [w for words in kept for w in _drop_state_modifiers(words, subject)]
+    out = _less_uncued_opposite([w for words in kept
+                                 for w in _drop_state_modifiers(words, subject)])
     if all(w in _FUNCTION_WORDS for w in out):
         return text  # nothing of what it asks would be left
     for place in places:
