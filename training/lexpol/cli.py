@@ -424,6 +424,8 @@ def main(argv: list[str] | None = None) -> int:
     from lexpol.encoder import InvalidTaskTextError
 
     argv = sys.argv[1:] if argv is None else argv
+    if hasattr(sys.stdout, "reconfigure"):  # progress lines reach a log file or pipe as printed
+        sys.stdout.reconfigure(line_buffering=True)
     if argv and argv[0] in ROS_COMMANDS and not _plugins():
         print(f"lexpol {argv[0]}: {NO_ROS_HINT}", file=sys.stderr)
         return 2
