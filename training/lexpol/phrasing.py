@@ -56,7 +56,10 @@ door open anymore" -> "I want the door closed", "*no more* (or *enough of*) door
 the machine" names the mug and the machine), and one spelling for a word spelt several ways
 ("anticlockwise", "counterclockwise" -> "counter-clockwise": a subword encoder reads "anti" "clock"
 "wise" as close to "clockwise", the opposite). When a state holds ("*right now*", "*at the
-moment*", "yet") is a degree of it, like "already".
+moment*", "yet") is a degree of it, like "already". Last, a phrasing that still names both sides
+of an opposite pair (open and shut, on and off, locked and unlocked, up and down) where only one
+side comes right after a goal cue ("window status open, *target* closed", "handle: down now;
+*needs to be*: up") loses the other side: that is where things start.
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
