@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 
-from lexpol.catalogue import load_catalogue, load_heldout, read_task_texts
+from lexpol.catalogue import load_catalogue, load_heldout, task_texts
 from lexpol.encoder import DEFAULT_ENCODER, WORDS_SUFFIX, TextEncoder
 from lexpol.serving import RESOLUTIONS, ContextResolver
 
@@ -17,8 +17,8 @@ from lexpol.serving import RESOLUTIONS, ContextResolver
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("benchmark", nargs="?", default="MT50")
-    p.add_argument("--texts", metavar="TSV", help="task<TAB>text lines instead of the catalogue's "
-                   "held-out phrasings")
+    p.add_argument("--texts", metavar="TSV|SET", help="task<TAB>text lines, or a held-out set's "
+                   "name (AD, ...), instead of set A")
     p.add_argument("--encoder", default=DEFAULT_ENCODER, help=f"encoder id (default "
                    f"{DEFAULT_ENCODER}; {DEFAULT_ENCODER}{WORDS_SUFFIX} adds the word features)")
     args = p.parse_args()
@@ -28,7 +28,7 @@ def main() -> None:
     for resolution in RESOLUTIONS:
         resolver = ContextResolver(encoder, args.benchmark, resolution)
         if args.texts:
-            pairs = read_task_texts(args.texts, tasks)
+            pairs = task_texts(args.texts, tasks)
         else:
             pairs = [(t, text) for t, texts in load_heldout().items() if t in tasks
                      for text in texts]

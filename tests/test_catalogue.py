@@ -90,3 +90,21 @@ def test_demo_texts_default_to_the_description():
     assert cat.task("drawer-close-v3").demo_text == "please push the drawer shut"
     assert cat.task("reach-v3").demo_text == cat.task("reach-v3").description
 
+
+
+def test_task_texts_reads_a_held_out_set_by_name_or_a_file(tmp_path, mt10):
+    """`lexpol eval --texts` takes a committed held-out set's name (its lines for the bundle's
+    tasks) or a task<TAB>text file; anything else is refused by name."""
+    from lexpol.catalogue import TaskTextsError, load_heldout_sets, task_texts
+
+    ak = task_texts("ak", mt10)
+    assert ak == [(t, x) for t, x in load_heldout_sets()["AK"] if t in mt10]
+    assert {t for t, _ in ak} == set(mt10) and len(ak) == 6 * len(mt10)
+    assert len(task_texts("AK")) == 300
+    path = tmp_path / "mine.tsv"
+    path.write_text("reach-v3\tgo to the goal\n")
+    assert task_texts(path, mt10) == [("reach-v3", "go to the goal")]
+    with pytest.raises(TaskTextsError, match=r"nor a held-out set \(A, AD"):
+        task_texts(tmp_path / "missing.tsv")
+    with pytest.raises(TaskTextsError, match="no line for these tasks"):
+        task_texts("AK", ("tmaze-blue",))

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from lexpol.bundle import BundleError, GatedPolicy, load_bundle
-from lexpol.catalogue import load_catalogue, load_heldout, read_task_texts
+from lexpol.catalogue import load_catalogue, load_heldout, task_texts
 from lexpol.encoder import TextEncoder
 from lexpol.envs import make_vector_env, rewind, rewind_point, vector_task_names
 from lexpol.evaluation import evaluate, mean_stderr
@@ -161,7 +161,7 @@ def evaluate_texts(path: str | Path, texts: str | Path, seeds: Sequence[int] = (
     policy, encoder = load_served(path)
     catalogue = load_catalogue()
     tasks = policy.tasks
-    pairs = read_task_texts(texts, tasks)
+    pairs = task_texts(texts, tasks)
     by_task: dict[str, list[int]] = {t: [] for t in tasks}
     for i, (task, _) in enumerate(pairs):
         by_task[task].append(i)

@@ -165,6 +165,23 @@ def load_heldout_sets() -> dict[str, tuple[tuple[str, str], ...]]:
     return sets
 
 
+def task_texts(source: str | Path, tasks: tuple[str, ...] | None = None
+               ) -> list[tuple[str, str]]:
+    """``(task, text)`` pairs of the held-out set named ``source`` (A, AD, ... as
+    :func:`load_heldout_sets` names them; its lines for ``tasks``, default all) or else of the
+    ``task<TAB>text`` file ``source`` (:func:`read_task_texts`)."""
+    sets = load_heldout_sets()
+    name = str(source).upper()
+    if name in sets and not Path(source).exists():
+        pairs = [(t, x) for t, x in sets[name] if tasks is None or t in tasks]
+        if not pairs:
+            raise TaskTextsError(f"held-out set {name} has no line for these tasks")
+        return pairs
+    if not Path(source).is_file():
+        raise TaskTextsError(f"{source}: no such file, nor a held-out set ({', '.join(sets)})")
+    return read_task_texts(source, tasks)
+
+
 def known_texts(except_sets: tuple[str, ...] = ()) -> tuple[str, ...]:
     """Every text the packaged data holds: each task's training texts, the pair texts and every
     held-out line (but those of the sets named in ``except_sets``), for checking that a new text

@@ -374,9 +374,10 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--ceiling", action="store_true",
                    help="also each task with its own expert alone (scripted experts): what a "
                         "perfect gate gets, and the gate's share of it")
-    e.add_argument("--texts", metavar="TSV",
-                   help="drive each task with the texts of this file (lines task<TAB>text); "
-                        "per-line success and the mean")
+    e.add_argument("--texts", metavar="TSV|SET",
+                   help="drive each task with the texts of this file (lines task<TAB>text) or of "
+                        "the held-out set of this name (A, AD, ...); per-line success and the "
+                        "mean")
     e.add_argument("--report", help="write everything measured as JSON here")
     e.set_defaults(func=cmd_eval)
 
