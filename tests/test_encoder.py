@@ -123,3 +123,23 @@ def test_goal_features_encode_the_goal_phrasing(tmp_path):
     assert sentence.dim == 384
     np.testing.assert_array_equal(sentence.encode("close the pulled-out drawer"),
                                   TextEncoder(cache=cache).encode("close the drawer"))
+
+
+def test_a_long_list_of_texts_is_also_kept_as_one_file(tmp_path, monkeypatch):
+    """Encoding LIST_CACHE_MIN texts or more keeps them as one file besides one per text: the
+    same list again is read from it alone, the same vectors, and a changed list is not."""
+    from lexpol.encoder import LIST_CACHE_MIN
+
+    cache = EmbeddingCache(tmp_path)
+    enc = TextEncoder(cache=cache)
+    texts = [f"move the block {i} steps to the left" for i in range(LIST_CACHE_MIN)]
+    first = enc.encode(texts)
+    assert len(list((tmp_path / "lists").glob("*.npy"))) == 1
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("read one by one")
+
+    monkeypatch.setattr(EmbeddingCache, "get", refuse)
+    np.testing.assert_array_equal(enc.encode(texts), first)
+    with pytest.raises(AssertionError, match="one by one"):
+        enc.encode(texts[1:] + texts[:1])   # another list: another file

@@ -139,6 +139,10 @@ def save_to_cache(path: Path, save: Callable[[BinaryIO], None]) -> None:
     tmp.replace(path)
 
 
+LIST_CACHE_MIN = 256
+"""Texts encoded at once from which the list is also cached as one file."""
+
+
 class EmbeddingCache:
     """On-disk cache of embeddings, one ``.npy`` file per (model, text) key."""
 
@@ -161,6 +165,23 @@ class EmbeddingCache:
 
     def put(self, model_key: str, text: str, vector: np.ndarray) -> None:
         save_to_cache(self._path(model_key, text), lambda f: np.save(f, vector))
+
+    def _list_path(self, model_key: str, texts: Sequence[str]) -> Path:
+        digest = hashlib.sha256("\0".join([model_key, str(len(texts)), *texts]).encode())
+        return self.root / "lists" / f"{digest.hexdigest()}.npy"
+
+    def get_many(self, model_key: str, texts: Sequence[str]) -> np.ndarray | None:
+        """The vectors of ``texts`` in order, kept as one file by :meth:`put_many`, else None."""
+        path = self._list_path(model_key, texts)
+        if path.is_file():
+            vectors = np.load(path)
+            if len(vectors) == len(texts):
+                self.hits += len(texts)
+                return vectors
+        return None
+
+    def put_many(self, model_key: str, texts: Sequence[str], vectors: np.ndarray) -> None:
+        save_to_cache(self._list_path(model_key, texts), lambda f: np.save(f, vectors))
 
 
 class TextEncoder:
@@ -250,7 +271,18 @@ class TextEncoder:
         return out[0] if single else out
 
     def _sentences(self, items: list[str]) -> np.ndarray:
-        """The model's pooled embedding of each text ``(n, hidden)``, through the cache."""
+        """The model's pooled embedding of each text ``(n, hidden)``, through the cache. A list of
+        :data:`LIST_CACHE_MIN` texts or more is also kept as one file: a context node's start
+        reads MT50's ~10k catalogue texts at once, and one file reads far faster than 10k."""
+        if self.cache and len(items) >= LIST_CACHE_MIN:
+            kept = self.cache.get_many(self._cache_key, items)
+            if kept is None:
+                kept = self._sentences_one_by_one(items)
+                self.cache.put_many(self._cache_key, items, kept)
+            return kept
+        return self._sentences_one_by_one(items)
+
+    def _sentences_one_by_one(self, items: list[str]) -> np.ndarray:
         out: list[np.ndarray | None] = [None] * len(items)
         todo: list[int] = []
         for i, text in enumerate(items):
