@@ -136,6 +136,9 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("The handle sticks up in front of the robot; I want it pushed down.",
      "the handle sticks in front of the robot i want it pushed down"),
     ("now: handle down / goal: handle up", "now handle goal handle up"),
+    # a cue marks the last state of the pair right after it, in its clause
+    ("Expected: open drawer pushed shut. Actual: it stays open.",
+     "expected drawer pushed shut actual it stays"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal

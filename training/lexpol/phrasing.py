@@ -472,10 +472,13 @@ def _cues(before: list[str]) -> bool:
         w in _NEGATORS or w.endswith("n't") for w in before)
 
 
-def _less_uncued_opposite(words: list[str]) -> list[str]:
+def _less_uncued_opposite(words: list[str], clause: list[int]) -> list[str]:
     """``words`` less the start side of an opposite pair they name both sides of, where only the
     other side follows a goal cue (:data:`_GOAL_CUES`): "window status open target closed" ->
-    "window status target closed". Both sides cued, or neither: unchanged. A particle before a
+    "window status target closed". A cue marks the last state of the pair within three words of
+    the first it precedes, in its clause (``clause``: each word's clause number; "expected: open
+    window slid *shut*"). Both sides cued, or neither:
+    unchanged. A particle before a
     determiner is a preposition ("*on* the target"), and "end up" or "pick up" names no state."""
     def states(side: set[str]) -> list[int]:
         return [i for i, w in enumerate(words) if w in side
@@ -487,7 +490,13 @@ def _less_uncued_opposite(words: list[str]) -> list[str]:
         found = [states(side) for side in sides]
         if not all(found):
             continue
-        cued = [any(_cues(words[max(0, i - 3):i]) for i in side) for side in found]
+        cued = [False, False]
+        at = sorted((i, k) for k, side in enumerate(found) for i in side)
+        for i, k in at:
+            if _cues(words[max(0, i - 3):i]):  # binds to the last state of the pair it begins
+                later = [kj for j, kj in at  # "expected: open window slid shut"
+                         if i < j <= i + 3 and clause[j] == clause[i]]
+                cued[later[-1] if later else k] = True
         if cued[0] != cued[1]:
             drop |= set(found[1 if cued[0] else 0])
     return [w for i, w in enumerate(words) if i not in drop]
@@ -581,8 +590,9 @@ def goal_phrasing(text: str) -> str:
         else:
             subject = state.subject
             places.append(state.place)
-    out = _less_uncued_opposite([w for words in kept
-                                 for w in _drop_state_modifiers(words, subject)])
+    kept = [_drop_state_modifiers(words, subject) for words in kept]
+    out = _less_uncued_opposite([w for words in kept for w in words],
+                                [n for n, words in enumerate(kept) for _ in words])
     if all(w in _FUNCTION_WORDS for w in out):
         return text  # nothing of what it asks would be left
     for place in places:
