@@ -219,7 +219,7 @@ def cmd_warm_cache(args: argparse.Namespace) -> int:
 
     bundles = args.bundles or committed_bundles()
     print(f"warming {cache_root()} for {len(bundles)} bundles")
-    warm_caches(bundles, progress=lambda line: print(f"  {line}", flush=True))
+    warm_caches(bundles, progress=lambda line: print(f"  {line}"))
     return 0
 
 

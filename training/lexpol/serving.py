@@ -260,7 +260,9 @@ def warm_caches(bundles: Iterable[str | Path],
             continue
         encoder_id, tasks = settings
         start = time.monotonic()
-        encoder = encoders.setdefault(encoder_id, TextEncoder(encoder_id))
+        if encoder_id not in encoders:  # one model load per encoder, not per setting
+            encoders[encoder_id] = TextEncoder(encoder_id)
+        encoder = encoders[encoder_id]
         resolver = ContextResolver(encoder, tasks)
         progress(f"{encoder_id} x {tasks}: {len(resolver._index)} texts, "
                  f"{time.monotonic() - start:.1f} s ({Path(bundle).name})")
