@@ -460,9 +460,10 @@ _OPPOSITE_SIDES = (({"open", "opened"}, {"closed", "shut"}), ({"on"}, {"off"}),
 """The two sides of each pair of opposite states (not "top" and "bottom": "the *top* button")."""
 _GOAL_CUES = frozenset("want wanted wants need needs needed target goal desired aim should be "
                        "after finally expected outcome result".split())
-_PHRASAL_UP = frozenset("end ends ended ending pick picks picked picking".split())
 """Words that put a state named right after them (within three words) as the goal: "drawer
 currently shut, *wanted* slid open", "handle: down now; *needs to be*: up"."""
+_PHRASAL_UP = frozenset("end ends ended ending pick picks picked picking".split())
+"""Words before "up" that make it part of a verb, not a state ("end up", "pick up")."""
 
 
 def _cues(before: list[str]) -> bool:
@@ -477,9 +478,8 @@ def _less_uncued_opposite(words: list[str], clause: list[int]) -> list[str]:
     other side follows a goal cue (:data:`_GOAL_CUES`): "window status open target closed" ->
     "window status target closed". A cue marks the last state of the pair within three words of
     the first it precedes, in its clause (``clause``: each word's clause number; "expected: open
-    window slid *shut*"). Both sides cued, or neither:
-    unchanged. A particle before a
-    determiner is a preposition ("*on* the target"), and "end up" or "pick up" names no state."""
+    window slid *shut*"). Both sides cued, or neither: unchanged. A particle before a determiner
+    is a preposition ("*on* the target"), and "end up" or "pick up" names no state."""
     def states(side: set[str]) -> list[int]:
         return [i for i, w in enumerate(words) if w in side
                 and (i + 1 == len(words) or words[i + 1] not in _DETERMINERS)
@@ -513,8 +513,7 @@ def _less_start_of_change(text: str) -> str:
     clause go with the arrow; its thing stays: "drawer closed -> open" -> "drawer open"), as
     "from A to B" ("slide it from open to closed" -> "slide it to closed") or as a labelled note
     ("precondition: peg plugged in; postcondition: ..." -> "peg; postcondition: ...")."""
-    text = _START_LABEL.sub(lambda m: _things_only(m[1]) + " ",
-                            _FROM_STATE.sub("", text))
+    text = _START_LABEL.sub(lambda m: _things_only(m[1]) + " ", _FROM_STATE.sub("", text))
     while (arrow := _ARROW.search(text)) is not None:
         before, after = text[:arrow.start()], text[arrow.end():]
         cut = max((m.end() for m in _CLAUSE_BREAK.finditer(before)), default=0)
