@@ -40,7 +40,8 @@ def test_heldout_phrasings_are_never_training_texts():
     cat = load_catalogue()
     mt50 = cat.benchmark("MT50")
     sets = load_heldout_sets()
-    assert list(sets) == ["A", "AD", "AE", "AF", "AG", "AH", "AI", "AJ", "AK", "AL", "AM", "AN", "AO"]
+    assert list(sets) == ["A", "AD", "AE", "AF", "AG", "AH", "AI", "AJ", "AK", "AL", "AM", "AN",
+                          "AO"]
     seen = {text_key(t) for task in cat.tasks.values() for t in task.training_texts}
     seen |= {text_key(t) for _, t in cat.pair_texts(tuple(cat.tasks))}
     for name, pairs in sets.items():

@@ -135,16 +135,44 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("faucet on for now, wanted off", "faucet for now wanted off"),
     ("The handle sticks up in front of the robot; I want it pushed down.",
      "the handle sticks in front of the robot i want it pushed down"),
-    ("now: handle down / goal: handle up", "now handle goal handle up"),
+    ("now: handle down / goal: handle up", "handle goal handle up"),
     # a cue marks the last state of the pair right after it, in its clause
     ("Expected: open drawer pushed shut. Actual: it stays open.",
-     "expected drawer pushed shut actual it stays"),
+     "expected drawer pushed shut"),
+    # a bug report's "Actual:" is what went wrong, up to the next label
+    ("Expected: door shut. Actual: the arm swung it open.", "expected door shut"),
+    ("Expected: lock turned. Actual: lock untouched. Note: front door.",
+     "expected lock turned note front door"),
+    # when to stop is the goal
+    ("Turn the tap counter-clockwise and stop when the water is on.",
+     "turn the tap counter-clockwise and until the water is on"),
+    # a negated place is the place left
+    ("Check that the nut is not on the peg anymore.", "check that the nut is off the peg anymore"),
+    # "it" in a state clause that is not the last, or is still so
+    ("No, it's still shut; slide the window open.", "slide the window open"),
+    # "and I ..." begins a clause of its own
+    ("The water's on and I want it off; turn the handle.", "i want the water off turn the handle"),
+    # a goal of motion after "so"
+    ("Slide the plate sideways so it exits the cabinet.",
+     "slide the plate sideways out of the cabinet"),
+    # a posture with a state, as a clause of its own
+    ("There's a lever beside the arm, resting down. Lift it.",
+     "there's a lever beside the arm lift it"),
+    # a state's place comes in before the opposite pair is read: a cue does not reach into it
+    ("The lock is in the locked position, and it should end unlocked.",
+     "the lock should end unlocked the position"),
+    ("The drawer is shut tight; pull it out.", "pull the drawer out"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
 
 
 @pytest.mark.parametrize("text", [
+    "Turn the lock clockwise, done, it's locked.",  # the last clause: where it ends
+    "Rotate the handle until it reaches the open position.",  # a state reached is the goal
+    "Ticket: the window won't open.",  # a complaint: what it should do
+    "Drawer out. Now: push it in.",  # "now:" with no goal's label after it
+    "Take the nut and you put it on the peg.",
     "Open the drawer.",                                # nothing to drop: unchanged to the character
     "turn the lock to the locked position",            # after a preposition it is the goal
     "the button is behind a wall: press it from above",  # where a thing is names the task

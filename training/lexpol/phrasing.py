@@ -59,7 +59,17 @@ the machine" names the mug and the machine), and one spelling for a word spelt s
 moment*", "yet") is a degree of it, like "already". Last, a phrasing that still names both sides
 of an opposite pair (open and shut, on and off, locked and unlocked, up and down) where only one
 side comes right after a goal cue ("window status open, *target* closed", "handle: down now;
-*needs to be*: up") loses the other side: that is where things start.
+*needs to be*: up") loses the other side: that is where things start; a state clause's place is
+put in before that, as a clause of its own.
+
+A bug report's account of what happened ("Expected: handle pressed down. *Actual: arm lifts the
+handle up.*") goes up to the next label, as does what a "now:" label names where a goal's label
+follows ("handle *now: bottom*, after: top"). When to stop is the goal ("finally *stop when* it's
+open" -> "until it's open"), as is a state reached ("until it *reaches* the closed position") or
+a place a thing is not to be at ("the nut *is no longer on* the peg" -> "*is off* the peg"). "It"
+may be a state clause's subject where a clause follows or the state still holds ("the drawer
+never budged, *it's still closed*"; "twist it clockwise, done, *it's locked*" is where it ends),
+and "and I" begins a clause ("the tap's off *and I* need water").
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
@@ -87,9 +97,15 @@ _RELATIVE_COPULAS = frozenset("that's which's".split())
 _PREPOSITIONS = frozenset("to into toward towards onto in at on from of for over under with by "
                           "until till".split())
 _DEGREE = frozenset("already still yet fully partly partially now currently wide halfway half "
-                    "completely and but".split())
+                    "completely tight tightly snug snugly deep and but".split())
 """Words a state predicate may carry besides state words ("is already wide open", "is shut but
 unlocked"; "all the way" too, but "in the way" says where a thing is)."""
+_PRESENT = frozenset("still already now currently yet".split())
+"""Words that put a state at the start: a last clause "it's locked" is where the motion ends,
+"it's still locked" where it starts."""
+_ARRIVALS = frozenset("reach reaches reached reaching hits meets".split())
+"""Verbs of arriving at a state, which after them names the goal, as after a preposition ("until
+it *reaches* the closed position")."""
 _PLACE_PARTICLES = frozenset("off on in out".split())
 """State words that may take a place ("the nut is off the peg", "the peg is out of its hole")."""
 _STATE_PLACES = frozenset("over into onto under around inside".split())
@@ -108,7 +124,8 @@ _JOINS_CLAUSES = frozenset("so until till unless".split()) | {"should", "must", 
 """Words in what comes before a copula that make it no state clause's subject."""
 
 _GOAL_OF_MOTION = {"leaves": ["out", "of"], "exits": ["out", "of"], "enters": ["into"],
-                   "left": ["out", "of"], "exited": ["out", "of"], "entered": ["into"]}
+                   "left": ["out", "of"], "exited": ["out", "of"], "entered": ["into"],
+                   "emerges": ["out"], "emerged": ["out"]}
 """A goal clause's verb of motion, and the preposition that says the same ("until it *leaves* the
 cabinet" -> "*out of* the cabinet"; "until it *has left* ...": an auxiliary before it goes too)."""
 _AUXILIARIES = frozenset("has have had is was".split())
@@ -120,9 +137,23 @@ _TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|fo
 _STATES = "locked|unlocked|open|closed|shut|on|off|out|in"
 _NEGATED_STATE = re.compile(
     r"\b(?:(is|are|should|must|will)(?:n't| not| no longer)( be| stay| remain)?|(won't|wont)"
-    r"( be| stay| remain)?|no longer|not) "
+    r"( be)|no longer|not) "
     rf"((?:lying |sitting |standing |sticking |hanging |left )?)({_STATES})\b"
     r"(?! (?:the|a|an|its|of|my|your|this|that)\b)")
+_NEGATED_PLACE = re.compile(
+    r"\b(is|are|should be|must be|will be)(?:n't| not| no longer) (on|in)\b(?= (?:the|a|an|its|my|"
+    r"your|this|that)\b)")
+"""A place a thing is said not to be at ("make sure the nut *is no longer on* the peg"): off it
+("is off the peg"), or out of it."""
+
+
+def _opposite_place(match: re.Match) -> str:
+    return f"{match[1]} {'off' if match[2] == 'on' else 'out of'}"
+
+
+_STOP_WHEN = re.compile(r"\bstop(?:ping)? (?:when|once|as soon as)\b")
+"""A motion's end said as when to stop ("finally *stop when* it's open"): "until"; "stop" alone
+reads as turning a thing off."""
 _OPPOSITE_STATE = {"locked": "unlocked", "unlocked": "locked", "open": "closed",
                    "closed": "open", "shut": "open", "on": "off", "off": "on", "out": "in",
                    "in": "out", "up": "down", "down": "up"}
@@ -250,7 +281,7 @@ def _acts_on(compared: re.Match, words: list[str]) -> bool:
     return bool(after) and _is_gerund(after[0])
 
 
-_CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b)\s*")
+_CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b|\band\b(?= (?:i|we|i'd|i'm)\b))\s*")
 _WORD = re.compile(r"[a-z']+(?:-[a-z']+)*")
 
 
@@ -327,6 +358,8 @@ def _state_clause(words: list[str]) -> _StateClause | None:
         return None
     if not words:  # a clause of a time phrase only ("drawer out, now")
         return None
+    if words[0] in _POSTURES and _is_state_predicate(words):
+        return _StateClause([], [], False)  # "there's a handle facing the robot, *resting down*"
     bare = words[0] not in _DETERMINERS  # a subject of one word: "water's off", "tap is on"
     if len(words) < (2 if bare else 3):
         return None
@@ -347,9 +380,11 @@ def _state_clause(words: list[str]) -> _StateClause | None:
         if set(subject) & _JOINS_CLAUSES:
             return None  # the copula's clause is the goal of another ("turn the lock *so* the
             # door is unlocked"), or its verb comes first ("the lock should be turned ... *so*")
-        if bare:
-            if len(subject) > 1 or subject[0] in _DETERMINERS or subject[0] == "it":
-                return None  # a copula later ("push it until it is shut"), or a pronoun
+        if subject == ["it"] and bare:  # "the drawer never budged, *it's still closed*": a
+            return _StateClause([], [], False) if _is_state_predicate(predicate) else None
+        if bare:  # state with nothing to stand in for "it"
+            if len(subject) > 1 or subject[0] in _DETERMINERS:
+                return None  # a copula later ("push it until it is shut")
             subject = ["the", *subject]  # it stands in for "it": "turn the water on"
         if _is_state_predicate(predicate):
             return _StateClause(subject, [], False)
@@ -418,7 +453,7 @@ def _drop_state_modifiers(words: list[str], subject: list[str] | None) -> list[s
             out.extend(subject)
             continue
         attributive = (i < len(words) and out and out[-1] in _DETERMINERS
-                       and not (len(out) > 1 and out[-2] in _PREPOSITIONS))
+                       and not (len(out) > 1 and out[-2] in _PREPOSITIONS | _ARRIVALS))
         if attributive and is_state_word(w):
             continue
         out.append(w)
@@ -449,10 +484,18 @@ _FROM_STATE = re.compile(rf"\bfrom (?:(?:fully|partly|wide|all the way) )?(?:{_S
 """A start state said as where a change starts ("from open to closed")."""
 _START_LABEL = re.compile(
     r"\b(?:precondition|before|was|current(?:ly)?|initial(?:ly)?(?: state)?|start(?:ing)?"
-    r"(?: state)?|from)\s*:\s*(.*?)(?=[;/|.]|\b(?:postcondition|after|want|goal|target|to|"
-    r"desired|end state)\s*:|$)")
+    r"(?: state)?|from|now(?=\s*:.*\b(?:after|want|wanted|goal|target|desired|should)\b))\s*:\s*"
+    r"(.*?)(?=[;/|.]|\b(?:postcondition|after|want|goal|target|to|desired|end state)\s*:|$)")
 """A note's label for the start state, and what it labels ("*precondition: peg plugged in*;
-postcondition: ...", "*was: ball on the table* / want: ...")."""
+postcondition: ...", "*was: ball on the table* / want: ..."; "now:" where a goal's label follows:
+"handle *now: bottom*, after: top")."""
+_ACTUAL = re.compile(r"\b(?:actual(?:ly)?|observed)(?: result| outcome| behaviou?r)?\s*:[^:]*?"
+                     r"(?=\b[a-z]+(?: [a-z]+)?\s*:|$)")
+"""A bug report's account of what went wrong ("Expected: handle pressed down. *Actual: arm lifts
+the handle up instead.* Note: ..."): the start, or the opposite, of what is asked; up to the next
+label."""
+_START_POSITIONS = frozenset("top bottom high low".split())
+"""Positions a start label may name besides state words ("now: *bottom*")."""
 
 
 _OPPOSITE_SIDES = (({"open", "opened"}, {"closed", "shut"}), ({"on"}, {"off"}),
@@ -482,7 +525,8 @@ def _less_uncued_opposite(words: list[str], clause: list[int]) -> list[str]:
     is a preposition ("*on* the target"), and "end up" or "pick up" names no state."""
     def states(side: set[str]) -> list[int]:
         return [i for i, w in enumerate(words) if w in side
-                and (i + 1 == len(words) or words[i + 1] not in _DETERMINERS)
+                and (i + 1 == len(words) or words[i + 1] not in _DETERMINERS
+                     or w not in _PLACE_PARTICLES | {"up", "down"})
                 and not (w == "up" and i and words[i - 1] in _PHRASAL_UP)]
 
     drop: set[int] = set()
@@ -502,10 +546,11 @@ def _less_uncued_opposite(words: list[str], clause: list[int]) -> list[str]:
     return [w for i, w in enumerate(words) if i not in drop]
 
 
-def _things_only(text: str) -> str:
-    """``text`` less its state words and degrees (punctuation around a word aside)."""
-    return " ".join(w for w in text.split()
-                    if not (is_state_word(bare := w.strip(",.()")) or bare in _DEGREE))
+def _things_only(text: str, also: frozenset[str] = frozenset()) -> str:
+    """``text`` less its state words, degrees and the words ``also`` (punctuation around a word
+    aside)."""
+    return " ".join(w for w in text.split() if not (
+        is_state_word(bare := w.strip(",.()")) or bare in _DEGREE or bare in also))
 
 
 def _less_start_of_change(text: str) -> str:
@@ -513,7 +558,9 @@ def _less_start_of_change(text: str) -> str:
     clause go with the arrow; its thing stays: "drawer closed -> open" -> "drawer open"), as
     "from A to B" ("slide it from open to closed" -> "slide it to closed") or as a labelled note
     ("precondition: peg plugged in; postcondition: ..." -> "peg; postcondition: ...")."""
-    text = _START_LABEL.sub(lambda m: _things_only(m[1]) + " ", _FROM_STATE.sub("", text))
+    text = _ACTUAL.sub("", text)
+    text = _START_LABEL.sub(lambda m: _things_only(m[1], _START_POSITIONS) + " ",
+                            _FROM_STATE.sub("", text))
     while (arrow := _ARROW.search(text)) is not None:
         before, after = text[:arrow.start()], text[arrow.end():]
         cut = max((m.end() for m in _CLAUSE_BREAK.finditer(before)), default=0)
@@ -527,7 +574,7 @@ def _goal_of_motion(words: list[str]) -> list[str]:
     :data:`_GOAL_OF_MOTION`); the subject may be "it" or a short noun phrase ("until the plate
     enters ...")."""
     for i, w in enumerate(words):
-        if w not in ("until", "till"):
+        if w not in ("until", "till", "so"):
             continue
         for j in range(i + 2, min(i + 5, len(words) - 1)):
             subject = words[i + 1:j]
@@ -553,6 +600,15 @@ def _with_place(words: list[str], place: list[str]) -> list[str]:
     return words + place
 
 
+def _placed_clauses(words: list[str], placed: list[str], clause: list[int]) -> list[int]:
+    """The clause number of each of ``placed``'s words: ``words`` with a place put in, which is a
+    clause of its own (a cue before it does not reach into it: "should be turned to locked *the
+    unlocked position*")."""
+    at = next((i for i, (a, b) in enumerate(zip(words, placed, strict=False)) if a != b),
+              len(words))
+    return clause[:at] + [max(clause, default=0) + 1] * (len(placed) - len(words)) + clause[at:]
+
+
 def _clauses(text: str) -> list[list[str]]:
     """The words of each clause of ``text``, empty clauses left out."""
     return [c for c in (_WORD.findall(part) for part in _CLAUSE_BREAK.split(text)) if c]
@@ -562,8 +618,10 @@ def goal_phrasing(text: str) -> str:
     """``text`` less the start state it names (see the module doc); unchanged where it names
     none, or where nothing but a state description would be left."""
     said = _clauses(text.lower())
+    rewritten = _SPELLINGS.sub("counter-clockwise", text.lower())
+    rewritten = _STOP_WHEN.sub("until", _NEGATED_PLACE.sub(_opposite_place, rewritten))
     rewritten = _less_start_of_change(_NEGATED_WISH.sub(_opposite_wish, _NEGATED_STATE.sub(
-        _opposite_state, _SPELLINGS.sub("counter-clockwise", text.lower()))))
+        _opposite_state, rewritten)))
     clauses, dropped, corrected, stand_in = [], False, False, None
     for words in map(_less_negations, map(_goal_of_motion, _clauses(rewritten))):
         if dropped and len(words) > 1 and words[0] in _CONJUNCTIONS | {"but", "except"}:
@@ -580,6 +638,9 @@ def goal_phrasing(text: str) -> str:
     for n, words in enumerate(clauses):
         labelled = n > 0 and " ".join(clauses[n - 1]) in _GOAL_LABELS  # "end result: the ..."
         state = None if labelled else _state_clause(words)
+        if (state is not None and not state.subject and n == len(clauses) - 1
+                and not set(words) & _PRESENT):
+            state = None  # "... twist it clockwise, done, *it's locked*": where it ends
         if state is None and (described := _less_state_conjuncts(words)) is not None:
             words, subject = described
         if state is None or state.needs_it and "it" not in sum(clauses[n + 1:], []):
@@ -587,16 +648,19 @@ def goal_phrasing(text: str) -> str:
                 words = words[1:]
             kept.append(words)
         else:
-            subject = state.subject
+            subject = state.subject or subject
             places.append(state.place)
     kept = [_drop_state_modifiers(words, subject) for words in kept]
-    out = _less_uncued_opposite([w for words in kept for w in words],
-                                [n for n, words in enumerate(kept) for _ in words])
+    out = [w for words in kept for w in words]
     if all(w in _FUNCTION_WORDS for w in out):
         return text  # nothing of what it asks would be left
+    clause = [n for n, words in enumerate(kept) for _ in words]
     for place in places:
         if place:
-            out = _with_place(out, place)
+            placed = _with_place(out, place)
+            clause = _placed_clauses(out, placed, clause)
+            out = placed
+    out = _less_uncued_opposite(out, clause)
     if out == [w for words in said for w in words]:
         return text
     return " ".join(out)
