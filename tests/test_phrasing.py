@@ -162,6 +162,23 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("The lock is in the locked position, and it should end unlocked.",
      "the lock should end unlocked the position"),
     ("The drawer is shut tight; pull it out.", "pull the drawer out"),
+    # "is:" labels the start where a goal's label follows
+    ("tap is: off | should be: on", "tap should be on"),
+    # a place a thing is no longer at is the place it leaves
+    ("The cup should end up on the table, no longer beneath the spout.",
+     "the cup should end up on the table out from under the spout"),
+    # "and should" goes on with a state clause's subject
+    ("The drawer is open and should be shut.", "the drawer should be shut"),
+    # a field for a thing that is not there goes
+    ("TICKET: lid off; ACTION: put the lid on the box; wall: none",
+     "ticket lid off action put the lid on the box"),
+    # what a thing should not end as
+    ("Push the puck over the edge; it shouldn't end up in the hole.",
+     "push the puck over the edge"),
+    ("the lever shouldn't be down; lift it up", "the lever lift it up"),
+    ("twist the tap ccw", "twist the tap counter-clockwise"),
+    ("lock: cw", "lock clockwise"),
+    ("close that window? its wide open", "close that window it's wide open"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -173,6 +190,8 @@ def test_the_start_state_is_dropped(text, goal):
     "Ticket: the window won't open.",  # a complaint: what it should do
     "Drawer out. Now: push it in.",  # "now:" with no goal's label after it
     "Take the nut and you put it on the peg.",
+    "The wall shouldn't stop you; go around it to the goal.",  # not what it ends as
+    "Leave the mug here, it isn't under the spout yet; push it under.",  # the negation rule's
     "Open the drawer.",                                # nothing to drop: unchanged to the character
     "turn the lock to the locked position",            # after a preposition it is the goal
     "the button is behind a wall: press it from above",  # where a thing is names the task
@@ -214,7 +233,6 @@ def test_the_start_state_is_dropped(text, goal):
     "Lift the puck off the table and set it on the target.",
     "The handle should end up pushed all the way down.",
     "I want the top button pressed down, even though a wall stands in the way of it.",
-    "the lever shouldn't be down; lift it up",        # a negated cue says where it is now
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

@@ -69,7 +69,10 @@ open" -> "until it's open"), as is a state reached ("until it *reaches* the clos
 a place a thing is not to be at ("the nut *is no longer on* the peg" -> "*is off* the peg"). "It"
 may be a state clause's subject where a clause follows or the state still holds ("the drawer
 never budged, *it's still closed*"; "twist it clockwise, done, *it's locked*" is where it ends),
-and "and I" begins a clause ("the tap's off *and I* need water").
+and "and I" begins a clause ("the tap's off *and I* need water"), as does "and should", which goes
+on with the state clause's subject ("the drawer is open *and should* be shut" -> "the drawer
+should be shut"). A note's field for an absent thing goes ("*wall: none*"), as does what a thing
+should not end as ("it *shouldn't end up* in any hole"); "CCW" and "CW" are spelt out.
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
@@ -129,8 +132,12 @@ _GOAL_OF_MOTION = {"leaves": ["out", "of"], "exits": ["out", "of"], "enters": ["
 """A goal clause's verb of motion, and the preposition that says the same ("until it *leaves* the
 cabinet" -> "*out of* the cabinet"; "until it *has left* ...": an auxiliary before it goes too)."""
 _AUXILIARIES = frozenset("has have had is was".split())
-_SPELLINGS = re.compile(r"\b(?:anti-?clockwise|counter ?clockwise)\b")
+_SPELLINGS = re.compile(r"\b(?:anti-?clockwise|counter ?clockwise|ccw)\b")
 """Spellings of "counter-clockwise", the catalogue's."""
+_CLOCKWISE = re.compile(r"\bcw\b")
+_ITS_STATE = re.compile(r"\bits\b(?= (?:(?:wide|fully|still|already|now) )*(?:open|shut|closed|"
+                        r"locked|unlocked|on|off|out|in|up|down)\s*(?:[,.;:!?]|$))")
+""""its" for "it's" before a state that ends a clause ("*its* wide open")."""
 
 _TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|for now)\b")
 """When a state holds ("the window is shut *right now*"): a degree, like "already"."""
@@ -141,16 +148,23 @@ _NEGATED_STATE = re.compile(
     rf"((?:lying |sitting |standing |sticking |hanging |left )?)({_STATES})\b"
     r"(?! (?:the|a|an|its|of|my|your|this|that)\b)")
 _NEGATED_PLACE = re.compile(
-    r"\b(is|are|should be|must be|will be)(?:n't| not| no longer) (on|in)\b(?= (?:the|a|an|its|my|"
-    r"your|this|that)\b)")
+    r"\b(?:(is|are|should be|must be|will be)(?:n't| not| no longer)|no longer) (?:(?:sunk|sitting|"
+    r"lying|resting|seated|left|stuck) )?(on|in|inside|under|beneath)\b(?= (?:the|a|an|its|my|your|"
+    r"this|that)\b)")
 """A place a thing is said not to be at ("make sure the nut *is no longer on* the peg"): off it
 ("is off the peg"), or out of it."""
 
 
 def _opposite_place(match: re.Match) -> str:
-    return f"{match[1]} {'off' if match[2] == 'on' else 'out of'}"
+    if match[1] and match[2] in ("under", "beneath"):
+        return match[0]  # "it isn't under the machine yet": the negation rule drops it
+    away = {"on": "off", "in": "out of", "inside": "out of"}.get(match[2], "out from under")
+    return f"{match[1] or ''} {away}".strip()
 
 
+_ABSENT_FIELD = re.compile(r"\b[a-z]+\s*[:=]\s*(?:none|no|absent|n/a|nil)\b")
+"""A note's field for a thing that is not there ("*wall: none*"): the encoder pools it with the
+thing."""
 _STOP_WHEN = re.compile(r"\bstop(?:ping)? (?:when|once|as soon as)\b")
 """A motion's end said as when to stop ("finally *stop when* it's open"): "until"; "stop" alone
 reads as turning a thing off."""
@@ -160,6 +174,9 @@ _OPPOSITE_STATE = {"locked": "unlocked", "unlocked": "locked", "open": "closed",
 """A negated state says its opposite ("so the door is *no longer locked*" -> "is unlocked")."""
 
 _NEGATORS = frozenset("no not nothing nothing's never neither nor without don't dont".split())
+_NEGATED_GOALS = frozenset("shouldn't shouldnt mustn't".split())
+_ENDINGS = frozenset("end be land finish stay remain fall go".split())
+"""What a thing should not end as ("it *shouldn't end* up in any hole") names no goal."""
 _CONTACT = re.compile(r"(?:hit|bump|touch|knock|crash|strik|collid|brush|scrap|graz|ran$|run$)")
 """Verbs of contact: what they negate is there ("don't *hit* the wall", "without *bumping* the
 barrier"), so the negation says which task it is and stays."""
@@ -198,7 +215,8 @@ def _less_negations(words: list[str]) -> list[str]:
     i = 0
     while i < len(out):
         n = 2 if out[i:i + 2] in (["do", "not"], ["rather", "than"], ["instead", "of"]) else 1
-        if n == 1 and out[i] not in _NEGATORS:
+        if n == 1 and out[i] not in _NEGATORS and not (
+                out[i] in _NEGATED_GOALS and out[i + 1:i + 2] and out[i + 1] in _ENDINGS):
             i += 1
             continue
         j = i + n + (out[i] == "no" and out[i + 1:i + 2] == ["longer"])
@@ -281,7 +299,11 @@ def _acts_on(compared: re.Match, words: list[str]) -> bool:
     return bool(after) and _is_gerund(after[0])
 
 
-_CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b|\band\b(?= (?:i|we|i'd|i'm)\b))\s*")
+_CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b|\band\b(?= (?:i|we|i'd|i'm|should|must|"
+                           r"needs|ought)\b))\s*")
+_MODALS = frozenset("should must needs ought".split())
+"""What a clause may begin with that goes on with the subject of the state clause before it ("the
+lock is unlocked *and should* end up locked")."""
 _WORD = re.compile(r"[a-z']+(?:-[a-z']+)*")
 
 
@@ -484,11 +506,13 @@ _FROM_STATE = re.compile(rf"\bfrom (?:(?:fully|partly|wide|all the way) )?(?:{_S
 """A start state said as where a change starts ("from open to closed")."""
 _START_LABEL = re.compile(
     r"\b(?:precondition|before|was|current(?:ly)?|initial(?:ly)?(?: state)?|start(?:ing)?"
-    r"(?: state)?|from|now(?=\s*:.*\b(?:after|want|wanted|goal|target|desired|should)\b))\s*:\s*"
-    r"(.*?)(?=[;/|.]|\b(?:postcondition|after|want|goal|target|to|desired|end state)\s*:|$)")
+    r"(?: state)?|from|(?:now|is|are)(?=\s*:.*\b(?:after|want|wanted|goal|target|desired|"
+    r"should)\b))"
+    r"\s*:\s*(.*?)(?=[;/|.]|\b(?:postcondition|after|want|goal|target|to|desired|end state|should"
+    r"(?: be)?)\s*:|$)")
 """A note's label for the start state, and what it labels ("*precondition: peg plugged in*;
 postcondition: ...", "*was: ball on the table* / want: ..."; "now:" where a goal's label follows:
-"handle *now: bottom*, after: top")."""
+"handle *now: bottom*, after: top"; "drawer *is: pulled out* | should be: pushed in")."""
 _ACTUAL = re.compile(r"\b(?:actual(?:ly)?|observed)(?: result| outcome| behaviou?r)?\s*:[^:]*?"
                      r"(?=\b[a-z]+(?: [a-z]+)?\s*:|$)")
 """A bug report's account of what went wrong ("Expected: handle pressed down. *Actual: arm lifts
@@ -618,8 +642,10 @@ def goal_phrasing(text: str) -> str:
     """``text`` less the start state it names (see the module doc); unchanged where it names
     none, or where nothing but a state description would be left."""
     said = _clauses(text.lower())
-    rewritten = _SPELLINGS.sub("counter-clockwise", text.lower())
+    rewritten = _CLOCKWISE.sub("clockwise", _SPELLINGS.sub("counter-clockwise", text.lower()))
+    rewritten = _ITS_STATE.sub("it's", rewritten)
     rewritten = _STOP_WHEN.sub("until", _NEGATED_PLACE.sub(_opposite_place, rewritten))
+    rewritten = _ABSENT_FIELD.sub("", rewritten)
     rewritten = _less_start_of_change(_NEGATED_WISH.sub(_opposite_wish, _NEGATED_STATE.sub(
         _opposite_state, rewritten)))
     clauses, dropped, corrected, stand_in = [], False, False, None
@@ -643,13 +669,17 @@ def goal_phrasing(text: str) -> str:
             state = None  # "... twist it clockwise, done, *it's locked*": where it ends
         if state is None and (described := _less_state_conjuncts(words)) is not None:
             words, subject = described
-        if state is None or state.needs_it and "it" not in sum(clauses[n + 1:], []):
+        modal_next = n + 1 < len(clauses) and clauses[n + 1][0] in _MODALS
+        if state is None or state.needs_it and not modal_next and "it" not in sum(
+                clauses[n + 1:], []):
             if places and not kept and words[0] in _CONJUNCTIONS and len(words) > 1:
                 words = words[1:]
             kept.append(words)
         else:
             subject = state.subject or subject
             places.append(state.place)
+            if modal_next and state.subject:  # "the lock is unlocked *and should* end locked"
+                clauses[n + 1] = state.subject + clauses[n + 1]
     kept = [_drop_state_modifiers(words, subject) for words in kept]
     out = [w for words in kept for w in words]
     if all(w in _FUNCTION_WORDS for w in out):
