@@ -150,6 +150,7 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("Check that the nut is not on the peg anymore.", "check that the nut is off the peg anymore"),
     # "it" in a state clause that is not the last, or is still so
     ("No, it's still shut; slide the window open.", "slide the window open"),
+    ("mind closing that door? its wide open", "mind closing that door"),
     # "and I ..." begins a clause of its own
     ("The water's on and I want it off; turn the handle.", "i want the water off turn the handle"),
     # a goal of motion after "so"
@@ -176,16 +177,26 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("Push the puck over the edge; it shouldn't end up in the hole.",
      "push the puck over the edge"),
     ("the lever shouldn't be down; lift it up", "the lever lift it up"),
+    # goals said by how they look, in the catalogue's words
+    ("Swing the door around until it meets the frame.", "swing the door around until it is shut"),
+    ("Slide the window along until the gap is gone.", "slide the window along until it is shut"),
+    ("Lift the nut until it comes free of the peg.", "lift the nut until it comes off the peg"),
+    # a note's fields before its goal's are the start
+    ("lock: unlocked | goal: locked", "lock goal locked"),
+    ("tap = on; want = off", "tap want off"),
+    # what a task is not about
+    ("This isn't about pushing the mug; pull it out.", "this pull it out"),
+    # a time phrase anywhere in a state clause; "it" with a place
+    ("When the drawer is shut like it is now, pull it out.", "pull the drawer out"),
+    ("Pull the mug back; it's sitting under the spout right now.", "pull the mug back"),
     ("twist the tap ccw", "twist the tap counter-clockwise"),
     ("lock: cw", "lock clockwise"),
-    ("close that window? its wide open", "close that window it's wide open"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
 
 
 @pytest.mark.parametrize("text", [
-    "Turn the lock clockwise, done, it's locked.",  # the last clause: where it ends
     "Rotate the handle until it reaches the open position.",  # a state reached is the goal
     "Ticket: the window won't open.",  # a complaint: what it should do
     "Drawer out. Now: push it in.",  # "now:" with no goal's label after it

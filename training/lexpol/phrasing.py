@@ -63,16 +63,20 @@ side comes right after a goal cue ("window status open, *target* closed", "handl
 put in before that, as a clause of its own.
 
 A bug report's account of what happened ("Expected: handle pressed down. *Actual: arm lifts the
-handle up.*") goes up to the next label, as does what a "now:" label names where a goal's label
-follows ("handle *now: bottom*, after: top"). When to stop is the goal ("finally *stop when* it's
-open" -> "until it's open"), as is a state reached ("until it *reaches* the closed position") or
-a place a thing is not to be at ("the nut *is no longer on* the peg" -> "*is off* the peg"). "It"
-may be a state clause's subject where a clause follows or the state still holds ("the drawer
-never budged, *it's still closed*"; "twist it clockwise, done, *it's locked*" is where it ends),
-and "and I" begins a clause ("the tap's off *and I* need water"), as does "and should", which goes
-on with the state clause's subject ("the drawer is open *and should* be shut" -> "the drawer
-should be shut"). A note's field for an absent thing goes ("*wall: none*"), as does what a thing
-should not end as ("it *shouldn't end up* in any hole"); "CCW" and "CW" are spelt out.
+handle up.*") goes up to the next label, as do the values of a note's fields before its goal's
+("*peg: loose* | *socket: empty* | goal: peg inserted"; "key = value" reads "key: value") and of
+a "now:" label where a goal's label follows ("handle *now: bottom*, after: top"). When to stop is
+the goal ("finally *stop when* it's open" -> "until it's open"), as is a state reached ("until it
+*reaches* the closed position") or a place a thing is not to be at ("the nut *is no longer on*
+the peg" -> "*is off* the peg"); a few goals said by how they look read in the catalogue's words
+("until it *meets the frame*", "until *the gap is gone*" -> "until it is shut"; "lifted *clear of*
+the peg" -> "lifted off the peg"). "It" may be a state clause's subject ("the drawer never budged,
+*it's still closed*"), a time phrase may come anywhere in one ("when the door is shut *like it is
+now*"), and "and I" begins a clause ("the tap's off *and I* need water"), as does "and should",
+which goes on with the state clause's subject ("the drawer is open *and should* be shut" -> "the
+drawer should be shut"). A note's field for an absent thing goes ("*wall: none*"), as does what a
+thing should not end as ("it *shouldn't end up* in any hole") or what a task is not about ("this
+*isn't about* pulling the nut off"); "CCW" and "CW" are spelt out.
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
@@ -103,9 +107,6 @@ _DEGREE = frozenset("already still yet fully partly partially now currently wide
                     "completely tight tightly snug snugly deep and but".split())
 """Words a state predicate may carry besides state words ("is already wide open", "is shut but
 unlocked"; "all the way" too, but "in the way" says where a thing is)."""
-_PRESENT = frozenset("still already now currently yet".split())
-"""Words that put a state at the start: a last clause "it's locked" is where the motion ends,
-"it's still locked" where it starts."""
 _ARRIVALS = frozenset("reach reaches reached reaching hits meets".split())
 """Verbs of arriving at a state, which after them names the goal, as after a preposition ("until
 it *reaches* the closed position")."""
@@ -139,7 +140,8 @@ _ITS_STATE = re.compile(r"\bits\b(?= (?:(?:wide|fully|still|already|now) )*(?:op
                         r"locked|unlocked|on|off|out|in|up|down)\s*(?:[,.;:!?]|$))")
 """"its" for "it's" before a state that ends a clause ("*its* wide open")."""
 
-_TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|for now)\b")
+_TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|for now|"
+                           r"(?:like|as) it is now)\b")
 """When a state holds ("the window is shut *right now*"): a degree, like "already"."""
 _STATES = "locked|unlocked|open|closed|shut|on|off|out|in"
 _NEGATED_STATE = re.compile(
@@ -165,6 +167,16 @@ def _opposite_place(match: re.Match) -> str:
 _ABSENT_FIELD = re.compile(r"\b[a-z]+\s*[:=]\s*(?:none|no|absent|n/a|nil)\b")
 """A note's field for a thing that is not there ("*wall: none*"): the encoder pools it with the
 thing."""
+_GOAL_IDIOMS = ((re.compile(r"\b(?:until|till) (?:it|the (?:door|window|pane|sash|panel)) "
+                             r"(?:meets|met|touches|touched|hits|reaches|reached) (?:the|its) "
+                             r"frame\b"),
+                  "until it is shut"),
+                 (re.compile(r"\b(?:until|till|so) the gap is (?:gone|closed)|,? ?(?:with )?no gap "
+                             r"(?:left|remaining)\b"), " until it is shut"),
+                 (re.compile(r"\b(comes?|came|is|are|it's|gets?|got|lifted|pulled|raised) (?:free|"
+                             r"clear) (?:of|from|above)\b"), r"\1 off"))
+"""Goals said by what they look like, in the catalogue's words ("until it *meets the frame*" ->
+"until it is shut", "lifted *clear of* the peg" -> "off the peg")."""
 _STOP_WHEN = re.compile(r"\bstop(?:ping)? (?:when|once|as soon as)\b")
 """A motion's end said as when to stop ("finally *stop when* it's open"): "until"; "stop" alone
 reads as turning a thing off."""
@@ -215,8 +227,10 @@ def _less_negations(words: list[str]) -> list[str]:
     i = 0
     while i < len(out):
         n = 2 if out[i:i + 2] in (["do", "not"], ["rather", "than"], ["instead", "of"]) else 1
+        follows = out[i + 1] if i + 1 < len(out) else ""
         if n == 1 and out[i] not in _NEGATORS and not (
-                out[i] in _NEGATED_GOALS and out[i + 1:i + 2] and out[i + 1] in _ENDINGS):
+                out[i] in _NEGATED_GOALS and follows in _ENDINGS
+                or out[i].endswith("n't") and follows == "about"):  # "this *isn't about* ..."
             i += 1
             continue
         j = i + n + (out[i] == "no" and out[i + 1:i + 2] == ["longer"])
@@ -363,8 +377,8 @@ def _state_clause(words: list[str]) -> _StateClause | None:
     """A clause that only describes a thing's state ("the drawer is out", "the nut is off the
     peg"), also an absolute or subordinate one ("with the drawer pulled out", "once the door is
     shut"), or None."""
-    if when := _TIME_PHRASES.match(" ".join(words)):
-        words = words[len(when[0].split()):]  # "right now the door's lock is open"
+    if _TIME_PHRASES.search(joined := " ".join(words)):  # "right now the door's lock is open"
+        words = _TIME_PHRASES.sub("", joined).split()
     if words[:2] == ["now", "that"]:
         words = words[2:]
     elif words and words[0] in _SUBORDINATORS:
@@ -403,7 +417,10 @@ def _state_clause(words: list[str]) -> _StateClause | None:
             return None  # the copula's clause is the goal of another ("turn the lock *so* the
             # door is unlocked"), or its verb comes first ("the lock should be turned ... *so*")
         if subject == ["it"] and bare:  # "the drawer never budged, *it's still closed*": a
-            return _StateClause([], [], False) if _is_state_predicate(predicate) else None
+            if _is_state_predicate(predicate):  # state with nothing to stand in for "it"
+                return _StateClause([], [], False)
+            place = _placed_state(predicate)  # "*it's parked under the spout* right now"
+            return None if place is None else _StateClause([], place, False)
         if bare:  # state with nothing to stand in for "it"
             if len(subject) > 1 or subject[0] in _DETERMINERS:
                 return None  # a copula later ("push it until it is shut")
@@ -518,8 +535,15 @@ _ACTUAL = re.compile(r"\b(?:actual(?:ly)?|observed)(?: result| outcome| behaviou
 """A bug report's account of what went wrong ("Expected: handle pressed down. *Actual: arm lifts
 the handle up instead.* Note: ..."): the start, or the opposite, of what is asked; up to the next
 label."""
-_START_POSITIONS = frozenset("top bottom high low".split())
-"""Positions a start label may name besides state words ("now: *bottom*")."""
+_START_POSITIONS = frozenset("top bottom high low flowing running loose empty bare".split())
+"""What a start label may name besides state words ("now: *bottom*", "peg: *loose*")."""
+_EQUALS = re.compile(r"\s*(?<![=<>-])=(?![=>])\s*")
+"""A note's "key = value" ("mug pos = out front"), read as "key: value"."""
+_GOAL_FIELD = re.compile(r"\b(?:want(?:ed)?|target(?: state)?|goal|desired(?: state)?|after|"
+                         r"should be|end state|postcondition|expected)\s*:")
+_FIELD = re.compile(r"\b([a-z][a-z' -]{0,30}?)\s*:\s*([^:;|,./]*)")
+"""A note's field: the fields before its goal's are where things start ("peg: *loose* | socket:
+*empty* | goal: peg inserted", "tap: *flowing*, wanted: closed")."""
 
 
 _OPPOSITE_SIDES = (({"open", "opened"}, {"closed", "shut"}), ({"on"}, {"off"}),
@@ -582,7 +606,11 @@ def _less_start_of_change(text: str) -> str:
     clause go with the arrow; its thing stays: "drawer closed -> open" -> "drawer open"), as
     "from A to B" ("slide it from open to closed" -> "slide it to closed") or as a labelled note
     ("precondition: peg plugged in; postcondition: ..." -> "peg; postcondition: ...")."""
-    text = _ACTUAL.sub("", text)
+    text = _ACTUAL.sub("", _EQUALS.sub(": ", text))
+    if (goal := _GOAL_FIELD.search(text)) is not None:
+        start = _FIELD.sub(lambda m: f"{m[1]}: {_things_only(m[2], _START_POSITIONS)} ",
+                           text[:goal.start()])
+        text = start + text[goal.start():]
     text = _START_LABEL.sub(lambda m: _things_only(m[1], _START_POSITIONS) + " ",
                             _FROM_STATE.sub("", text))
     while (arrow := _ARROW.search(text)) is not None:
@@ -603,6 +631,8 @@ def _goal_of_motion(words: list[str]) -> list[str]:
         for j in range(i + 2, min(i + 5, len(words) - 1)):
             subject = words[i + 1:j]
             verb = j + 1 if words[j] in _AUXILIARIES and j + 2 < len(words) else j
+            if w == "so" and (verb != j or not words[verb].endswith("s")):
+                continue  # "so it *exits* the cabinet", not "so the puck is left there"
             if words[verb] in _GOAL_OF_MOTION and (subject == ["it"]
                                                    or subject[0] in _DETERMINERS):
                 return words[:i] + _GOAL_OF_MOTION[words[verb]] + words[verb + 1:]
@@ -646,6 +676,8 @@ def goal_phrasing(text: str) -> str:
     rewritten = _ITS_STATE.sub("it's", rewritten)
     rewritten = _STOP_WHEN.sub("until", _NEGATED_PLACE.sub(_opposite_place, rewritten))
     rewritten = _ABSENT_FIELD.sub("", rewritten)
+    for idiom, goal in _GOAL_IDIOMS:
+        rewritten = idiom.sub(goal, rewritten)
     rewritten = _less_start_of_change(_NEGATED_WISH.sub(_opposite_wish, _NEGATED_STATE.sub(
         _opposite_state, rewritten)))
     clauses, dropped, corrected, stand_in = [], False, False, None
@@ -664,9 +696,6 @@ def goal_phrasing(text: str) -> str:
     for n, words in enumerate(clauses):
         labelled = n > 0 and " ".join(clauses[n - 1]) in _GOAL_LABELS  # "end result: the ..."
         state = None if labelled else _state_clause(words)
-        if (state is not None and not state.subject and n == len(clauses) - 1
-                and not set(words) & _PRESENT):
-            state = None  # "... twist it clockwise, done, *it's locked*": where it ends
         if state is None and (described := _less_state_conjuncts(words)) is not None:
             words, subject = described
         modal_next = n + 1 < len(clauses) and clauses[n + 1][0] in _MODALS
