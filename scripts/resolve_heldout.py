@@ -17,29 +17,32 @@ from lexpol.serving import RESOLUTIONS, ContextResolver
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("benchmark", nargs="?", default="MT50")
-    p.add_argument("--texts", metavar="TSV|SET", help="task<TAB>text lines, or a held-out set's "
-                   "name (AD, ...), instead of set A")
+    p.add_argument("--texts", metavar="TSV|SET[,SET..]", help="task<TAB>text lines, or held-out "
+                   "sets' names (AD or AD,AE,...), instead of set A")
+    p.add_argument("--resolution", choices=RESOLUTIONS, help="only this resolution (default: each)")
     p.add_argument("--encoder", default=DEFAULT_ENCODER, help=f"encoder id (default "
                    f"{DEFAULT_ENCODER}; {DEFAULT_ENCODER}{WORDS_SUFFIX} adds the word features)")
     args = p.parse_args()
     catalogue = load_catalogue()
     tasks = catalogue.benchmark(args.benchmark)
     encoder = TextEncoder(args.encoder)
-    for resolution in RESOLUTIONS:
+    sets = args.texts.split(",") if args.texts and not args.texts.endswith(".tsv") else [args.texts]
+    for resolution in [args.resolution] if args.resolution else RESOLUTIONS:
         resolver = ContextResolver(encoder, args.benchmark, resolution)
-        if args.texts:
-            pairs = task_texts(args.texts, tasks)
-        else:
-            pairs = [(t, text) for t, texts in load_heldout().items() if t in tasks
-                     for text in texts]
-        misses = [(t, text, got) for t, text in pairs
-                  if (got := resolver.resolve(text).task) != t]
-        opposite = [catalogue.opposites.get(t) == got for t, _, got in misses]
-        print(f"{args.benchmark}, {encoder.encoder_id}, {resolution}: "
-              f"{len(pairs) - len(misses)}/{len(pairs)} held-out phrasings resolve to their own "
-              f"task; misses to the near-opposite task: {sum(opposite)}")
-        for (task, text, got), opp in zip(misses, opposite, strict=True):
-            print(f"  {task:28s} {text!r} -> {got}{'  (near-opposite)' if opp else ''}")
+        for texts in sets:
+            if texts:
+                pairs = task_texts(texts, tasks)
+            else:
+                pairs = [(t, text) for t, texts in load_heldout().items() if t in tasks
+                         for text in texts]
+            misses = [(t, text, got) for t, text in pairs
+                      if (got := resolver.resolve(text).task) != t]
+            opposite = [catalogue.opposites.get(t) == got for t, _, got in misses]
+            print(f"{args.benchmark}, {encoder.encoder_id}, {resolution}, {texts or 'A'}: "
+                  f"{len(pairs) - len(misses)}/{len(pairs)} held-out phrasings resolve to their "
+                  f"own task; misses to the near-opposite task: {sum(opposite)}")
+            for (task, text, got), opp in zip(misses, opposite, strict=True):
+                print(f"  {task:28s} {text!r} -> {got}{'  (near-opposite)' if opp else ''}")
 
 
 if __name__ == "__main__":
