@@ -112,6 +112,24 @@ def test_a_resolved_context_says_how_its_text_was_read(monkeypatch):
         "the door is shut: swing it open"
 
 
+def test_a_tasks_name_resolves_to_that_task_whatever_the_classifier_says(monkeypatch):
+    """A task's name, with or without its version, hyphens or capitals, resolves to the task with
+    confidence 1; a text that only contains a name is left to the classifier (fit on the
+    descriptions alone, which does not resolve "plate slide back side" to its task)."""
+    import lexpol.serving as serving
+
+    from lexpol.catalogue import task_name_key
+
+    monkeypatch.setattr(serving, "load_catalogue", lambda: fewer_paraphrases(0))
+    resolver = ContextResolver(TextEncoder("all-MiniLM-L6-v2+goal+words"), "MT50")
+    for text in ("plate slide back side", "Plate-Slide-Back-Side-v3", "plate-slide-back-side"):
+        resolved = resolver.resolve(text)
+        assert (resolved.task, resolved.confidence) == ("plate-slide-back-side-v3", 1.0), text
+    assert task_name_key("drawer-open-v3") == task_name_key("Drawer Open") == "drawer open"
+    monkeypatch.setattr(resolver, "_names", {})
+    assert resolver.resolve("plate slide back side").task != "plate-slide-back-side-v3"
+
+
 def test_episode_runner_counts_steps_and_success():
     runner = EpisodeRunner("reach-v3", seed=3)
     rec = runner.reset()

@@ -20,7 +20,8 @@ from pathlib import Path
 import yaml
 
 __all__ = ["Task", "TaskCatalogue", "TaskTextsError", "UnknownTaskError", "known_texts",
-           "load_catalogue", "load_heldout", "load_heldout_sets", "read_task_texts", "text_key"]
+           "load_catalogue", "load_heldout", "load_heldout_sets", "read_task_texts", "task_name_key",
+           "text_key"]
 
 
 class TaskTextsError(ValueError):
@@ -191,6 +192,13 @@ def known_texts(except_sets: tuple[str, ...] = ()) -> tuple[str, ...]:
             *(x for _, x in cat.pair_texts(tuple(cat.tasks))),
             *(x for name, lines in load_heldout_sets().items() if name not in except_sets
               for _, x in lines))
+
+
+def task_name_key(text: str) -> str:
+    """``text`` as a task's name is compared: lower case, without its version ("-v3"), words
+    joined by single spaces ("Plate-Slide-Back-Side-v3" and "plate slide back side" alike)."""
+    words = re.findall(r"[a-z0-9]+", text.lower())
+    return " ".join(words[:-1] if words and re.fullmatch(r"v\d+", words[-1]) else words)
 
 
 def text_key(text: str) -> str:

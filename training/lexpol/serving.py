@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from lexpol.bundle import read_manifest
-from lexpol.catalogue import load_catalogue
+from lexpol.catalogue import load_catalogue, task_name_key
 from lexpol.encoder import (
     DEFAULT_ENCODER,
     TextEncoder,
@@ -69,7 +69,8 @@ class ContextResolver:
     phrasings the classifier resolves more to their own task (``scripts/resolve_heldout.py``
     prints both). The classifier also fits on the catalogue's near-opposite pair texts
     (:meth:`~lexpol.catalogue.TaskCatalogue.pair_texts`: minimal pairs that differ only in the
-    direction they ask for), each at ``pair_weight`` of a training text.
+    direction they ask for), each at ``pair_weight`` of a training text. A text that is a task's
+    name ("drawer-open-v3", "plate slide back side") resolves to that task, with confidence 1.
 
     :param encoder: the frozen text encoder.
     :param tasks: benchmark or task names the texts may resolve to (``MT10``, ``MT50``, ...).
@@ -92,6 +93,7 @@ class ContextResolver:
                 owners.append(i)
         self._index = encoder.encode(texts)
         self._owners = np.array(owners)
+        self._names = {task_name_key(name): i for i, name in enumerate(self.tasks)}
         if resolution == "classifier":
             pairs = catalogue.pair_texts(self.tasks) if pair_weight else []
             x, y, weights = self._index, self._owners, None
@@ -106,7 +108,9 @@ class ContextResolver:
         clean = check_task_text(text)
         emb = self.encoder.encode(clean)
         sims = self._index @ emb
-        if self.resolution == "classifier":
+        if (named := self._names.get(task_name_key(clean))) is not None:
+            task, confidence = named, 1.0
+        elif self.resolution == "classifier":
             probs = self._classifier.probabilities(emb)
             task = int(probs.argmax())
             confidence = float(probs[task])
