@@ -117,7 +117,6 @@ def test_a_tasks_name_resolves_to_that_task_whatever_the_classifier_says(monkeyp
     confidence 1; a text that only contains a name is left to the classifier (fit on the
     descriptions alone, which does not resolve "plate slide back side" to its task)."""
     import lexpol.serving as serving
-
     from lexpol.catalogue import task_name_key
 
     monkeypatch.setattr(serving, "load_catalogue", lambda: fewer_paraphrases(0))
