@@ -20,8 +20,8 @@ from pathlib import Path
 import yaml
 
 __all__ = ["Task", "TaskCatalogue", "TaskTextsError", "UnknownTaskError", "known_texts",
-           "load_catalogue", "load_heldout", "load_heldout_sets", "read_task_texts", "task_name_key",
-           "text_key"]
+           "load_catalogue", "load_heldout", "load_heldout_sets", "read_task_texts",
+           "task_name_key", "text_key"]
 
 
 class TaskTextsError(ValueError):
