@@ -189,6 +189,18 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     # a time phrase anywhere in a state clause; "it" with a place
     ("When the drawer is shut like it is now, pull it out.", "pull the drawer out"),
     ("Pull the mug back; it's sitting under the spout right now.", "pull the mug back"),
+    # a state alone after a clause that says how things are
+    ("There's a window in the frame, currently open, with a handle on the pane. Slide it shut.",
+     "there's a window in the frame with a handle on the pane slide it shut"),
+    ("Since the handle is sitting up high, push it down.", "push the handle down"),
+    # "and it's" begins a clause; a spaced dash ends one
+    ("A handle juts out of the box and it's raised up. Press it down.",
+     "a handle juts out of the box press it down"),
+    ("Like a doorbell - press the button in.", "press the button in"),
+    # a correction's object is "it", not the place it went; "it" as its subject is the robot
+    ("You slid it along the table. Lift it onto the shelf.", "lift it onto the shelf"),
+    ("It twisted the tap clockwise. Turn it the other way.", "turn the tap the other way"),
+    ("press: {button: front, wall: false}", "press button front"),
     ("twist the tap ccw", "twist the tap counter-clockwise"),
     ("lock: cw", "lock clockwise"),
 ])

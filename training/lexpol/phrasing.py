@@ -76,7 +76,9 @@ now*"), and "and I" begins a clause ("the tap's off *and I* need water"), as doe
 which goes on with the state clause's subject ("the drawer is open *and should* be shut" -> "the
 drawer should be shut"). A note's field for an absent thing goes ("*wall: none*"), as does what a
 thing should not end as ("it *shouldn't end up* in any hole") or what a task is not about ("this
-*isn't about* pulling the nut off"); "CCW" and "CW" are spelt out.
+*isn't about* pulling the nut off"); "CCW" and "CW" are spelt out. A state alone ("*currently
+shut*", "*pulled open*") after a clause that says how things are is a state clause too, "and
+it's" begins a clause and a spaced dash ends one.
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
@@ -104,7 +106,7 @@ _RELATIVE_COPULAS = frozenset("that's which's".split())
 _PREPOSITIONS = frozenset("to into toward towards onto in at on from of for over under with by "
                           "until till".split())
 _DEGREE = frozenset("already still yet fully partly partially now currently wide halfway half "
-                    "completely tight tightly snug snugly deep and but".split())
+                    "completely tight tightly snug snugly deep high low and but".split())
 """Words a state predicate may carry besides state words ("is already wide open", "is shut but
 unlocked"; "all the way" too, but "in the way" says where a thing is)."""
 _ARRIVALS = frozenset("reach reaches reached reaching hits meets".split())
@@ -164,7 +166,7 @@ def _opposite_place(match: re.Match) -> str:
     return f"{match[1] or ''} {away}".strip()
 
 
-_ABSENT_FIELD = re.compile(r"\b[a-z]+\s*[:=]\s*(?:none|no|absent|n/a|nil)\b")
+_ABSENT_FIELD = re.compile(r"\b[a-z]+\s*[:=]\s*(?:none|no|absent|n/a|nil|false)\b")
 """A note's field for a thing that is not there ("*wall: none*"): the encoder pools it with the
 thing."""
 _GOAL_IDIOMS = ((re.compile(r"\b(?:until|till) (?:it|the (?:door|window|pane|sash|panel)) "
@@ -290,8 +292,11 @@ _OBJECT_ENDS = frozenset("further farther deeper harder higher lower wider close
 def _object_of(words: list[str]) -> list[str] | None:
     """The determiner and head noun of the first noun phrase in ``words`` ("the drawer"; "the
     wall version" -> "the version": a modifier may name the other task), not counting the
-    comparison's own ("*the* opposite of ...")."""
+    comparison's own ("*the* opposite of ..."); None where the object is "it" ("you slid *it* along
+    the table": the table is no object; "*it* twisted the tap": the robot, the subject)."""
     for i, w in enumerate(words):
+        if w in ("it", "them") and i > 0:
+            return None
         if w not in _DETERMINERS or words[i + 1:i + 2] in (["opposite"], ["reverse"], ["same"],
                                                             ["other"]):
             continue
@@ -313,8 +318,8 @@ def _acts_on(compared: re.Match, words: list[str]) -> bool:
     return bool(after) and _is_gerund(after[0])
 
 
-_CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\bthen\b|\band\b(?= (?:i|we|i'd|i'm|should|must|"
-                           r"needs|ought)\b))\s*")
+_CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\s[-–—]+\s|\bthen\b|\band\b(?= (?:i|we|i'd|i'm|it's|"
+                           r"should|must|needs|ought)\b))\s*")
 _MODALS = frozenset("should must needs ought".split())
 """What a clause may begin with that goes on with the subject of the state clause before it ("the
 lock is unlocked *and should* end up locked")."""
@@ -389,8 +394,8 @@ def _state_clause(words: list[str]) -> _StateClause | None:
             for i in range(2, len(words)):
                 if _is_state_predicate(words[i:]):
                     return _StateClause(words[:i], [], True)
-                if (place := _placed_state(words[i:])) is not None:
-                    return _StateClause(words[:i], place, True)
+                if words[0] not in ("a", "an") and (place := _placed_state(words[i:])):
+                    return _StateClause(words[:i], place, True)  # not "with *a* handle on it"
         return None
     if not words:  # a clause of a time phrase only ("drawer out, now")
         return None
@@ -693,9 +698,13 @@ def goal_phrasing(text: str) -> str:
         elif stand_in is None and (not compared or _acts_on(compared, words)):
             stand_in = _object_of(words)  # "you pulled *the drawer* out: push it in"
     kept, subject, places = [], stand_in, []  # places: one per state clause dropped
+    scene = False  # whether the clause before says how things are
     for n, words in enumerate(clauses):
         labelled = n > 0 and " ".join(clauses[n - 1]) in _GOAL_LABELS  # "end result: the ..."
         state = None if labelled else _state_clause(words)
+        if state is None and scene and _is_state_predicate(words) and words[0] not in STATE_WORDS:
+            state = _StateClause([], [], False)  # "a drawer is sticking out, *pulled open*"
+        scene = state is not None or words[0] in ("there's", "there")
         if state is None and (described := _less_state_conjuncts(words)) is not None:
             words, subject = described
         modal_next = n + 1 < len(clauses) and clauses[n + 1][0] in _MODALS
