@@ -201,6 +201,12 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("You slid it along the table. Lift it onto the shelf.", "lift it onto the shelf"),
     ("It twisted the tap clockwise. Turn it the other way.", "turn the tap the other way"),
     ("press: {button: front, wall: false}", "press button front"),
+    # a parenthesis is a clause (not one inside an arrow); "given" is a subordinator; a state
+    # after "then" is where things end
+    ("Open the drawer (it's shut right now).", "open the drawer"),
+    ("lock: unlocked --(cw)--> locked", "lock clockwise locked"),
+    ("GIVEN the door is closed and unlocked; WHEN the lock is rotated clockwise; THEN the door is "
+     "locked.", "when the lock is rotated clockwise then the door is locked"),
     ("twist the tap ccw", "twist the tap counter-clockwise"),
     ("lock: cw", "lock clockwise"),
 ])

@@ -78,7 +78,8 @@ drawer should be shut"). A note's field for an absent thing goes ("*wall: none*"
 thing should not end as ("it *shouldn't end up* in any hole") or what a task is not about ("this
 *isn't about* pulling the nut off"); "CCW" and "CW" are spelt out. A state alone ("*currently
 shut*", "*pulled open*") after a clause that says how things are is a state clause too, "and
-it's" begins a clause and a spaced dash ends one.
+it's" begins a clause and a spaced dash or a parenthesis ends one; "given" begins a state clause
+("*given the door is unlocked*; ... then the door is locked").
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
@@ -125,8 +126,8 @@ _GOAL_PREPOSITIONS = frozenset("to into toward towards onto in at on off out ove
 """Prepositions that name where the thing goes ("put it *on the shelf*")."""
 _CONJUNCTIONS = frozenset("so and".split())
 """What may join a state clause to the rest ("the door is shut, *so* open it"): it goes with it."""
-_SUBORDINATORS = frozenset("once when whenever if since as because now while".split())
-_JOINS_CLAUSES = frozenset("so until till unless".split()) | {"should", "must", "will", "can"}
+_SUBORDINATORS = frozenset("once when whenever if since as because now while given".split())
+_JOINS_CLAUSES = frozenset("so until till unless then".split()) | {"should", "must", "will", "can"}
 """Words in what comes before a copula that make it no state clause's subject."""
 
 _GOAL_OF_MOTION = {"leaves": ["out", "of"], "exits": ["out", "of"], "enters": ["into"],
@@ -318,8 +319,11 @@ def _acts_on(compared: re.Match, words: list[str]) -> bool:
     return bool(after) and _is_gerund(after[0])
 
 
-_CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\s[-–—]+\s|\bthen\b|\band\b(?= (?:i|we|i'd|i'm|it's|"
-                           r"should|must|needs|ought)\b))\s*")
+_CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\s\(|\)(?=[\s,.;:!?])|\s[-–—]+\s|"
+                           r"\bthen\b(?! (?:the|its) [a-z' -]+? (?:is|are) )|"
+                           r"\band\b(?= (?:i|we|i'd|i'm|it's|should|must|needs|ought)\b))\s*")
+"""Where a clause ends (a parenthesis too, but not one inside an arrow: "--(cw)-->"); "then"
+begins one unless a state follows it ("*then the door is locked*": where things end)."""
 _MODALS = frozenset("should must needs ought".split())
 """What a clause may begin with that goes on with the subject of the state clause before it ("the
 lock is unlocked *and should* end up locked")."""
