@@ -207,6 +207,9 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("lock: unlocked --(cw)--> locked", "lock clockwise locked"),
     ("GIVEN the door is closed and unlocked; WHEN the lock is rotated clockwise; THEN the door is "
      "locked.", "when the lock is rotated clockwise then the door is locked"),
+    # where a change starts, said with a thing ("from its unlocked position ... to ...")
+    ("Rotate the lock from its unlocked position clockwise to the locked position.",
+     "rotate the lock from its position clockwise to the locked position"),
     ("twist the tap ccw", "twist the tap counter-clockwise"),
     ("lock: cw", "lock clockwise"),
 ])
@@ -219,6 +222,7 @@ def test_the_start_state_is_dropped(text, goal):
     "Ticket: the window won't open.",  # a complaint: what it should do
     "Drawer out. Now: push it in.",  # "now:" with no goal's label after it
     "Take the nut and you put it on the peg.",
+    "Move the puck from the table to the shelf.",  # a place it starts at, no state
     "The wall shouldn't stop you; go around it to the goal.",  # not what it ends as
     "Leave the mug here, it isn't under the spout yet; push it under.",  # the negation rule's
     "Open the drawer.",                                # nothing to drop: unchanged to the character

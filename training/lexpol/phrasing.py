@@ -79,7 +79,8 @@ thing should not end as ("it *shouldn't end up* in any hole") or what a task is 
 *isn't about* pulling the nut off"); "CCW" and "CW" are spelt out. A state alone ("*currently
 shut*", "*pulled open*") after a clause that says how things are is a state clause too, "and
 it's" begins a clause and a spaced dash or a parenthesis ends one; "given" begins a state clause
-("*given the door is unlocked*; ... then the door is locked").
+("*given the door is unlocked*; ... then the door is locked"). Where a change starts, said with
+a thing, loses its state words ("from *its unlocked position* clockwise to the locked position").
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
@@ -530,6 +531,10 @@ def _opposite_wish(match: re.Match) -> str:
 _ARROW = re.compile(r"\s*(?:->|=>|→|⟶|-->)\s*")
 _FROM_STATE = re.compile(rf"\bfrom (?:(?:fully|partly|wide|all the way) )?(?:{_STATES}) (?=to\b)")
 """A start state said as where a change starts ("from open to closed")."""
+_FROM_PLACE = re.compile(r"\bfrom ((?:its|the) (?:[a-z'-]+ ){0,3}?"
+                         r"(?:locked|unlocked|open|closed|shut)\b(?: [a-z'-]+){0,3}?)(?= to\b)")
+"""Where a change starts, said with a thing ("from *its unlocked position* clockwise to the
+locked position"): its state words go."""
 _START_LABEL = re.compile(
     r"\b(?:precondition|before|was|current(?:ly)?|initial(?:ly)?(?: state)?|start(?:ing)?"
     r"(?: state)?|from|(?:now|is|are)(?=\s*:.*\b(?:after|want|wanted|goal|target|desired|"
@@ -621,7 +626,8 @@ def _less_start_of_change(text: str) -> str:
                            text[:goal.start()])
         text = start + text[goal.start():]
     text = _START_LABEL.sub(lambda m: _things_only(m[1], _START_POSITIONS) + " ",
-                            _FROM_STATE.sub("", text))
+                            _FROM_PLACE.sub(lambda m: "from " + _things_only(m[1]),
+                                            _FROM_STATE.sub("", text)))
     while (arrow := _ARROW.search(text)) is not None:
         before, after = text[:arrow.start()], text[arrow.end():]
         cut = max((m.end() for m in _CLAUSE_BREAK.finditer(before)), default=0)
