@@ -426,12 +426,12 @@ def _state_clause(words: list[str]) -> _StateClause | None:
         if set(subject) & _JOINS_CLAUSES:
             return None  # the copula's clause is the goal of another ("turn the lock *so* the
             # door is unlocked"), or its verb comes first ("the lock should be turned ... *so*")
-        if subject == ["it"] and bare:  # "the drawer never budged, *it's still closed*": a
-            if _is_state_predicate(predicate):  # state with nothing to stand in for "it"
+        if subject == ["it"] and bare:  # "the drawer never budged, *it's still closed*"
+            if _is_state_predicate(predicate):  # nothing to stand in for "it" in the rest
                 return _StateClause([], [], False)
             place = _placed_state(predicate)  # "*it's parked under the spout* right now"
             return None if place is None else _StateClause([], place, False)
-        if bare:  # state with nothing to stand in for "it"
+        if bare:
             if len(subject) > 1 or subject[0] in _DETERMINERS:
                 return None  # a copula later ("push it until it is shut")
             subject = ["the", *subject]  # it stands in for "it": "turn the water on"
