@@ -8,8 +8,9 @@ push/pull) are marked and counted."""
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
-from lexpol.catalogue import load_catalogue, load_heldout, task_texts
+from lexpol.catalogue import load_catalogue, task_texts
 from lexpol.encoder import DEFAULT_ENCODER, WORDS_SUFFIX, TextEncoder
 from lexpol.serving import RESOLUTIONS, ContextResolver
 
@@ -26,19 +27,16 @@ def main() -> None:
     catalogue = load_catalogue()
     tasks = catalogue.benchmark(args.benchmark)
     encoder = TextEncoder(args.encoder)
-    sets = args.texts.split(",") if args.texts and not args.texts.endswith(".tsv") else [args.texts]
+    texts = args.texts or "A"
+    sets = {name: task_texts(name, tasks)
+            for name in ([texts] if Path(texts).exists() else texts.split(","))}
     for resolution in [args.resolution] if args.resolution else RESOLUTIONS:
         resolver = ContextResolver(encoder, args.benchmark, resolution)
-        for texts in sets:
-            if texts:
-                pairs = task_texts(texts, tasks)
-            else:
-                pairs = [(t, text) for t, texts in load_heldout().items() if t in tasks
-                         for text in texts]
+        for name, pairs in sets.items():
             misses = [(t, text, got) for t, text in pairs
                       if (got := resolver.resolve(text).task) != t]
             opposite = [catalogue.opposites.get(t) == got for t, _, got in misses]
-            print(f"{args.benchmark}, {encoder.encoder_id}, {resolution}, {texts or 'A'}: "
+            print(f"{args.benchmark}, {encoder.encoder_id}, {resolution}, {name}: "
                   f"{len(pairs) - len(misses)}/{len(pairs)} held-out phrasings resolve to their "
                   f"own task; misses to the near-opposite task: {sum(opposite)}")
             for (task, text, got), opp in zip(misses, opposite, strict=True):
