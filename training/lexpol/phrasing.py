@@ -153,19 +153,20 @@ _NEGATED_STATE = re.compile(
     r"( be)|no longer|not) "
     rf"((?:lying |sitting |standing |sticking |hanging |left )?)({_STATES})\b"
     r"(?! (?:the|a|an|its|of|my|your|this|that)\b)")
+_PLACED = "(?:(?:sunk|sitting|lying|resting|seated|left|stuck) )?"
 _NEGATED_PLACE = re.compile(
-    r"\b(?:(is|are|should be|must be|will be)(?:n't| not| no longer)|no longer) (?:(?:sunk|sitting|"
-    r"lying|resting|seated|left|stuck) )?(on|in|inside|under|beneath)\b(?= (?:the|a|an|its|my|your|"
-    r"this|that)\b)")
+    rf"\b(?:(is|are|should be|must be|will be)(?:n't| not| no longer) {_PLACED}(on|in|inside)|"
+    rf"(?<!is )(?<!are )(?<!be )no longer {_PLACED}(on|in|inside|under|beneath))\b"
+    r"(?= (?:the|a|an|its|my|your|this|that)\b)")
 """A place a thing is said not to be at ("make sure the nut *is no longer on* the peg"): off it
-("is off the peg"), or out of it."""
+("is off the peg"), or out of it; not under it after a copula ("it isn't under the machine
+yet": the negation rule drops that)."""
+_AWAY = {"on": "off", "in": "out of", "inside": "out of", "under": "out from under",
+         "beneath": "out from under"}
 
 
 def _opposite_place(match: re.Match) -> str:
-    if match[1] and match[2] in ("under", "beneath"):
-        return match[0]  # "it isn't under the machine yet": the negation rule drops it
-    away = {"on": "off", "in": "out of", "inside": "out of"}.get(match[2], "out from under")
-    return f"{match[1] or ''} {away}".strip()
+    return f"{match[1] or ''} {_AWAY[match[2] or match[3]]}".strip()
 
 
 _ABSENT_FIELD = re.compile(r"\b[a-z]+\s*[:=]\s*(?:none|no|absent|n/a|nil|false)\b")
