@@ -41,8 +41,7 @@ def test_heldout_phrasings_are_never_training_texts():
     mt50 = cat.benchmark("MT50")
     sets = load_heldout_sets()
     assert list(sets) == ["A", "AD", "AE", "AF", "AG", "AH", "AI", "AJ", "AK", "AL", "AM", "AN",
-                          "AO", "AP", "AQ", "AR", "AS", "AT",
-                          "AU", "AV", "AW"]
+                          "AO", "AP", "AQ", "AR", "AS", "AT", "AU", "AV", "AW"]
     seen = {text_key(t) for task in cat.tasks.values() for t in task.training_texts}
     seen |= {text_key(t) for _, t in cat.pair_texts(tuple(cat.tasks))}
     for name, pairs in sets.items():
@@ -91,7 +90,6 @@ def test_demo_texts_default_to_the_description():
     cat = load_catalogue()
     assert cat.task("drawer-close-v3").demo_text == "please push the drawer shut"
     assert cat.task("reach-v3").demo_text == cat.task("reach-v3").description
-
 
 
 def test_task_texts_reads_a_held_out_set_by_name_or_a_file(tmp_path, mt10):
