@@ -212,6 +212,26 @@ from lexpol.phrasing import goal_phrasing, is_state_word
      "rotate the lock from its position clockwise to the locked position"),
     ("twist the tap ccw", "twist the tap counter-clockwise"),
     ("lock: cw", "lock clockwise"),
+    # a state clause opened by what the speaker sees, or by "starting" with no subject
+    ("Hmm, I notice the drawer is already open; push it shut.", "hmm push the drawer shut"),
+    ("Looks like the faucet is still on. Turn it off.", "turn the faucet off"),
+    ("Starting out fully shut, pull the window open.", "pull the window open"),
+    ("Starting in the cabinet, slide the plate out sideways.",
+     "slide the plate out of the cabinet sideways"),
+    # why a refused action is wrong goes with it
+    ("Don't push the drawer out, that opens it; push it in.", "push it in"),
+    # a direction by a clock; a goal said by how it looks; a field set again
+    ("Turn the tap the same way as a clock's hands.", "turn the tap clockwise"),
+    ("rotate the lock the opposite way to the clock", "rotate the lock counter-clockwise"),
+    ("The window should end up ajar.", "the window should end up open"),
+    ("Push the pane until it's flush against its frame.", "push the pane until it's shut"),
+    ("Right now the handle sits at the top of its travel; press it down.",
+     "press the handle down"),
+    ("door: open; swing; door: shut", "door swing door shut"),
+    # a hyphenated state after a telegraphic verb; "having left" as a goal of motion
+    ("close pulled-out drawer", "close drawer"),
+    ("Slide the plate sideways, having left the cabinet.",
+     "slide the plate sideways out of the cabinet"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -266,6 +286,8 @@ def test_the_start_state_is_dropped(text, goal):
     "Lift the puck off the table and set it on the target.",
     "The handle should end up pushed all the way down.",
     "I want the top button pressed down, even though a wall stands in the way of it.",
+    "lift the handle up to the top of its travel",     # where it goes, not where it is
+    "Push the puck until it clears the wall.",         # clearing a wall is going past it
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

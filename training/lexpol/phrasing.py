@@ -82,6 +82,18 @@ it's" begins a clause and a spaced dash or a parenthesis ends one; "given" begin
 ("*given the door is unlocked*; ... then the door is locked"). Where a change starts, said with
 a thing, loses its state words ("from *its unlocked position* clockwise to the locked position").
 
+A state clause may open with what the speaker sees ("*oh, I see* the door isn't locked yet",
+"*looks like* the tap is on"), or with "starting" and no subject ("*starting tucked in the rack*,
+scoot the dish ..."; a place it names is put in as a state clause's is). Why a refused action is
+wrong goes with it ("don't turn it anticlockwise, *that undoes it*"). A turn by a clock reads as
+its direction ("*same way as the clock*" -> "clockwise", "*the opposite way from a clock*" ->
+"counter-clockwise"), a few more looks in the catalogue's words ("should finish standing *ajar*"
+-> "open", only after a goal's verb: the training texts name a start "ajar"; "*flush against the
+frame*" -> "shut"; "*at the top of its travel*" -> "up"), and "*having left* the cabinet" reads
+"out of the cabinet". A note's field set again later ("*faucet: off*; rotate: ccw; faucet: on")
+loses its first value's state words, and a hyphenated state after a telegraphic verb goes ("shut
+*pulled-out* drawer").
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
 not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
@@ -135,11 +147,28 @@ _GOAL_OF_MOTION = {"leaves": ["out", "of"], "exits": ["out", "of"], "enters": ["
                    "left": ["out", "of"], "exited": ["out", "of"], "entered": ["into"],
                    "emerges": ["out"], "emerged": ["out"]}
 """A goal clause's verb of motion, and the preposition that says the same ("until it *leaves* the
-cabinet" -> "*out of* the cabinet"; "until it *has left* ...": an auxiliary before it goes too)."""
+cabinet" -> "*out of* the cabinet"; "until it *has left* ...": an auxiliary before it goes too;
+"*having left* it sideways" -> "*out of* it sideways")."""
 _AUXILIARIES = frozenset("has have had is was".split())
 _SPELLINGS = re.compile(r"\b(?:anti-?clockwise|counter ?clockwise|ccw)\b")
 """Spellings of "counter-clockwise", the catalogue's."""
 _CLOCKWISE = re.compile(r"\bcw\b")
+_CLOCK = r"(?:a |the )?clock(?:'s hands| hands)?\b"
+_CLOCK_WAYS = ((re.compile(r"\b(?:the )?(?:same (?:way|direction) as|the way of) " + _CLOCK),
+                "clockwise"),
+               (re.compile(r"\b(?:the )?(?:opposite|other|reverse) (?:way|direction) "
+                           r"(?:to|from|of) " + _CLOCK), "counter-clockwise"))
+"""A turn's direction said by a clock ("turn it *same way as the clock*"): a comparison the
+encoder reads as a clock, and no direction."""
+_LOOKS = ((re.compile(r"\b((?:finish|finishes|end|ends) (?:up )?(?:standing |sitting |hanging )?|"
+                      r"(?:until|till|so) it(?:'s| is| stands) (?:standing )?)ajar\b"), r"\1open"),
+          (re.compile(r"\b(?:(?:flush|tight|snug|shut|closed|latched) )+(?:against|with|to) "
+                      r"(?:the|its) (?:frame|jamb|sill)\b"), "shut"),
+          (re.compile(r"\bat (?:the )?(top|bottom) of (?:its|the) (?:travel|range|stroke)\b"),
+           lambda m: "up" if m[1] == "top" else "down"))
+"""States said by how they look, in the catalogue's words (a goal "*ajar*": "should finish standing
+ajar" -> "... standing open"; "*flush against the frame*" -> "shut", "*at the top of its travel*"
+-> "up"). A start "ajar" stays: the training texts name it so."""
 _ITS_STATE = re.compile(r"\bits\b(?= (?:(?:wide|fully|still|already|now) )*(?:open|shut|closed|"
                         r"locked|unlocked|on|off|out|in|up|down)\s*(?:[,.;:!?]|$))")
 """"its" for "it's" before a state that ends a clause ("*its* wide open")."""
@@ -390,6 +419,16 @@ def _state_clause(words: list[str]) -> _StateClause | None:
     shut"), or None."""
     if _TIME_PHRASES.search(joined := " ".join(words)):  # "right now the door's lock is open"
         words = _TIME_PHRASES.sub("", joined).split()
+    if (lead := _SCENE_LEAD_IN.match(" ".join(words))) is not None:
+        words = words[len(lead[0].split()):]
+    if words and words[0] in _STARTS:  # "starting tucked in the rack": no subject, no copula
+        rest = words[1:]
+        if rest[:1] in (["out"], ["off"]) and rest[1:2] and rest[1] not in _DETERMINERS:
+            rest = rest[1:]  # "starting out closed"
+        if rest and _is_state_predicate(rest):
+            return _StateClause([], [], False)
+        place = _placed_state(rest) if rest else None
+        return None if place is None else _StateClause([], place, False)  # where it starts
     if words[:2] == ["now", "that"]:
         words = words[2:]
     elif words and words[0] in _SUBORDINATORS:
@@ -503,7 +542,10 @@ def _drop_state_modifiers(words: list[str], subject: list[str] | None) -> list[s
             out.extend(subject)
             continue
         attributive = (i < len(words) and out and out[-1] in _DETERMINERS
-                       and not (len(out) > 1 and out[-2] in _PREPOSITIONS | _ARRIVALS))
+                       and not (len(out) > 1 and out[-2] in _PREPOSITIONS | _ARRIVALS)
+                       or out == words[:1] and i < len(words) and "-" in w
+                       and not is_state_word(words[i]) and words[i] not in _PREPOSITIONS
+                       and words[i] not in _DETERMINERS)  # "shut *pulled-out* drawer"
         if attributive and is_state_word(w):
             continue
         out.append(w)
@@ -527,6 +569,26 @@ open anymore" -> "I want that door standing closed")."""
 
 def _opposite_wish(match: re.Match) -> str:
     return f"{match[1] or ''}{match[2]} {_OPPOSITE_STATE[match[3]]}".strip()
+
+
+_SCENE_LEAD_IN = re.compile(r"(?:(?:oh|ah|ok|okay|hmm|well|hey) )*(?:i (?:can )?(?:see|notice)|"
+                            r"(?:it )?(?:looks|seems) like|i think)(?: that)? ")
+"""What may open a state clause and says only that the speaker sees it ("*oh, I see* the door
+isn't locked yet")."""
+_STARTS = frozenset("starting beginning".split())
+"""Participles that open a state clause without a subject ("*starting* tucked in the rack, ...")."""
+_REASONS = frozenset("that which this".split())
+_REASON_VERBS = frozenset("would will could just only".split())
+
+
+def _is_reason(words: list[str]) -> bool:
+    """Whether a clause says why an action is wrong ("*that undoes it*", "*that's* the wrong way",
+    "*which would* unlock it"), not what to do ("*this time* move it in")."""
+    if words[0] in ("that's", "that'd", "that'll", "which'd"):
+        return True
+    verb = words[1] if len(words) > 1 else ""
+    return words[0] in _REASONS and (verb in _REASON_VERBS or len(verb) > 3 and verb.endswith("s")
+                                     and not verb.endswith("ss"))
 
 
 _ARROW = re.compile(r"\s*(?:->|=>|→|⟶|-->)\s*")
@@ -616,12 +678,25 @@ def _things_only(text: str, also: frozenset[str] = frozenset()) -> str:
         is_state_word(bare := w.strip(",.()")) or bare in _DEGREE or bare in also))
 
 
+def _less_repeated_fields(text: str) -> str:
+    """``text`` less the state words of a note's field that a later field of the same name sets
+    again ("*faucet: off*; rotate: ccw; faucet: on"): the first is where things start."""
+    fields = list(_FIELD.finditer(text))
+    last = {m[1].strip(): m.start() for m in fields}
+    out, at = [], 0
+    for m in fields:
+        if last[m[1].strip()] != m.start():
+            out += [text[at:m.start(2)], _things_only(m[2], _START_POSITIONS), " "]
+            at = m.end(2)
+    return "".join(out) + text[at:]
+
+
 def _less_start_of_change(text: str) -> str:
     """``text`` less the start of a change it writes as ``A -> B`` (the state words of ``A``'s
     clause go with the arrow; its thing stays: "drawer closed -> open" -> "drawer open"), as
     "from A to B" ("slide it from open to closed" -> "slide it to closed") or as a labelled note
     ("precondition: peg plugged in; postcondition: ..." -> "peg; postcondition: ...")."""
-    text = _ACTUAL.sub("", _EQUALS.sub(": ", text))
+    text = _less_repeated_fields(_ACTUAL.sub("", _EQUALS.sub(": ", text)))
     if (goal := _GOAL_FIELD.search(text)) is not None:
         start = _FIELD.sub(lambda m: f"{m[1]}: {_things_only(m[2], _START_POSITIONS)} ",
                            text[:goal.start()])
@@ -642,6 +717,9 @@ def _goal_of_motion(words: list[str]) -> list[str]:
     :data:`_GOAL_OF_MOTION`); the subject may be "it" or a short noun phrase ("until the plate
     enters ...")."""
     for i, w in enumerate(words):
+        if (w == "having" and words[i + 1:i + 2] and words[i + 1] in _GOAL_OF_MOTION
+                and words[i + 2:i + 3] and (words[i + 2] == "it" or words[i + 2] in _DETERMINERS)):
+            return words[:i] + _GOAL_OF_MOTION[words[i + 1]] + words[i + 2:]
         if w not in ("until", "till", "so"):
             continue
         for j in range(i + 2, min(i + 5, len(words) - 1)):
@@ -692,12 +770,17 @@ def goal_phrasing(text: str) -> str:
     rewritten = _ITS_STATE.sub("it's", rewritten)
     rewritten = _STOP_WHEN.sub("until", _NEGATED_PLACE.sub(_opposite_place, rewritten))
     rewritten = _ABSENT_FIELD.sub("", rewritten)
-    for idiom, goal in _GOAL_IDIOMS:
+    for idiom, goal in _GOAL_IDIOMS + _CLOCK_WAYS + _LOOKS:
         rewritten = idiom.sub(goal, rewritten)
     rewritten = _less_start_of_change(_NEGATED_WISH.sub(_opposite_wish, _NEGATED_STATE.sub(
         _opposite_state, rewritten)))
     clauses, dropped, corrected, stand_in = [], False, False, None
-    for words in map(_less_negations, map(_goal_of_motion, _clauses(rewritten))):
+    refused = False  # whether the clause before was all a negated action ("don't turn it ...")
+    for asked in map(_goal_of_motion, _clauses(rewritten)):
+        words = _less_negations(asked)
+        if refused and len(words) > 1 and _is_reason(words):
+            words = []  # "don't turn it anticlockwise, *that undoes it*": why not
+        refused = bool(asked) and not words
         if dropped and len(words) > 1 and words[0] in _CONJUNCTIONS | {"but", "except"}:
             words = words[1:]  # "there's nothing in the way, *so* push it"
         compared = _COMPARISON.match(" ".join(words))
