@@ -232,6 +232,14 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("close pulled-out drawer", "close drawer"),
     ("Slide the plate sideways, having left the cabinet.",
      "slide the plate sideways out of the cabinet"),
+    # a clock's way said with "the way", "against" or "opposite to"; a state after a thing alone
+    # before a modal; an inverted conditional; a verb of perception's object in a state
+    ("Turn the valve against the way a clock turns.", "turn the valve counter-clockwise"),
+    ("Twist the knob in the direction a clock's hands move.", "twist the knob clockwise"),
+    ("The drawer, still shut, should be pulled open.", "the drawer should be pulled open"),
+    ("Should the door be locked, turn its lock counter-clockwise.",
+     "turn its lock counter-clockwise"),
+    ("When you notice the lever lowered, raise it.", "raise the lever"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -288,6 +296,9 @@ def test_the_start_state_is_dropped(text, goal):
     "I want the top button pressed down, even though a wall stands in the way of it.",
     "lift the handle up to the top of its travel",     # where it goes, not where it is
     "Push the puck until it clears the wall.",         # clearing a wall is going past it
+    "race against the clock and open the drawer",      # no way of turning
+    "the front-facing button, pressed",                # a state after a thing alone: the goal
+    "Should the handle be pressed down?",              # a question with nothing after it
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

@@ -94,6 +94,12 @@ frame*" -> "shut"; "*at the top of its travel*" -> "up"), and "*having left* the
 loses its first value's state words, and a hyphenated state after a telegraphic verb goes ("shut
 *pulled-out* drawer").
 
+A state may follow a thing alone where a modal's clause comes after ("the faucet, *still turned
+off*, should be rotated ..."); an inverted conditional is a state clause ("*should the window be
+open*, push it ..."), as is what a verb of perception finds ("whenever *you find the drawer
+pushed in*, ..."); a clock's way may be "*the way a clock ticks*", "*against the way* ...",
+"*opposite to* ...".
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
 not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
@@ -153,13 +159,16 @@ _AUXILIARIES = frozenset("has have had is was".split())
 _SPELLINGS = re.compile(r"\b(?:anti-?clockwise|counter ?clockwise|ccw)\b")
 """Spellings of "counter-clockwise", the catalogue's."""
 _CLOCKWISE = re.compile(r"\bcw\b")
-_CLOCK = r"(?:a |the )?clock(?:'s hands| hands)?\b"
-_CLOCK_WAYS = ((re.compile(r"\b(?:the )?(?:same (?:way|direction) as|the way of) " + _CLOCK),
-                "clockwise"),
-               (re.compile(r"\b(?:the )?(?:opposite|other|reverse) (?:way|direction) "
-                           r"(?:to|from|of) " + _CLOCK), "counter-clockwise"))
-"""A turn's direction said by a clock ("turn it *same way as the clock*"): a comparison the
-encoder reads as a clock, and no direction."""
+_CLOCK = (r"(?:a |the )?clock(?:'s hands| hands)?(?: (?:tick|turn|go|run|move|travel|march|spin|"
+          r"sweep)(?:s|es)?(?: round| around)?)?\b")
+_CLOCK_WAYS = ((re.compile(r"\b(?:(?:the )?(?:opposite|other|reverse) (?:way|direction) "
+                           r"(?:to|from|of)|against the (?:way|direction)(?: of)?|(?:opposite|"
+                           r"contrary) to(?: the (?:way|direction)(?: of)?)?) " + _CLOCK),
+                "counter-clockwise"),
+               (re.compile(r"\b(?:(?:the )?same (?:way|direction) as|(?:in )?the (?:way|"
+                           r"direction)(?: of)?) " + _CLOCK), "clockwise"))
+"""A turn's direction said by a clock ("turn it *same way as the clock*", "*against the way a
+clock ticks*"): a comparison the encoder reads as a clock, and no direction."""
 _LOOKS = ((re.compile(r"\b((?:finish|finishes|end|ends) (?:up )?(?:standing |sitting |hanging )?|"
                       r"(?:until|till|so) it(?:'s| is| stands) (?:standing )?)ajar\b"), r"\1open"),
           (re.compile(r"\b(?:(?:flush|tight|snug|shut|closed|latched) )+(?:against|with|to) "
@@ -433,7 +442,12 @@ def _state_clause(words: list[str]) -> _StateClause | None:
         words = words[2:]
     elif words and words[0] in _SUBORDINATORS:
         words = words[1:]
-    elif words and words[0] == "with":  # an absolute clause: no copula
+    elif words[:1] == ["should"] and "be" in words[3:]:  # "should the window be open, ..."
+        be = words.index("be")
+        words = words[1:be] + ["is"] + words[be + 1:]
+    if words[:2] in _PERCEPTIONS and not set(words) & _COPULAS:
+        words = ["with"] + words[2:]  # "whenever you find the drawer pushed in": no copula
+    if words and words[0] == "with":  # an absolute clause: no copula
         words = words[1:]
         if len(words) >= 3 and words[0] in _DETERMINERS:
             for i in range(2, len(words)):
@@ -480,6 +494,15 @@ def _state_clause(words: list[str]) -> _StateClause | None:
         place = _placed_state(predicate)
         return None if place is None else _StateClause(subject, place, True)
     return None
+
+
+def _is_noun_phrase(words: list[str]) -> bool:
+    """Whether a clause is a thing alone ("*the faucet*, still turned off, should be ..."), whose
+    state may follow as a clause of its own (before a modal's clause: "the button, pressed" is
+    the goal)."""
+    return 2 <= len(words) <= 4 and words[0] in _DETERMINERS and not any(
+        w in _COPULAS or w in _PREPOSITIONS or is_state_word(w) or w.endswith("'s")
+        for w in words[1:])
 
 
 def _less_state_conjuncts(words: list[str]) -> tuple[list[str], list[str]] | None:
@@ -575,6 +598,10 @@ _SCENE_LEAD_IN = re.compile(r"(?:(?:oh|ah|ok|okay|hmm|well|hey) )*(?:i (?:can )?
                             r"(?:it )?(?:looks|seems) like|i think)(?: that)? ")
 """What may open a state clause and says only that the speaker sees it ("*oh, I see* the door
 isn't locked yet")."""
+_PERCEPTIONS = [[who, verb] for who in ("you", "i", "we")
+                for verb in ("find", "see", "notice", "spot")]
+"""A subject and a verb of perception, whose object's state is a state clause without a copula
+("whenever *you find* the drawer pushed in, ...")."""
 _STARTS = frozenset("starting beginning".split())
 """Participles that open a state clause without a subject ("*starting* tucked in the rack, ...")."""
 _REASONS = frozenset("that which this".split())
@@ -798,7 +825,8 @@ def goal_phrasing(text: str) -> str:
         state = None if labelled else _state_clause(words)
         if state is None and scene and _is_state_predicate(words) and words[0] not in STATE_WORDS:
             state = _StateClause([], [], False)  # "a drawer is sticking out, *pulled open*"
-        scene = state is not None or words[0] in ("there's", "there")
+        scene = state is not None or words[0] in ("there's", "there") or (
+            _is_noun_phrase(words) and n + 2 < len(clauses) and clauses[n + 2][0] in _MODALS)
         if state is None and (described := _less_state_conjuncts(words)) is not None:
             words, subject = described
         modal_next = n + 1 < len(clauses) and clauses[n + 1][0] in _MODALS
