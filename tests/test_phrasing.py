@@ -240,6 +240,21 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("Should the door be locked, turn its lock counter-clockwise.",
      "turn its lock counter-clockwise"),
     ("When you notice the lever lowered, raise it.", "raise the lever"),
+    # an earlier try's account is a correction; the robot and its parts never stand in for "it"
+    ("The earlier attempt pushed the drawer out; push it back in.", "push the drawer back in"),
+    ("Last time the lever only went halfway up; raise it all the way.",
+     "raise the lever all the way"),
+    ("Last attempt the gripper missed the mug; pull it out from under the machine.",
+     "pull the mug out from under the machine"),
+    ("Last try you only turned the dial a quarter. Spin it a half turn.",
+     "spin the dial a half turn"),
+    # a state with where the thing stands; a second state clause after "and"; a place the rest
+    # names already is not put in again
+    ("The window is wide open in front of you; slide it shut.", "slide the window shut"),
+    ("The door is closed and its lock is set to unlocked. Turn the lock clockwise.",
+     "turn the lock clockwise"),
+    ("The nut is fitted onto the peg; lift it until the peg is bare.",
+     "lift the nut until the peg is bare"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -299,6 +314,7 @@ def test_the_start_state_is_dropped(text, goal):
     "race against the clock and open the drawer",      # no way of turning
     "the front-facing button, pressed",                # a state after a thing alone: the goal
     "Should the handle be pressed down?",              # a question with nothing after it
+    "The button is pressed in behind the wall; press it again.",  # "behind a wall" names a task
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

@@ -100,6 +100,14 @@ open*, push it ..."), as is what a verb of perception finds ("whenever *you find
 pushed in*, ..."); a clock's way may be "*the way a clock ticks*", "*against the way* ...",
 "*opposite to* ...".
 
+An earlier try's account is a correction ("*the earlier attempt pushed* the handle down", "*last
+time the handle only went* halfway"), and neither it nor the robot or its parts stands in for
+"it" ("last attempt *the gripper* missed the handle; grab it"). A state may be said with where
+the thing stands ("the door is standing wide open *next to the robot*"; not "behind a wall"), a
+state clause may follow "and" ("the door is shut *and its lock is set to locked*"), and a place
+the rest names already is not put in again ("the nut is threaded onto the peg; work it up until
+*the peg* stands bare").
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
 not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
@@ -297,19 +305,30 @@ _IRREGULAR_PAST = frozenset("took put did went made left got brought drew threw 
                             "shut ran stuck swept slid held broke bent tore fell caught".split())
 _CORRECTION_OPENERS = frozenset("no nope oops wait wrong way direction one the other last time run "
                                 "try earlier before again just reversed round around redo retry do "
-                                "it opposite reverse".split())
+                                "it opposite reverse previous attempt".split())
 """Words a correction may open with ("*no, wrong way*, you pulled it out", "*last time* you
 opened it"); a clause of these alone says nothing of the task ("*redo it*", "*the other way
 round*")."""
+
+
+_ATTEMPTS = frozenset("attempt attempts try trial video clip".split())
+"""What an account of an earlier try may have as its subject ("the earlier *attempt* pushed the
+handle down"; not "the arm": "the arm lifted the handle up" may be a demonstration to copy)."""
+_EARLIER = frozenset("last earlier before previous previously".split())
+_ROBOT = frozenset("robot arm gripper fingers claw hand".split())
+"""The robot and its parts: never what "it" means in the rest."""
 
 
 def _is_correction(words: list[str]) -> bool:
     """Whether a clause says what was done wrong ("you pulled it out", "last run you opened it",
     "that's taking it apart") or only that it was wrong ("wrong direction")."""
     for i, w in enumerate(words):
-        follows = next((x for x in words[i + 1:] if x not in ("just", "already")), "")
-        if w in ("you", "you've", "it", "someone", "somebody") and (
-                follows in _IRREGULAR_PAST or len(follows) > 3 and follows.endswith("ed")):
+        follows = next((x for x in words[i + 1:] if x not in ("just", "already", "only")), "")
+        past = follows in _IRREGULAR_PAST or len(follows) > 3 and follows.endswith("ed")
+        earlier = i > 0 and words[i - 1] in _DETERMINERS and bool(set(words[:i]) & _EARLIER)
+        if past and (w in ("you", "you've", "it", "someone", "somebody") or w in _ATTEMPTS
+                     or earlier):  # "*the earlier attempt pushed* it", "*last time the handle
+            # went* halfway"
             return not _CONTACT.match(follows)  # "you ran into the wall": the wall is there
         if w == "you" and follows in ("keep", "always"):  # "you keep pulling it out"
             return True
@@ -324,10 +343,15 @@ _COMPARISON = re.compile(r"(?:just |much |exactly )?(?:like|unlike|similar to|(?
                          r"(?:the )?(?:opposite|reverse) of|as with)\b")
 """How a comparison with another task opens ("*like* unlocking the door, but the other way: ...",
 "*the opposite of* shutting the faucet off: ...")."""
-_OBJECT_ENDS = frozenset("further farther deeper harder higher lower wider closer tighter back "
-                         "again instead too more less all way away along across around toward "
-                         "towards over forward sideways clockwise counter-clockwise left right "
-                         "upward downward head-on".split())
+_OBJECT_ENDS = frozenset("only just straight further farther deeper harder higher lower wider "
+                         "closer tighter back again instead too more less all way away along "
+                         "across around toward towards over forward sideways clockwise "
+                         "counter-clockwise left right upward downward head-on".split())
+
+
+_PHRASE_ENDS = (_PREPOSITIONS | _GOAL_PREPOSITIONS | _OBJECT_ENDS | _DETERMINERS
+                | frozenset("beside behind near next past above below between against".split()))
+"""Words that end a noun phrase ("the nut *beside* the peg", "the dial *a* quarter")."""
 
 
 def _object_of(words: list[str]) -> list[str] | None:
@@ -343,12 +367,13 @@ def _object_of(words: list[str]) -> list[str] | None:
             continue
         phrase = [w]
         for x in words[i + 1:i + 3]:
-            if x in _PREPOSITIONS or x in _OBJECT_ENDS or len(phrase) > 1 and (
-                    is_state_word(x) or _is_gerund(x)):  # "the drawer *out*"
+            if x in _PHRASE_ENDS or len(phrase) > 1 and (
+                    is_state_word(x) or _is_gerund(x) or x in _IRREGULAR_PAST
+                    or x in _DEGREE):  # "the drawer *out*", "the handle *only went* ..."
                 break
             phrase.append(x)
-        if len(phrase) > 1:
-            return [phrase[0], phrase[-1]]
+        if len(phrase) > 1 and phrase[-1] not in _ATTEMPTS | _ROBOT:  # "*the earlier attempt*
+            return [phrase[0], phrase[-1]]  # pushed it", "*the gripper* missed the handle"
     return None
 
 
@@ -361,7 +386,9 @@ def _acts_on(compared: re.Match, words: list[str]) -> bool:
 
 _CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\s\(|\)(?=[\s,.;:!?])|\s[-–—]+\s|"
                            r"\bthen\b(?! (?:the|its) [a-z' -]+? (?:is|are) )|"
-                           r"\band\b(?= (?:i|we|i'd|i'm|it's|should|must|needs|ought)\b))\s*")
+                           r"\band\b(?= (?:i|we|i'd|i'm|it's|should|must|needs|ought)\b|"
+                           r" (?:the|its) (?:[a-z'-]+ ){1,3}(?:is|are) (?:set|turned|switched) "
+                           r"to\b))\s*")
 """Where a clause ends (a parenthesis too, but not one inside an arrow: "--(cw)-->"); "then"
 begins one unless a state follows it ("*then the door is locked*": where things end)."""
 _MODALS = frozenset("should must needs ought".split())
@@ -386,6 +413,7 @@ def _is_state_part(word: str) -> bool:
 
 def _is_state_predicate(words: list[str]) -> bool:
     text = _TIME_PHRASES.sub("", " ".join(words).replace("all the way", ""))  # degrees
+    text = re.sub(r"^(?:set|switched) to ", "", text)  # "its lock is *set to* locked"
     if " the way" in f" {text}":
         return False  # "in the way", "out of the way": where a thing is
     rest = [w for w in text.split() if w not in _DEGREE and w not in _POSTURES]
@@ -410,6 +438,12 @@ def _placed_state(words: list[str]) -> list[str] | None:
             and not any(w in _COPULAS or w in _PREPOSITIONS for w in place)):
         return place
     return None
+
+
+_NEAR = re.compile(r" ?\b(?:next to|beside|near|close to|in front of|to the (?:left|right) of) "
+                   r"(?:the|you|your|a|it)\b")
+"""Where a thing stands beside a state ("the door is standing wide open *next to the robot*"):
+the clause only describes the scene (not "behind a wall": that names the task)."""
 
 
 class _StateClause(NamedTuple):
@@ -451,8 +485,9 @@ def _state_clause(words: list[str]) -> _StateClause | None:
         words = words[1:]
         if len(words) >= 3 and words[0] in _DETERMINERS:
             for i in range(2, len(words)):
-                if _is_state_predicate(words[i:]):
-                    return _StateClause(words[:i], [], True)
+                if _is_state_predicate(words[i:]):  # "with *a* handle sticking out": no stand-in
+                    subject = words[:i] if words[0] not in ("a", "an") else []
+                    return _StateClause(subject, [], True)
                 if words[0] not in ("a", "an") and (place := _placed_state(words[i:])):
                     return _StateClause(words[:i], place, True)  # not "with *a* handle on it"
         return None
@@ -491,6 +526,9 @@ def _state_clause(words: list[str]) -> _StateClause | None:
             subject = ["the", *subject]  # it stands in for "it": "turn the water on"
         if _is_state_predicate(predicate):
             return _StateClause(subject, [], False)
+        if (near := _NEAR.search(" ".join(predicate))) is not None and _is_state_predicate(
+                predicate[:len(" ".join(predicate)[:near.start()].split())]):
+            return _StateClause(subject, [], True)  # "... is standing open *next to the robot*"
         place = _placed_state(predicate)
         return None if place is None else _StateClause(subject, place, True)
     return None
@@ -770,8 +808,8 @@ def _with_place(words: list[str], place: list[str]) -> list[str]:
         if words[i] in _PLACE_PARTICLES and follows not in _DETERMINERS and follows != "of":
             return words[:i + 1] + (["of"] if words[i] == "out" else []) + place + words[i + 1:]
     pairs = zip(words, words[1:], strict=False)
-    if any(w in _GOAL_PREPOSITIONS and n in _DETERMINERS for w, n in pairs):
-        return words
+    if any(w in _GOAL_PREPOSITIONS and n in _DETERMINERS for w, n in pairs) or place[-1] in words:
+        return words  # ... or they name the place's thing ("until the peg stands bare")
     return words + place
 
 
