@@ -255,6 +255,14 @@ from lexpol.phrasing import goal_phrasing, is_state_word
      "turn the lock clockwise"),
     ("The nut is fitted onto the peg; lift it until the peg is bare.",
      "lift the nut until the peg is bare"),
+    # a subordinate clause's second subject; "at the bottom" after a state; a thing named again
+    # in the rest stands for "it"; a surface is where a thing starts
+    ("Because I need water and the tap is off, turn it on.",
+     "because i need water turn the tap on"),
+    ("The lever is down at the bottom; raise it.", "raise the lever"),
+    ("A ring with a handle is resting around a post on the table; lift the ring off the post.",
+     "lift the ring off the post"),
+    ("The plate is on the table: slide it in.", "slide the plate in"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -315,6 +323,9 @@ def test_the_start_state_is_dropped(text, goal):
     "the front-facing button, pressed",                # a state after a thing alone: the goal
     "Should the handle be pressed down?",              # a question with nothing after it
     "The button is pressed in behind the wall; press it again.",  # "behind a wall" names a task
+    "press the button at the top",                     # no state before "at the top"
+    "Turn the lock so it clicks and the door is locked.",  # a second subject outside a
+    # subordinate clause is where things end
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

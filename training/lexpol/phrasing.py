@@ -108,6 +108,12 @@ state clause may follow "and" ("the door is shut *and its lock is set to locked*
 the rest names already is not put in again ("the nut is threaded onto the peg; work it up until
 *the peg* stands bare").
 
+A subordinate clause's "and" before a thing and its copula begins a state clause under the same
+subordinator ("since I want to rinse my hands *and the tap is* off, ..."); a state clause's place
+stops before a surface ("around an upright peg *on the table*"), and a surface is never put in
+where the rest goes ("the plate is on the table: slide it in"); a state clause whose thing the
+rest names again goes as one with "it" would ("a nut ... is around the peg; lift *the nut* off").
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
 not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
@@ -181,11 +187,15 @@ _LOOKS = ((re.compile(r"\b((?:finish|finishes|end|ends) (?:up )?(?:standing |sit
                       r"(?:until|till|so) it(?:'s| is| stands) (?:standing )?)ajar\b"), r"\1open"),
           (re.compile(r"\b(?:(?:flush|tight|snug|shut|closed|latched) )+(?:against|with|to) "
                       r"(?:the|its) (?:frame|jamb|sill)\b"), "shut"),
-          (re.compile(r"\bat (?:the )?(top|bottom) of (?:its|the) (?:travel|range|stroke)\b"),
-           lambda m: "up" if m[1] == "top" else "down"))
+          (re.compile(r"\bat (?:the )?(top|bottom) of (?:its|the) (?:travel|range|stroke|slot|"
+                      r"track)\b"), lambda m: "up" if m[1] == "top" else "down"),
+          (re.compile(r"\b(is|are|sits|sitting|rests|resting|stands|standing|stays|down|up) at "
+                      r"(?:the )?(top|bottom)\b(?! of)"),
+           lambda m: f"{m[1]} {'up' if m[2] == 'top' else 'down'}"))
 """States said by how they look, in the catalogue's words (a goal "*ajar*": "should finish standing
 ajar" -> "... standing open"; "*flush against the frame*" -> "shut", "*at the top of its travel*"
--> "up"). A start "ajar" stays: the training texts name it so."""
+-> "up", "is down *at the bottom*" -> "is down down"; not "the button at the top"). A start "ajar"
+stays: the training texts name it so."""
 _ITS_STATE = re.compile(r"\bits\b(?= (?:(?:wide|fully|still|already|now) )*(?:open|shut|closed|"
                         r"locked|unlocked|on|off|out|in|up|down)\s*(?:[,.;:!?]|$))")
 """"its" for "it's" before a state that ends a clause ("*its* wide open")."""
@@ -434,6 +444,8 @@ def _placed_state(words: list[str]) -> list[str] | None:
     if len(rest) < 3 or rest[0] not in _PLACE_PARTICLES | _STATE_PLACES:
         return None
     place = rest[2:] if rest[1] == "of" else rest[1:]
+    place = place[:next((k for k, w in enumerate(place) if k >= 2 and w in _PREPOSITIONS
+                         and set(place[k + 1:k + 3]) & _SURFACES), len(place))]
     if (len(place) >= 2 and place[0] in _DETERMINERS and place[-1] != "way"
             and not any(w in _COPULAS or w in _PREPOSITIONS for w in place)):
         return place
@@ -444,6 +456,11 @@ _NEAR = re.compile(r" ?\b(?:next to|beside|near|close to|in front of|to the (?:l
                    r"(?:the|you|your|a|it)\b")
 """Where a thing stands beside a state ("the door is standing wide open *next to the robot*"):
 the clause only describes the scene (not "behind a wall": that names the task)."""
+
+
+_SURFACES = frozenset("table tabletop surface bench counter floor".split())
+"""What things stand on: a place of these is where a thing starts, not where it goes ("around an
+upright peg *on the table*"; "the plate is on the table: slide it in" is not "in the table")."""
 
 
 class _StateClause(NamedTuple):
@@ -803,6 +820,8 @@ def _with_place(words: list[str], place: list[str]) -> list[str]:
     ("put the nut on" -> "put the nut on the peg", "take the puck out" -> "... out of the hole");
     gone where they name a place of their own ("set it on the shelf": the table it stands on is
     only where it starts); else at the end ("remove the nut the peg")."""
+    if place[-1] in _SURFACES:
+        return words
     for i in range(len(words) - 1, -1, -1):
         follows = words[i + 1] if i + 1 < len(words) else None
         if words[i] in _PLACE_PARTICLES and follows not in _DETERMINERS and follows != "of":
@@ -822,9 +841,33 @@ def _placed_clauses(words: list[str], placed: list[str], clause: list[int]) -> l
     return clause[:at] + [max(clause, default=0) + 1] * (len(placed) - len(words)) + clause[at:]
 
 
+def _head(phrase: list[str]) -> str:
+    """A noun phrase's head: its last word before a preposition ("a square *nut* with a handle")."""
+    return next((phrase[i - 1] for i, w in enumerate(phrase) if i and w in _PREPOSITIONS),
+                phrase[-1])
+
+
 def _clauses(text: str) -> list[list[str]]:
-    """The words of each clause of ``text``, empty clauses left out."""
-    return [c for c in (_WORD.findall(part) for part in _CLAUSE_BREAK.split(text)) if c]
+    """The words of each clause of ``text``, empty clauses left out; a subordinate clause's "and"
+    before a thing and a copula begins a clause under the same subordinator ("*since* I want to
+    rinse my hands *and the tap is* off" -> "since I want ...", "since the tap is off")."""
+    out = []
+    for words in (_WORD.findall(part) for part in _CLAUSE_BREAK.split(text)):
+        while words and words[0] in _SUBORDINATORS and (at := _second_subject(words)):
+            out.append(words[:at])
+            words = [words[0]] + words[at + 1:]
+        if words:
+            out.append(words)
+    return out
+
+
+def _second_subject(words: list[str]) -> int:
+    """Where "and" begins a second subject and copula in ``words`` (0 for none)."""
+    for i, w in enumerate(words):
+        if w == "and" and words[i + 1:i + 2] and words[i + 1] in _DETERMINERS and any(
+                x in _COPULAS for x in words[i + 2:i + 6]):
+            return i
+    return 0
 
 
 def goal_phrasing(text: str) -> str:
@@ -868,8 +911,9 @@ def goal_phrasing(text: str) -> str:
         if state is None and (described := _less_state_conjuncts(words)) is not None:
             words, subject = described
         modal_next = n + 1 < len(clauses) and clauses[n + 1][0] in _MODALS
-        if state is None or state.needs_it and not modal_next and "it" not in sum(
-                clauses[n + 1:], []):
+        rest = sum(clauses[n + 1:], [])
+        if state is None or state.needs_it and not modal_next and "it" not in rest and (
+                not state.subject or _head(state.subject) not in rest):
             if places and not kept and words[0] in _CONJUNCTIONS and len(words) > 1:
                 words = words[1:]
             kept.append(words)
