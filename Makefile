@@ -6,7 +6,7 @@ ROS := source scripts/ros_env.sh &&
 export MUJOCO_GL ?= egl
 export LEXPOL_CACHE ?= $(CURDIR)/.cache/lexpol
 
-.PHONY: setup demo test lint mt10-gate mt50-gate mt10-distilled mt50-distilled mt50-residual mt10-100k bf16-check repro bench bench-graph bench-recorder bench-storm clean
+.PHONY: setup demo test lint mt10-gate mt50-gate mt10-distilled mt50-distilled mt50-residual mt10-100k bf16-check repro bench bench-graph bench-recorder bench-storm bench-resolver clean
 
 setup:
 	bash scripts/setup.sh
@@ -76,6 +76,10 @@ bench: setup
 
 bench-graph: setup
 	$(ROS) python scripts/bench_graph.py --executors fast single --pairs 3
+
+## The MT50 task classifier's second encoder: resolver start and per-text time, alone and with it.
+bench-resolver: setup
+	$(ROS) python scripts/bench_resolver.py
 
 ## Task strings at 20 Hz (half of them bad) for 45 s through the graph: actions/s before and during.
 bench-storm: setup

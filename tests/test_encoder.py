@@ -5,12 +5,15 @@ import torch
 from lexpol.encoder import (
     DEFAULT_ENCODER,
     GOAL_SUFFIX,
+    SPLIT_MODELS,
     WORDS_SUFFIX,
     EmbeddingCache,
     InvalidTaskTextError,
     TextEncoder,
     check_task_text,
     content_words,
+    model_problems,
+    models_root,
     split_encoder_id,
 )
 from lexpol.models import ContextHead
@@ -143,3 +146,38 @@ def test_a_long_list_of_texts_is_also_kept_as_one_file(tmp_path, monkeypatch):
     np.testing.assert_array_equal(enc.encode(texts), first)
     with pytest.raises(AssertionError, match="one by one"):
         enc.encode(texts[1:] + texts[:1])   # another list: another file
+
+
+def test_the_installed_mpnet_is_the_pinned_model_and_a_real_sentence_model():
+    """setup.sh installs all-mpnet-base-v2 by ``lexpol get-encoder``: every file it is used by
+    has its pinned SHA-256, and it is a 768-d sentence model that tells a drawer from a peg."""
+    folder = models_root() / "all-mpnet-base-v2"
+    assert model_problems("all-mpnet-base-v2", folder) == []
+    enc = TextEncoder("all-mpnet-base-v2", cache=False)
+    assert enc.encoder_id == "all-mpnet-base-v2" and enc.dim == 768
+    drawer, drawer2, peg = enc.encode(["open the drawer", "pull the drawer open",
+                                       "insert the peg into the hole"])
+    np.testing.assert_allclose(np.linalg.norm(drawer), 1.0, rtol=1e-5)
+    assert drawer @ drawer2 > drawer @ peg + 0.2
+
+
+def test_a_split_model_that_is_missing_or_altered_is_refused_by_name(tmp_path, monkeypatch):
+    """A model folder is the model only when each pinned file is there with its SHA-256; an
+    encoder of a model not installed says how to install it."""
+    installed = models_root() / "all-mpnet-base-v2"
+    copy = tmp_path / "all-mpnet-base-v2"
+    copy.mkdir()
+    for rel in SPLIT_MODELS["all-mpnet-base-v2"].files:
+        if rel == "vocab.txt":
+            continue  # left out
+        if rel == "config.json":
+            (copy / rel).write_text((installed / rel).read_text().replace("768", "769"))
+        else:
+            (copy / rel).symlink_to(installed / rel)
+    problems = model_problems("all-mpnet-base-v2", copy)
+    assert len(problems) == 2
+    assert problems[0].startswith("config.json has SHA-256 ")
+    assert problems[1] == "vocab.txt is missing"
+    monkeypatch.setenv("LEXPOL_MODELS", str(tmp_path / "empty"))
+    with pytest.raises(FileNotFoundError, match="lexpol get-encoder all-mpnet-base-v2"):
+        TextEncoder("all-mpnet-base-v2")

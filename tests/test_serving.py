@@ -12,7 +12,7 @@ from lexpol.catalogue import UnknownTaskError, load_catalogue, load_heldout
 from lexpol.encoder import InvalidTaskTextError, TextEncoder
 from lexpol.episodes import EpisodeRunner, LoopStats
 from lexpol.experts import ScriptedExperts
-from lexpol.serving import PAIR_TEXT_WEIGHT, ContextResolver
+from lexpol.serving import PAIR_TEXT_WEIGHT, ContextResolver, classifier_encoders
 
 
 def test_heldout_phrasings_resolve_to_their_own_task(encoder, capsys):
@@ -95,6 +95,34 @@ def test_the_pair_texts_teach_the_classifier_the_direction_a_text_asks_for(monke
     mt10 = load_catalogue().benchmark("MT10")
     assert {t for t, _ in load_catalogue().pair_texts(mt10)} == {
         "drawer-open-v3", "drawer-close-v3", "window-open-v3", "window-close-v3"}
+
+
+def test_the_classifier_reads_a_second_encoders_features_beside_the_served_ones(monkeypatch):
+    """With classifier_encoders the classifier fits on both encoders' features side by side:
+    plain MiniLM alone sends the start-state phrasings to the near-opposite, and with the goal
+    phrasing's features beside it the classifier resolves them to their own task; the served
+    context stays the first encoder's embedding. Fit on each task's first 10 paraphrases."""
+    import lexpol.serving as serving
+
+    monkeypatch.setattr(serving, "load_catalogue", lambda: fewer_paraphrases(10))
+    plain = TextEncoder("all-MiniLM-L6-v2+words")
+    goal = TextEncoder("all-MiniLM-L6-v2+goal+words")
+    alone = ContextResolver(plain, "MT50")
+    both = ContextResolver(plain, "MT50", classifier_encoders=[goal])
+    assert both._classifier.w.shape[0] == plain.dim + goal.dim
+    opposites = load_catalogue().opposites
+    for task, text in START_STATE_PHRASINGS:
+        a, b = alone.resolve(text), both.resolve(text)
+        assert (a.task, b.task) == (opposites[task], task), text
+        np.testing.assert_array_equal(b.embedding, plain.encode(text))
+        assert b.read_as == text  # read as the served encoder reads it
+
+
+def test_auto_classifier_encoders_are_the_benchmarks_measured_choice():
+    assert classifier_encoders("MT50") == ("all-mpnet-base-v2+goal+words",)
+    assert classifier_encoders("MT10") == classifier_encoders("reach-v3,push-v3") == ()
+    assert classifier_encoders("MT50", "") == ()
+    assert classifier_encoders("MT10", " a, b ,") == ("a", "b")
 
 
 def test_a_resolved_context_says_how_its_text_was_read(monkeypatch):

@@ -9,7 +9,7 @@ from __future__ import annotations
 import hashlib
 import threading
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -28,8 +28,9 @@ from lexpol.encoder import (
 )
 from lexpol.models import fit_softmax_regression
 
-__all__ = ["DEFAULT_TASKS", "RESOLUTIONS", "ContextResolver", "ResolvedContext", "TaskClassifier",
-           "LatestOnlyWorker", "context_settings", "warm_caches"]
+__all__ = ["CLASSIFIER_ENCODERS", "DEFAULT_TASKS", "RESOLUTIONS", "ContextResolver",
+           "ResolvedContext", "TaskClassifier", "LatestOnlyWorker", "classifier_encoders",
+           "context_settings", "warm_caches"]
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,10 @@ class ResolvedContext:
 RESOLUTIONS = ("classifier", "nearest")
 DEFAULT_TASKS = "MT10"
 """The tasks a text resolves to when a bundle names none (the context node's default)."""
+CLASSIFIER_ENCODERS = {"MT50": ("all-mpnet-base-v2+goal+words",)}
+"""Encoders whose features the task classifier reads beside the served encoder's, by benchmark.
+For MT50: chosen on held-out sets A-M (fewer near-opposite misses than MiniLM alone or mpnet
+alone), then fewer on the independent sets N-O and AX-BE (docs/results/mt50-scripted-gate.md)."""
 # A pair text's weight in the resolver's fit, against 1 for a catalogue training text: chosen on
 # held-out sets A-K (0.25, 0.5 and 1 tried; 0.25 fewest misses), tested on L and M.
 PAIR_TEXT_WEIGHT = 0.25
@@ -71,19 +76,25 @@ class ContextResolver:
     (:meth:`~lexpol.catalogue.TaskCatalogue.pair_texts`: minimal pairs that differ only in the
     direction they ask for), each at ``pair_weight`` of a training text. A text that is a task's
     name ("drawer-open-v3", "plate slide back side") resolves to that task, with confidence 1.
+    The classifier can read more encoders' features beside ``encoder``'s (``classifier_encoders``,
+    each standardised alike); the context, the nearest text and its similarity stay
+    ``encoder``'s.
 
-    :param encoder: the frozen text encoder.
+    :param encoder: the frozen text encoder (the served context's).
     :param tasks: benchmark or task names the texts may resolve to (``MT10``, ``MT50``, ...).
     :param resolution: ``classifier`` or ``nearest``.
     :param pair_weight: weight of a pair text in the classifier's fit (0: left out).
+    :param classifier_encoders: further frozen encoders whose features the classifier reads.
     """
 
     def __init__(self, encoder: TextEncoder, tasks: str = "MT10",
-                 resolution: str = "classifier", pair_weight: float = PAIR_TEXT_WEIGHT) -> None:
+                 resolution: str = "classifier", pair_weight: float = PAIR_TEXT_WEIGHT,
+                 classifier_encoders: Sequence[TextEncoder] = ()) -> None:
         if resolution not in RESOLUTIONS:
             raise ValueError(f"resolution must be one of {RESOLUTIONS}, not {resolution!r}")
         catalogue = load_catalogue()
         self.encoder = encoder
+        self.classifier_encoders = tuple(classifier_encoders)
         self.tasks = catalogue.benchmark(tasks)
         self.resolution = resolution
         texts, owners = [], []
@@ -96,12 +107,21 @@ class ContextResolver:
         self._names = {task_name_key(name): i for i, name in enumerate(self.tasks)}
         if resolution == "classifier":
             pairs = catalogue.pair_texts(self.tasks) if pair_weight else []
-            x, y, weights = self._index, self._owners, None
+            x, y, weights = self._classifier_features(self._index, texts), self._owners, None
             if pairs:
-                x = np.vstack([x, encoder.encode([text for _, text in pairs])])
+                pair_texts = [text for _, text in pairs]
+                x = np.vstack([x, self._classifier_features(encoder.encode(pair_texts),
+                                                            pair_texts)])
                 y = np.concatenate([y, [self.tasks.index(task) for task, _ in pairs]])
                 weights = np.concatenate([np.ones(len(texts)), np.full(len(pairs), pair_weight)])
             self._classifier = TaskClassifier(x, y, len(self.tasks), sample_weights=weights)
+
+    def _classifier_features(self, embedded: np.ndarray, texts: str | list[str]) -> np.ndarray:
+        """``encoder``'s embedding of ``texts`` with each classifier encoder's beside it."""
+        if not self.classifier_encoders:
+            return embedded
+        return np.concatenate([embedded, *(e.encode(texts) for e in self.classifier_encoders)],
+                              axis=-1)
 
     def resolve(self, text: str | bytes) -> ResolvedContext:
         """Encode ``text``; raises :class:`~lexpol.encoder.InvalidTaskTextError` on bad text."""
@@ -111,7 +131,7 @@ class ContextResolver:
         if (named := self._names.get(task_name_key(clean))) is not None:
             task, confidence = named, 1.0
         elif self.resolution == "classifier":
-            probs = self._classifier.probabilities(emb)
+            probs = self._classifier.probabilities(self._classifier_features(emb, clean))
             task = int(probs.argmax())
             confidence = float(probs[task])
         else:
@@ -250,6 +270,15 @@ def context_settings(bundle: str | Path) -> tuple[str, str]:
     return encoder, benchmark
 
 
+def classifier_encoders(tasks: str, setting: str = "auto") -> tuple[str, ...]:
+    """The encoders whose features the task classifier reads beside the served encoder's:
+    ``setting`` ``"auto"`` gives those of :data:`CLASSIFIER_ENCODERS` for ``tasks`` (none for
+    other task lists), else it names them, comma-separated ("" for none)."""
+    if setting.strip() == "auto":
+        return CLASSIFIER_ENCODERS.get(tasks, ())
+    return tuple(e.strip() for e in setting.split(",") if e.strip())
+
+
 def warm_caches(bundles: Iterable[str | Path],
                 progress: Callable[[str], None] = print) -> list[tuple[str, str]]:
     """Embed the catalogue's texts and fit the task classifier for each ``(encoder, tasks)`` the
@@ -264,11 +293,13 @@ def warm_caches(bundles: Iterable[str | Path],
             continue
         encoder_id, tasks = settings
         start = time.monotonic()
-        if encoder_id not in encoders:  # one model load per encoder, not per setting
-            encoders[encoder_id] = TextEncoder(encoder_id)
-        encoder = encoders[encoder_id]
-        resolver = ContextResolver(encoder, tasks)
-        progress(f"{encoder_id} x {tasks}: {len(resolver._index)} texts, "
+        for needed in (encoder_id, *classifier_encoders(tasks)):
+            if needed not in encoders:  # one model load per encoder, not per setting
+                encoders[needed] = TextEncoder(needed)
+        resolver = ContextResolver(encoders[encoder_id], tasks, classifier_encoders=[
+            encoders[e] for e in classifier_encoders(tasks)])
+        also = "".join(f" + {e}" for e in classifier_encoders(tasks))
+        progress(f"{encoder_id}{also} x {tasks}: {len(resolver._index)} texts, "
                  f"{time.monotonic() - start:.1f} s ({Path(bundle).name})")
         done.append(settings)
     return done

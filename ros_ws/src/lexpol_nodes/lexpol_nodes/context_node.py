@@ -6,7 +6,9 @@ Parameters: encoder (str, "all-MiniLM-L6-v2": encoder id or local model folder, 
             for the goal phrasing and/or "+words" for the sentence-plus-words features;
             lexpol up sets the bundle's),
             tasks (str, "MT10": the tasks a text may resolve to),
-            resolution (str, "classifier" or "nearest": how a text picks its task);
+            resolution (str, "classifier" or "nearest": how a text picks its task),
+            classifier_encoders (str, "auto": encoders whose features the classifier reads beside
+            the encoder's, comma-separated; auto: all-mpnet-base-v2+goal+words for MT50);
             all read-only
 A bad string (empty, whitespace, too long, not UTF-8) is rejected with a logged error and the
 last good context stays published. Strings are checked as they arrive and resolved on a thread
@@ -20,7 +22,13 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from lexpol.encoder import DEFAULT_ENCODER, InvalidTaskTextError, TextEncoder, check_task_text
-from lexpol.serving import DEFAULT_TASKS, RESOLUTIONS, ContextResolver, LatestOnlyWorker
+from lexpol.serving import (
+    DEFAULT_TASKS,
+    RESOLUTIONS,
+    ContextResolver,
+    LatestOnlyWorker,
+    classifier_encoders,
+)
 from lexpol_nodes.params import declare
 from lexpol_nodes.qos import LATCHED, STREAM, TOPIC_CONTEXT, TOPIC_TASK, deserialize_string
 from lexpol_nodes.runtime import run_node
@@ -40,15 +48,24 @@ class ContextNode(Node):
                              "how a text picks its task: the classifier over the catalogue's "
                              "training texts, or the nearest training text",
                              choices=RESOLUTIONS, read_only=True)
-        self.resolver = ContextResolver(TextEncoder(encoder), tasks, resolution)
+        also = declare(self, "classifier_encoders", "auto",
+                       "encoders whose features the task classifier reads beside the encoder's: "
+                       "comma-separated ids, auto for the benchmark's measured choice "
+                       "(all-mpnet-base-v2+goal+words for MT50, none otherwise), empty for none",
+                       read_only=True)
+        self.resolver = ContextResolver(
+            TextEncoder(encoder), tasks, resolution,
+            classifier_encoders=[TextEncoder(e) for e in classifier_encoders(tasks, also)])
         self.revision = 0
         self.pub = self.create_publisher(TaskContext, TOPIC_CONTEXT, LATCHED)
         self.worker = LatestOnlyWorker(self.publish_context, self.on_resolve_error,
                                        name="context-resolver")
         # raw=True: the bytes arrive undecoded, so non-UTF-8 text is rejected here, not crashed on
         self.create_subscription(String, TOPIC_TASK, self.on_text, STREAM, raw=True)
+        beside = "".join(f", classifier also on {e.encoder_id}"
+                         for e in self.resolver.classifier_encoders)
         self.get_logger().info(f"ready: encoder {self.resolver.encoder.encoder_id}, "
-                               f"resolving to {len(self.resolver.tasks)} tasks")
+                               f"resolving to {len(self.resolver.tasks)} tasks{beside}")
 
     def on_text(self, raw: bytes) -> None:
         try:
