@@ -3,8 +3,8 @@ benchmark and each resolution (the classifier the node uses, and the nearest tra
 many resolve to their own task and every miss (``python scripts/resolve_heldout.py MT50``). The
 phrasings are never trained on (lexpol/data/heldout_paraphrases.yaml). Misses between two tasks
 that undo each other (the catalogue's ``near_opposites``: lock/unlock, open/close, in/out, on/off,
-push/pull) are marked and counted. The classifier reads the encoders the context node's
-``classifier_encoders`` names beside the encoder (default ``auto``: all-mpnet-base-v2+goal+words
+push/pull) are marked and counted. The classifier takes the second opinions of the encoders
+the context node's ``classifier_encoders`` names (default ``auto``: all-mpnet-base-v2+goal+words
 for MT50)."""
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ def main() -> None:
     p.add_argument("--encoder", default=DEFAULT_ENCODER, help=f"encoder id (default "
                    f"{DEFAULT_ENCODER}; {DEFAULT_ENCODER}{WORDS_SUFFIX} adds the word features)")
     p.add_argument("--classifier-encoders", default="auto", metavar="IDS",
-                   help="encoders the classifier reads beside --encoder, comma-separated "
+                   help="encoders whose classifiers give second opinions, comma-separated "
                         "(default auto: the benchmark's; '' for none)")
     args = p.parse_args()
     catalogue = load_catalogue()

@@ -228,8 +228,8 @@ def test_a_committed_bundle_serves_by_name(tmp_path, bundle, text, task):
     over scripted controllers, or a residual correction of that gate), named, drives the arm:
     texts resolve to the bundle's own tasks, the context comes from the bundle's encoder, and
     every served action is the bundle's own action for that observation and context; the
-    context node logs how it read a text its encoder rewrites, and the encoders its task
-    classifier reads beside the bundle's (all-mpnet-base-v2's for MT50)."""
+    context node logs how it read a text its encoder rewrites, and the encoders that give its
+    task classifier second opinions (all-mpnet-base-v2 for MT50)."""
     from lexpol.bundle import load_bundle
     from lexpol.encoder import TextEncoder
     from lexpol.serving import classifier_encoders, context_settings
@@ -245,7 +245,7 @@ def test_a_committed_bundle_serves_by_name(tmp_path, bundle, text, task):
         ctx = probe.contexts[-1][1]
         assert ctx.resolved_task == task
         for encoder_id in classifier_encoders(context_settings(bundle)[1]):
-            assert f"classifier also on {encoder_id}" in log_of(tmp_path, "context_node")
+            assert f"second opinion from {encoder_id}" in log_of(tmp_path, "context_node")
         read_as = TextEncoder(ctx.encoder_id).read_as(text)
         if read_as != text:  # the context node's log says how it read the text
             assert f"{text!r} read as {read_as!r} -> {task}" in log_of(tmp_path, "context_node")

@@ -97,25 +97,35 @@ def test_the_pair_texts_teach_the_classifier_the_direction_a_text_asks_for(monke
         "drawer-open-v3", "drawer-close-v3", "window-open-v3", "window-close-v3"}
 
 
-def test_the_classifier_reads_a_second_encoders_features_beside_the_served_ones(monkeypatch):
-    """With classifier_encoders the classifier fits on both encoders' features side by side:
-    plain MiniLM alone sends the start-state phrasings to the near-opposite, and with the goal
-    phrasing's features beside it the classifier resolves them to their own task; the served
-    context stays the first encoder's embedding. Fit on each task's first 10 paraphrases."""
+def test_a_second_encoders_classifier_gives_a_second_opinion(monkeypatch):
+    """With classifier_encoders each further encoder's own classifier (as a resolver on that
+    encoder alone fits it) adds its logits at SECOND_OPINION_WEIGHT: plain MiniLM alone sends the
+    start-state phrasings to the near-opposite, and the goal phrasing's opinion brings some back
+    to their own task; the served context stays the first encoder's embedding and reading. Fit
+    on each task's first 10 paraphrases."""
     import lexpol.serving as serving
 
     monkeypatch.setattr(serving, "load_catalogue", lambda: fewer_paraphrases(10))
     plain = TextEncoder("all-MiniLM-L6-v2+words")
     goal = TextEncoder("all-MiniLM-L6-v2+goal+words")
     alone = ContextResolver(plain, "MT50")
+    goal_alone = ContextResolver(goal, "MT50")
     both = ContextResolver(plain, "MT50", classifier_encoders=[goal])
-    assert both._classifier.w.shape[0] == plain.dim + goal.dim
     opposites = load_catalogue().opposites
+    own = 0
     for task, text in START_STATE_PHRASINGS:
         a, b = alone.resolve(text), both.resolve(text)
-        assert (a.task, b.task) == (opposites[task], task), text
+        assert a.task == opposites[task], text
+        second = goal_alone._classifier.logits(goal.encode(text))
+        logits = (alone._classifier.logits(plain.encode(text))
+                  + serving.SECOND_OPINION_WEIGHT * second)
+        assert b.task == alone.tasks[int(logits.argmax())]
+        np.testing.assert_allclose(b.confidence, np.exp(logits.max()) / np.exp(logits).sum(),
+                                   rtol=1e-5)
         np.testing.assert_array_equal(b.embedding, plain.encode(text))
         assert b.read_as == text  # read as the served encoder reads it
+        own += b.task == task
+    assert own >= 3
 
 
 def test_auto_classifier_encoders_are_the_benchmarks_measured_choice():

@@ -53,9 +53,10 @@ RESOLUTIONS = ("classifier", "nearest")
 DEFAULT_TASKS = "MT10"
 """The tasks a text resolves to when a bundle names none (the context node's default)."""
 CLASSIFIER_ENCODERS = {"MT50": ("all-mpnet-base-v2+goal+words",)}
-"""Encoders whose features the task classifier reads beside the served encoder's, by benchmark.
-For MT50: chosen on held-out sets A-M (fewer near-opposite misses than MiniLM alone or mpnet
-alone), then fewer on the independent sets N-O and AX-BE (docs/results/mt50-scripted-gate.md)."""
+"""The second opinions of the task classifier, by benchmark (docs/results/mt50-scripted-gate.md:
+how they were chosen, and what they gain on sets written after)."""
+SECOND_OPINION_WEIGHT = 0.5
+"""A second opinion's logits' weight against the served encoder's classifier's (1)."""
 # A pair text's weight in the resolver's fit, against 1 for a catalogue training text: chosen on
 # held-out sets A-K (0.25, 0.5 and 1 tried; 0.25 fewest misses), tested on L and M.
 PAIR_TEXT_WEIGHT = 0.25
@@ -76,15 +77,16 @@ class ContextResolver:
     (:meth:`~lexpol.catalogue.TaskCatalogue.pair_texts`: minimal pairs that differ only in the
     direction they ask for), each at ``pair_weight`` of a training text. A text that is a task's
     name ("drawer-open-v3", "plate slide back side") resolves to that task, with confidence 1.
-    The classifier can read more encoders' features beside ``encoder``'s (``classifier_encoders``,
-    each standardised alike); the context, the nearest text and its similarity stay
-    ``encoder``'s.
+    More frozen encoders can give second opinions (``classifier_encoders``): each has a classifier
+    of its own, fitted alike on its features of the same texts, whose logits are added to the
+    first classifier's at :data:`SECOND_OPINION_WEIGHT`; the context, the nearest text and its
+    similarity stay ``encoder``'s.
 
     :param encoder: the frozen text encoder (the served context's).
     :param tasks: benchmark or task names the texts may resolve to (``MT10``, ``MT50``, ...).
     :param resolution: ``classifier`` or ``nearest``.
     :param pair_weight: weight of a pair text in the classifier's fit (0: left out).
-    :param classifier_encoders: further frozen encoders whose features the classifier reads.
+    :param classifier_encoders: further frozen encoders, each a second opinion.
     """
 
     def __init__(self, encoder: TextEncoder, tasks: str = "MT10",
@@ -107,21 +109,23 @@ class ContextResolver:
         self._names = {task_name_key(name): i for i, name in enumerate(self.tasks)}
         if resolution == "classifier":
             pairs = catalogue.pair_texts(self.tasks) if pair_weight else []
-            x, y, weights = self._classifier_features(self._index, texts), self._owners, None
-            if pairs:
-                pair_texts = [text for _, text in pairs]
-                x = np.vstack([x, self._classifier_features(encoder.encode(pair_texts),
-                                                            pair_texts)])
-                y = np.concatenate([y, [self.tasks.index(task) for task, _ in pairs]])
-                weights = np.concatenate([np.ones(len(texts)), np.full(len(pairs), pair_weight)])
-            self._classifier = TaskClassifier(x, y, len(self.tasks), sample_weights=weights)
+            pair_texts = [text for _, text in pairs]
+            y = np.concatenate([self._owners, [self.tasks.index(task) for task, _ in pairs]])
+            weights = (np.concatenate([np.ones(len(texts)), np.full(len(pairs), pair_weight)])
+                       if pairs else None)
 
-    def _classifier_features(self, embedded: np.ndarray, texts: str | list[str]) -> np.ndarray:
-        """``encoder``'s embedding of ``texts`` with each classifier encoder's beside it."""
-        if not self.classifier_encoders:
-            return embedded
-        return np.concatenate([embedded, *(e.encode(texts) for e in self.classifier_encoders)],
-                              axis=-1)
+            def fit(e: TextEncoder, embedded: np.ndarray) -> TaskClassifier:
+                x = np.vstack([embedded, e.encode(pair_texts)]) if pairs else embedded
+                return TaskClassifier(x, y, len(self.tasks), sample_weights=weights)
+
+            self._classifier = fit(encoder, self._index)
+            self._second_opinions = [fit(e, e.encode(texts)) for e in self.classifier_encoders]
+
+    def _probabilities(self, emb: np.ndarray, text: str) -> np.ndarray:
+        logits = self._classifier.logits(emb)
+        for e, classifier in zip(self.classifier_encoders, self._second_opinions, strict=True):
+            logits = logits + SECOND_OPINION_WEIGHT * classifier.logits(e.encode(text))
+        return _softmax(logits)
 
     def resolve(self, text: str | bytes) -> ResolvedContext:
         """Encode ``text``; raises :class:`~lexpol.encoder.InvalidTaskTextError` on bad text."""
@@ -131,7 +135,7 @@ class ContextResolver:
         if (named := self._names.get(task_name_key(clean))) is not None:
             task, confidence = named, 1.0
         elif self.resolution == "classifier":
-            probs = self._classifier.probabilities(self._classifier_features(emb, clean))
+            probs = self._probabilities(emb, clean)
             task = int(probs.argmax())
             confidence = float(probs[task])
         else:
@@ -237,11 +241,18 @@ class TaskClassifier:
         if path is not None:
             save_to_cache(path, lambda f: np.savez(f, w=self.w, b=self.b))
 
+    def logits(self, emb: np.ndarray) -> np.ndarray:
+        """Each task's logit for one embedding ``(dim,)``."""
+        return ((emb - self.mean) / self.std) @ self.w + self.b
+
     def probabilities(self, emb: np.ndarray) -> np.ndarray:
         """Probability of each task for one embedding ``(dim,)``."""
-        logits = ((emb - self.mean) / self.std) @ self.w + self.b
-        e = np.exp(logits - logits.max())
-        return e / e.sum()
+        return _softmax(self.logits(emb))
+
+
+def _softmax(logits: np.ndarray) -> np.ndarray:
+    e = np.exp(logits - logits.max())
+    return e / e.sum()
 
 
 def _fit_path(feats: np.ndarray, labels: np.ndarray, n_tasks: int, l2: float,
@@ -271,7 +282,7 @@ def context_settings(bundle: str | Path) -> tuple[str, str]:
 
 
 def classifier_encoders(tasks: str, setting: str = "auto") -> tuple[str, ...]:
-    """The encoders whose features the task classifier reads beside the served encoder's:
+    """The encoders whose own classifiers give the task classifier second opinions:
     ``setting`` ``"auto"`` gives those of :data:`CLASSIFIER_ENCODERS` for ``tasks`` (none for
     other task lists), else it names them, comma-separated ("" for none)."""
     if setting.strip() == "auto":
@@ -298,7 +309,7 @@ def warm_caches(bundles: Iterable[str | Path],
                 encoders[needed] = TextEncoder(needed)
         resolver = ContextResolver(encoders[encoder_id], tasks, classifier_encoders=[
             encoders[e] for e in classifier_encoders(tasks)])
-        also = "".join(f" + {e}" for e in classifier_encoders(tasks))
+        also = "".join(f" + {e} (second opinion)" for e in classifier_encoders(tasks))
         progress(f"{encoder_id}{also} x {tasks}: {len(resolver._index)} texts, "
                  f"{time.monotonic() - start:.1f} s ({Path(bundle).name})")
         done.append(settings)

@@ -7,8 +7,9 @@ Parameters: encoder (str, "all-MiniLM-L6-v2": encoder id or local model folder, 
             lexpol up sets the bundle's),
             tasks (str, "MT10": the tasks a text may resolve to),
             resolution (str, "classifier" or "nearest": how a text picks its task),
-            classifier_encoders (str, "auto": encoders whose features the classifier reads beside
-            the encoder's, comma-separated; auto: all-mpnet-base-v2+goal+words for MT50);
+            classifier_encoders (str, "auto": encoders whose own classifiers give the task
+            classifier second opinions, comma-separated; auto: all-mpnet-base-v2+goal+words for
+            MT50);
             all read-only
 A bad string (empty, whitespace, too long, not UTF-8) is rejected with a logged error and the
 last good context stays published. Strings are checked as they arrive and resolved on a thread
@@ -49,7 +50,7 @@ class ContextNode(Node):
                              "training texts, or the nearest training text",
                              choices=RESOLUTIONS, read_only=True)
         also = declare(self, "classifier_encoders", "auto",
-                       "encoders whose features the task classifier reads beside the encoder's: "
+                       "encoders whose own classifiers give the task classifier second opinions: "
                        "comma-separated ids, auto for the benchmark's measured choice "
                        "(all-mpnet-base-v2+goal+words for MT50, none otherwise), empty for none",
                        read_only=True)
@@ -62,7 +63,7 @@ class ContextNode(Node):
                                        name="context-resolver")
         # raw=True: the bytes arrive undecoded, so non-UTF-8 text is rejected here, not crashed on
         self.create_subscription(String, TOPIC_TASK, self.on_text, STREAM, raw=True)
-        beside = "".join(f", classifier also on {e.encoder_id}"
+        beside = "".join(f", second opinion from {e.encoder_id}"
                          for e in self.resolver.classifier_encoders)
         self.get_logger().info(f"ready: encoder {self.resolver.encoder.encoder_id}, "
                                f"resolving to {len(self.resolver.tasks)} tasks{beside}")
