@@ -103,7 +103,8 @@ fi
 "$VENV/bin/lexpol" get-encoder all-mpnet-base-v2 | sed 's/^ */[setup] /'
 # 7. The caches a graph start reads (the catalogue's texts embedded and the task classifier fitted
 #    for every committed bundle's encoders): minutes once (all-mpnet-base-v2 is most of it), so
-#    that `lexpol up` starts in seconds. Redone when the catalogue, the encoder's or resolver's code, or a bundle changes.
+#    that `lexpol up` starts in seconds. Redone when the catalogue, the encoder's or resolver's
+#    code, or a bundle changes.
 export LEXPOL_CACHE=${LEXPOL_CACHE:-$ROOT/.cache/lexpol}
 cache_hash=$( (echo "$LEXPOL_CACHE"; cat training/lexpol/data/* training/bundles/*/manifest.json \
   training/lexpol/{catalogue,encoder,phrasing,serving,models}.py) | sha256sum | cut -d' ' -f1)

@@ -166,14 +166,6 @@ def models_root() -> Path:
     return Path(os.environ.get("LEXPOL_MODELS", Path(sys.prefix) / "share" / "lexpol" / "models"))
 
 
-def _sha256(path: Path) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as f:
-        while block := f.read(1 << 20):
-            digest.update(block)
-    return digest.hexdigest()
-
-
 def model_problems(name: str, folder: Path) -> list[str]:
     """What is wrong with ``folder`` as model ``name`` of :data:`SPLIT_MODELS`: each file
     missing or not its pinned SHA-256 (empty when it is the model)."""
@@ -182,9 +174,14 @@ def model_problems(name: str, folder: Path) -> list[str]:
         path = folder / rel
         if not path.is_file():
             problems.append(f"{rel} is missing")
-        elif (got := _sha256(path)) != want:
+        elif (got := _file_sha256(path)) != want:
             problems.append(f"{rel} has SHA-256 {got[:12]}..., not {want[:12]}...")
     return problems
+
+
+def _file_sha256(path: Path) -> str:
+    with open(path, "rb") as f:
+        return hashlib.file_digest(f, "sha256").hexdigest()
 
 
 def install_model(name: str, progress: Callable[[str], None] = print) -> Path:

@@ -28,7 +28,8 @@ from lexpol.encoder import (
 )
 from lexpol.models import fit_softmax_regression
 
-__all__ = ["CLASSIFIER_ENCODERS", "DEFAULT_TASKS", "RESOLUTIONS", "ContextResolver",
+__all__ = ["CLASSIFIER_ENCODERS", "DEFAULT_TASKS", "RESOLUTIONS", "SECOND_OPINION_WEIGHT",
+           "ContextResolver",
            "ResolvedContext", "TaskClassifier", "LatestOnlyWorker", "classifier_encoders",
            "context_settings", "warm_caches"]
 
@@ -242,7 +243,7 @@ class TaskClassifier:
             save_to_cache(path, lambda f: np.savez(f, w=self.w, b=self.b))
 
     def logits(self, emb: np.ndarray) -> np.ndarray:
-        """Each task's logit for one embedding ``(dim,)``."""
+        """Each task's logit for one embedding ``(dim,)``, or each row's for ``(n, dim)``."""
         return ((emb - self.mean) / self.std) @ self.w + self.b
 
     def probabilities(self, emb: np.ndarray) -> np.ndarray:
@@ -304,12 +305,13 @@ def warm_caches(bundles: Iterable[str | Path],
             continue
         encoder_id, tasks = settings
         start = time.monotonic()
-        for needed in (encoder_id, *classifier_encoders(tasks)):
+        beside = classifier_encoders(tasks)
+        for needed in (encoder_id, *beside):
             if needed not in encoders:  # one model load per encoder, not per setting
                 encoders[needed] = TextEncoder(needed)
-        resolver = ContextResolver(encoders[encoder_id], tasks, classifier_encoders=[
-            encoders[e] for e in classifier_encoders(tasks)])
-        also = "".join(f" + {e} (second opinion)" for e in classifier_encoders(tasks))
+        resolver = ContextResolver(encoders[encoder_id], tasks,
+                                   classifier_encoders=[encoders[e] for e in beside])
+        also = "".join(f" + {e} (second opinion)" for e in beside)
         progress(f"{encoder_id}{also} x {tasks}: {len(resolver._index)} texts, "
                  f"{time.monotonic() - start:.1f} s ({Path(bundle).name})")
         done.append(settings)

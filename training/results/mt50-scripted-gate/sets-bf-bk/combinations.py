@@ -44,23 +44,20 @@ def main() -> None:
     def fit(x: np.ndarray) -> TaskClassifier:
         return TaskClassifier(x, y, len(tasks), sample_weights=weights)
 
-    def logits(c: TaskClassifier, x: np.ndarray) -> np.ndarray:
-        return ((x - c.mean) / c.std) @ c.w + c.b
-
     mini, mp = fit(train["mini"]), fit(train["mp"])
     both = fit(np.hstack([train["mini"], train["mp"]]))
     ways = {
-        "MiniLM alone": lambda f: logits(mini, f["mini"]),
-        "mpnet alone": lambda f: logits(mp, f["mp"]),
-        "side by side": lambda f: logits(both, np.hstack([f["mini"], f["mp"]])),
+        "MiniLM alone": lambda f: mini.logits(f["mini"]),
+        "mpnet alone": lambda f: mp.logits(f["mp"]),
+        "side by side": lambda f: both.logits(np.hstack([f["mini"], f["mp"]])),
     }
     for beta in (0.25, 0.5, 1.0):
         ways[f"MiniLM + {beta} x mpnet (logits)"] = (
-            lambda f, b=beta: logits(mini, f["mini"]) + b * logits(mp, f["mp"]))
+            lambda f, b=beta: mini.logits(f["mini"]) + b * mp.logits(f["mp"]))
     for beta in (0.5, 1.0):
         ways[f"side by side + {beta} x MiniLM (logits)"] = (
-            lambda f, b=beta: logits(both, np.hstack([f["mini"], f["mp"]]))
-            + b * logits(mini, f["mini"]))
+            lambda f, b=beta: both.logits(np.hstack([f["mini"], f["mp"]]))
+            + b * mini.logits(f["mini"]))
     for name, score in ways.items():
         own = near = 0
         per = []
