@@ -32,7 +32,8 @@ def main() -> None:
     catalogue = load_catalogue()
     tasks = catalogue.benchmark(args.benchmark)
     encoder = TextEncoder(args.encoder)
-    beside = [TextEncoder(e) for e in classifier_encoders(args.benchmark, args.classifier_encoders)]
+    beside = [TextEncoder(e) for e in classifier_encoders(args.benchmark, args.classifier_encoders,
+                                                          args.encoder)]
     texts = args.texts or "A"
     sets = {name: task_texts(name, tasks)
             for name in ([texts] if Path(texts).exists() else texts.split(","))}

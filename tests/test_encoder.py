@@ -5,10 +5,12 @@ import torch
 from lexpol.encoder import (
     DEFAULT_ENCODER,
     GOAL_SUFFIX,
+    SECOND_OPINION_WEIGHT,
     SPLIT_MODELS,
     WORDS_SUFFIX,
     EmbeddingCache,
     InvalidTaskTextError,
+    JointEncoder,
     TextEncoder,
     check_task_text,
     content_words,
@@ -126,6 +128,33 @@ def test_goal_features_encode_the_goal_phrasing(tmp_path):
     assert sentence.dim == 384
     np.testing.assert_array_equal(sentence.encode("close the pulled-out drawer"),
                                   TextEncoder(cache=cache).encode("close the drawer"))
+
+
+def test_a_joint_encoder_joins_its_parts_embeddings_and_fits_them_as_blocks(tmp_path):
+    """"a|b" constructs a JointEncoder: its context is each part's embedding side by side over
+    sqrt(2) (unit norm), its id the parts' ids, it reads a text as its first part does, and a
+    linear fit on it takes the second part's block at SECOND_OPINION_WEIGHT."""
+    cache = EmbeddingCache(tmp_path)
+    first, second = DEFAULT_ENCODER + GOAL_SUFFIX + WORDS_SUFFIX, DEFAULT_ENCODER
+    joint = TextEncoder(f" {first} | {second}", cache=cache)
+    assert isinstance(joint, JointEncoder) and joint.encoder_id == f"{first}|{second}"
+    assert joint.dim == 768 + 384
+    assert joint.blocks == ((768, 1.0), (384, SECOND_OPINION_WEIGHT))
+    parts = [TextEncoder(first, cache=cache), TextEncoder(second, cache=cache)]
+    texts = ["open the shut door", "lock the door"]
+    got = joint.encode(texts)
+    np.testing.assert_allclose(got * np.sqrt(2), np.hstack([p.encode(texts) for p in parts]),
+                               atol=1e-6)
+    np.testing.assert_allclose(np.linalg.norm(got, axis=1), 1.0, rtol=1e-5)
+    np.testing.assert_array_equal(joint.encode(texts[0]), got[0])
+    assert joint.read_as("open the shut door") == "open the door"
+    assert TextEncoder(joint.encoder_id, cache=cache).encoder_id == joint.encoder_id
+    again = JointEncoder.of([joint, parts[1]])  # a joint part joins part by part
+    assert [p.encoder_id for p in again.parts] == [first, second, second]
+    assert again.blocks[1:] == ((384, SECOND_OPINION_WEIGHT),) * 2
+    assert parts[0].parts == (parts[0],) and parts[0].blocks == ((768, 1.0),)
+    with pytest.raises(ValueError, match=r"name two or more encoders joined by '\|'"):
+        TextEncoder(f"{first}|")
 
 
 def test_a_long_list_of_texts_is_also_kept_as_one_file(tmp_path, monkeypatch):

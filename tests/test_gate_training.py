@@ -136,3 +136,39 @@ def test_the_pair_texts_teach_the_task_classes_gate_the_direction_a_text_asks_fo
                             "training/results/mt50-scripted-gate/bandit.csv")
         classes = policy.gate.class_probabilities(torch.as_tensor(ctx)).argmax(1)
         assert [policy.tasks[i] for i in classes.tolist()] == expected, weight
+
+
+# Lines of held-out set BI the MiniLM gate classifies as another task (formal words, an opposite
+# refused first), each with its own task.
+SECOND_OPINION_LINES = [
+    ("button-press-wall-v3", "I would esteem it a considerable favour if you would circumvent the "
+     "intervening wall and thereafter depress the button frontally."),
+    ("coffee-pull-v3", "Don't push the mug toward the coffee machine; pull it back out and away "
+     "from it."),
+    ("disassemble-v3", "I would be much obliged if you would extricate the nut from the peg upon "
+     "which it presently rests."),
+    ("push-wall-v3", "No, not through the wall, slide the puck around it to the goal."),
+]
+
+
+def test_the_two_encoder_mt50_gate_takes_mpnets_second_opinion():
+    """The committed gate over both encoders (MiniLM's and all-mpnet-base-v2's features, refit on
+    the MiniLM gate's bandit statistics) routes each task as that gate does and classifies every
+    canonical description as its own task; four held-out lines the MiniLM gate sends to another
+    task it sends to their own."""
+    from lexpol.encoder import TextEncoder
+
+    alone = load_bundle("training/bundles/mt50-scripted-gate")
+    both = load_bundle("training/bundles/mt50-scripted-gate-minilm-mpnet")
+    assert both.encoder_id == "all-MiniLM-L6-v2+goal+words|all-mpnet-base-v2+goal+words"
+    assert both.tasks == alone.tasks
+    torch.testing.assert_close(both.gate.class_expert, alone.gate.class_expert)
+    catalogue = load_catalogue()
+    texts = [catalogue.task(t).description for t in both.tasks] + [
+        text for _, text in SECOND_OPINION_LINES]
+    own = list(both.tasks) + [task for task, _ in SECOND_OPINION_LINES]
+    for policy, lines_right in [(alone, False), (both, True)]:
+        probs = policy.task_probabilities(TextEncoder(policy.encoder_id).encode(texts))
+        read = [policy.tasks[i] for i in probs.argmax(1)]
+        assert read[:50] == own[:50]
+        assert [a == b for a, b in zip(read[50:], own[50:], strict=True)] == [lines_right] * 4

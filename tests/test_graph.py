@@ -222,10 +222,13 @@ def test_simulator_refuses_a_rate_or_timeout_out_of_its_range(param):
     ("mt50-distilled", "Unplug the peg sideways.", "peg-unplug-side-v3"),  # not in MT10
     ("mt50-scripted-gate", "the door is locked, so unlock it", "door-unlock-v3"),  # +goal+words
     ("mt50-residual-weakest", "take the nut off the peg", "disassemble-v3"),  # base + correction
+    ("mt50-scripted-gate-minilm-mpnet", "Don't push the mug toward the coffee machine; pull it "
+     "back out and away from it.", "coffee-pull-v3"),  # a joint encoder's context
 ])
 def test_a_committed_bundle_serves_by_name(tmp_path, bundle, text, task):
     """A committed bundle (network experts SAC-trained or distilled by DAgger, the MT50 gate
-    over scripted controllers, or a residual correction of that gate), named, drives the arm:
+    over scripted controllers on one encoder or two, or a residual correction of that gate),
+    named, drives the arm:
     texts resolve to the bundle's own tasks, the context comes from the bundle's encoder, and
     every served action is the bundle's own action for that observation and context; the
     context node logs how it read a text its encoder rewrites, and the encoders that give its

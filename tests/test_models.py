@@ -88,6 +88,25 @@ def test_a_sample_weight_of_two_fits_as_two_copies_of_the_row():
     assert (copied[0] - plain[0]).abs().max() > 1e-2  # the copies change the fit
 
 
+def test_a_blocked_fit_is_each_blocks_own_fit_weighted_and_summed():
+    """blocks=[(5, 1), (3, 0.5)]: the first five columns are fit as if alone, the last three as
+    if alone, and the answer is their logits summed at weights 1 and 0.5; not the joint fit."""
+    from lexpol.models import fit_softmax_regression
+
+    g = torch.Generator().manual_seed(2)
+    label = torch.arange(3).repeat_interleave(6)
+    x = torch.randn(3, 8, generator=g)[label] + torch.randn(18, 8, generator=g)
+    w, b = fit_softmax_regression(x, label, 3, 1e-2, blocks=[(5, 1.0), (3, 0.5)])
+    w1, b1 = fit_softmax_regression(x[:, :5], label, 3, 1e-2)
+    w2, b2 = fit_softmax_regression(x[:, 5:], label, 3, 1e-2)
+    torch.testing.assert_close(w, torch.cat([w1, 0.5 * w2]))
+    torch.testing.assert_close(b, b1 + 0.5 * b2)
+    joint, _ = fit_softmax_regression(x, label, 3, 1e-2)
+    assert (joint - w).abs().max() > 1e-2
+    with pytest.raises(ValueError, match=r"do not add up to the 8 columns"):
+        fit_softmax_regression(x, label, 3, 1e-2, blocks=[(5, 1.0), (4, 0.5)])
+
+
 def test_class_factored_gate_weighs_each_expert_by_its_classes_summed_softmax():
     """classes=[0, 0, 2]: expert 0 gets classes 0 and 1, expert 1 none (weight 0, finite logit),
     expert 2 class 2; route_classes re-routes, and refuses a class list that does not fit."""

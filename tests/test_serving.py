@@ -9,7 +9,7 @@ import pytest
 from conftest import fewer_paraphrases
 
 from lexpol.catalogue import UnknownTaskError, load_catalogue, load_heldout
-from lexpol.encoder import InvalidTaskTextError, TextEncoder
+from lexpol.encoder import SECOND_OPINION_WEIGHT, InvalidTaskTextError, TextEncoder
 from lexpol.episodes import EpisodeRunner, LoopStats
 from lexpol.experts import ScriptedExperts
 from lexpol.serving import PAIR_TEXT_WEIGHT, ContextResolver, classifier_encoders
@@ -99,10 +99,10 @@ def test_the_pair_texts_teach_the_classifier_the_direction_a_text_asks_for(monke
 
 def test_a_second_encoders_classifier_gives_a_second_opinion(monkeypatch):
     """With classifier_encoders each further encoder's own classifier (as a resolver on that
-    encoder alone fits it) adds its logits at SECOND_OPINION_WEIGHT: plain MiniLM alone sends the
-    start-state phrasings to the near-opposite, and the goal phrasing's opinion brings some back
-    to their own task; the served context stays the first encoder's embedding and reading. Fit
-    on each task's first 10 paraphrases."""
+    encoder alone fits it) adds its logits at SECOND_OPINION_WEIGHT, as a joint encoder's blocks
+    do: plain MiniLM alone sends the start-state phrasings to the near-opposite, and the goal
+    phrasing's opinion brings some back to their own task; the served context stays the first
+    encoder's embedding and reading. Fit on each task's first 10 paraphrases."""
     import lexpol.serving as serving
 
     monkeypatch.setattr(serving, "load_catalogue", lambda: fewer_paraphrases(10))
@@ -116,12 +116,13 @@ def test_a_second_encoders_classifier_gives_a_second_opinion(monkeypatch):
     for task, text in START_STATE_PHRASINGS:
         a, b = alone.resolve(text), both.resolve(text)
         assert a.task == opposites[task], text
-        second = goal_alone._classifier.logits(goal.encode(text))
-        logits = (alone._classifier.logits(plain.encode(text))
-                  + serving.SECOND_OPINION_WEIGHT * second)
+        second = goal_alone.classifier.logits(goal.encode(text))
+        logits = (alone.classifier.logits(plain.encode(text))
+                  + SECOND_OPINION_WEIGHT * second)
         assert b.task == alone.tasks[int(logits.argmax())]
+        # to the fit's precision: the joint context scales each part by 1/sqrt(2)
         np.testing.assert_allclose(b.confidence, np.exp(logits.max()) / np.exp(logits).sum(),
-                                   rtol=1e-5)
+                                   rtol=1e-3)
         np.testing.assert_array_equal(b.embedding, plain.encode(text))
         assert b.read_as == text  # read as the served encoder reads it
         own += b.task == task
@@ -133,6 +134,33 @@ def test_auto_classifier_encoders_are_the_benchmarks_measured_choice():
     assert classifier_encoders("MT10") == classifier_encoders("reach-v3,push-v3") == ()
     assert classifier_encoders("MT50", "") == ()
     assert classifier_encoders("MT10", " a, b ,") == ("a", "b")
+    # a joint encoder that has mpnet already gives its opinion: auto adds it no second time
+    joint = "all-MiniLM-L6-v2+goal+words|all-mpnet-base-v2+goal+words"
+    assert classifier_encoders("MT50", "auto", joint) == ()
+    assert classifier_encoders("MT50", "auto", "all-MiniLM-L6-v2|all-mpnet-base-v2") == (
+        "all-mpnet-base-v2+goal+words",)
+
+
+def test_a_bundles_joint_encoder_of_known_models_is_the_context_nodes(tmp_path):
+    """A bundle trained on a joint encoder of models known by id is served with that encoder;
+    one with a part that is a local folder's name falls back to the default model, as a lone
+    local folder does."""
+    import torch
+
+    from lexpol.bundle import GatedPolicy, save_bundle
+    from lexpol.experts import ScriptedExperts
+    from lexpol.models import GatingNetwork
+    from lexpol.serving import context_settings
+
+    tasks = ("door-lock-v3", "door-unlock-v3")
+    for encoder_id, served in [
+            ("all-MiniLM-L6-v2+goal+words|all-mpnet-base-v2+goal+words", None),
+            ("all-MiniLM-L6-v2|my-local-model", "all-MiniLM-L6-v2")]:
+        gate = GatingNetwork(8, len(tasks))
+        gate.fit_normalizer(torch.randn(4, 8))
+        policy = GatedPolicy(ScriptedExperts(tasks), gate, encoder_id, tasks)
+        bundle = save_bundle(policy, tmp_path / served.__class__.__name__)
+        assert context_settings(bundle) == (served or encoder_id, ",".join(tasks))
 
 
 def test_a_resolved_context_says_how_its_text_was_read(monkeypatch):
@@ -301,7 +329,7 @@ def test_warming_the_caches_serves_a_bundles_resolver_without_encoding_or_fittin
     monkeypatch.setattr(serving, "fit_softmax_regression", refuse)
     monkeypatch.setattr(TextEncoder, "_encode_uncached", refuse)
     warm = serving.ContextResolver(TextEncoder("all-MiniLM-L6-v2+words"), ",".join(tasks))
-    np.testing.assert_allclose(warm._classifier.w, cold._classifier.w)
+    np.testing.assert_allclose(warm.classifier.w, cold.classifier.w)
     # catalogue texts, which the warming embedded too
     assert [warm.resolve(text).task for text in texts] == cold_tasks == list(tasks)
 

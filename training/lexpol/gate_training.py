@@ -197,7 +197,7 @@ def train_gate(cfg: GateTrainConfig, progress: bool = True) -> dict:
         nonlocal best
         if cfg.exploration == "ucb":
             gate.load_state_dict(initial_gate)
-            _fit_to_best(gate, embeddings, bandit, cfg, pairs)
+            _fit_to_best(gate, embeddings, bandit, cfg, pairs, encoder.blocks)
         served = policy()
         result = evaluate(lambda o: served.act(o, canonical).action, eval_envs,
                           cfg.eval_episodes)
@@ -359,7 +359,7 @@ def refit_gate(cfg: GateTrainConfig, statistics: str | Path) -> GatedPolicy:
         episodes = int(state["episodes_done"].min())
     encoder, _, embeddings = _training_texts(cfg, tasks)
     gate = _new_gate(cfg, encoder, embeddings, experts.k)
-    _fit_to_best(gate, embeddings, bandit, cfg, _pair_texts(cfg, encoder, tasks))
+    _fit_to_best(gate, embeddings, bandit, cfg, _pair_texts(cfg, encoder, tasks), encoder.blocks)
     return GatedPolicy(experts, gate, encoder.encoder_id, tasks,
                        {"config": asdict(cfg), "trainer": "gate-reinforce",
                         "refit_from": str(statistics), "episodes_per_task": episodes})
@@ -457,9 +457,11 @@ class ExpertBandit:
 
 def _fit_to_best(gate: GatingNetwork, embeddings: list[torch.Tensor], bandit: ExpertBandit,
                  cfg: GateTrainConfig,
-                 pairs: tuple[torch.Tensor, torch.Tensor] | None = None) -> None:
+                 pairs: tuple[torch.Tensor, torch.Tensor] | None = None,
+                 blocks: tuple[tuple[int, float], ...] | None = None) -> None:
     """Fit the gate towards each task's best expert, on all its texts: ``cfg.fit_steps``
-    full-batch cross-entropy steps (fresh Adam), or with ``fit: l2`` the penalised linear fit."""
+    full-batch cross-entropy steps (fresh Adam), or with ``fit: l2`` the penalised linear fit
+    (on the encoder's ``blocks``)."""
     best = bandit.best()
     known = np.flatnonzero(best >= 0)
     if not len(known):  # before the first finished episode: the initial gate
@@ -473,13 +475,13 @@ def _fit_to_best(gate: GatingNetwork, embeddings: list[torch.Tensor], bandit: Ex
             weights = torch.cat([torch.ones(len(ctx)),
                                  torch.full((len(pair_ctx),), cfg.pair_text_weight)])
             ctx, target = torch.cat([ctx, pair_ctx]), torch.cat([target, pair_target])
-        gate.fit_linear(ctx, target, cfg.fit_l2, cfg.sharpen, weights)
+        gate.fit_linear(ctx, target, cfg.fit_l2, cfg.sharpen, weights, blocks)
         gate.route_classes(np.where(best >= 0, best, gate.class_expert.numpy()))
         return
     ctx = torch.cat([embeddings[t] for t in known])
     target = torch.cat([torch.full((len(embeddings[t]),), int(best[t])) for t in known])
     if cfg.fit == "l2":
-        gate.fit_linear(ctx, target, cfg.fit_l2, cfg.sharpen)
+        gate.fit_linear(ctx, target, cfg.fit_l2, cfg.sharpen, blocks=blocks)
         return
     opt = torch.optim.Adam(gate.parameters(), lr=cfg.lr)
     for _ in range(cfg.fit_steps):

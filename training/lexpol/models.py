@@ -52,13 +52,26 @@ def mlp(in_dim: int, hidden: Sequence[int], out_dim: int) -> nn.Sequential:
 
 
 def fit_softmax_regression(x: torch.Tensor, y: torch.Tensor, n_classes: int, l2: float,
-                           sample_weights: torch.Tensor | None = None
+                           sample_weights: torch.Tensor | None = None,
+                           blocks: Sequence[tuple[int, float]] | None = None
                            ) -> tuple[torch.Tensor, torch.Tensor]:
     """Multinomial logistic regression: weights ``(dim, n_classes)`` and biases ``(n_classes,)``
     minimising the mean cross-entropy of ``x @ w + b`` on labels ``y`` (weighted by
     ``sample_weights`` where given: a row of weight 2 counts as two copies of it) plus ``l2``
     times the summed squared weights (biases free), from zeros by L-BFGS; convex, so one answer
-    per data."""
+    per data. ``blocks`` (``(size, weight)`` of consecutive column blocks, a joint encoder's
+    :attr:`~lexpol.encoder.TextEncoder.blocks`): each block is fit on its own and the result is
+    their weighted sum, ``x @ w + b = sum_i weight_i * (x_i @ w_i + b_i)``."""
+    if blocks is not None and len(blocks) > 1:
+        if sum(size for size, _ in blocks) != x.shape[1]:
+            raise ValueError(f"blocks {list(blocks)} do not add up to the {x.shape[1]} columns")
+        ws, b, start = [], torch.zeros(n_classes), 0
+        for size, weight in blocks:
+            w_i, b_i = fit_softmax_regression(x[:, start:start + size], y, n_classes, l2,
+                                              sample_weights)
+            ws.append(weight * w_i)
+            b, start = b + weight * b_i, start + size
+        return torch.cat(ws), b
     w = torch.zeros(x.shape[1], n_classes, requires_grad=True)
     b = torch.zeros(n_classes, requires_grad=True)
     opt = torch.optim.LBFGS([w, b], max_iter=300, line_search_fn="strong_wolfe")
@@ -358,17 +371,19 @@ class GatingNetwork(ContextNormalizer, nn.Module):
 
     @torch.no_grad()
     def fit_linear(self, ctx: torch.Tensor, target: torch.Tensor, l2: float,
-                   sharpen: float, sample_weights: torch.Tensor | None = None) -> None:
+                   sharpen: float, sample_weights: torch.Tensor | None = None,
+                   blocks: Sequence[tuple[int, float]] | None = None) -> None:
         """Fit a linear gate (no hidden layers, head or state) to labels ``target`` on contexts
         ``ctx`` (experts, or a class-factored gate's classes) by :func:`fit_softmax_regression`
         on the standardised contexts, then scale its logits by ``sharpen`` (an inverse softmax
         temperature: the penalty keeps the fitted logits small, the scale makes the weights near
-        one-hot again); ``sample_weights`` weigh the rows as in that fit."""
+        one-hot again); ``sample_weights`` weigh the rows and ``blocks`` split the columns as in
+        that fit."""
         if self.hidden or self.head is not None or self.state_dim:
             raise ValueError("fit_linear needs a linear gate: no hidden layers "
                              f"(gate_hidden is {list(self.hidden)}), no head, no state input")
         w, b = fit_softmax_regression(self.normalize_context(ctx), target,
-                                      self.n_classes or self.k, l2, sample_weights)
+                                      self.n_classes or self.k, l2, sample_weights, blocks)
         layer = self.mlp[0]
         layer.weight.copy_(sharpen * w.T)
         layer.bias.copy_(sharpen * b)

@@ -20,6 +20,9 @@ from lexpol.bundle import read_manifest
 from lexpol.catalogue import load_catalogue, task_name_key
 from lexpol.encoder import (
     DEFAULT_ENCODER,
+    JOINT_SEPARATOR,
+    SPLIT_MODELS,
+    JointEncoder,
     TextEncoder,
     cache_root,
     check_task_text,
@@ -28,8 +31,7 @@ from lexpol.encoder import (
 )
 from lexpol.models import fit_softmax_regression
 
-__all__ = ["CLASSIFIER_ENCODERS", "DEFAULT_TASKS", "RESOLUTIONS", "SECOND_OPINION_WEIGHT",
-           "ContextResolver",
+__all__ = ["CLASSIFIER_ENCODERS", "DEFAULT_TASKS", "RESOLUTIONS", "ContextResolver",
            "ResolvedContext", "TaskClassifier", "LatestOnlyWorker", "classifier_encoders",
            "context_settings", "warm_caches"]
 
@@ -56,8 +58,6 @@ DEFAULT_TASKS = "MT10"
 CLASSIFIER_ENCODERS = {"MT50": ("all-mpnet-base-v2+goal+words",)}
 """The second opinions of the task classifier, by benchmark (docs/results/mt50-scripted-gate.md:
 how they were chosen, and what they gain on sets written after)."""
-SECOND_OPINION_WEIGHT = 0.5
-"""A second opinion's logits' weight against the served encoder's classifier's (1)."""
 # A pair text's weight in the resolver's fit, against 1 for a catalogue training text: chosen on
 # held-out sets A-K (0.25, 0.5 and 1 tried; 0.25 fewest misses), tested on L and M.
 PAIR_TEXT_WEIGHT = 0.25
@@ -78,10 +78,12 @@ class ContextResolver:
     (:meth:`~lexpol.catalogue.TaskCatalogue.pair_texts`: minimal pairs that differ only in the
     direction they ask for), each at ``pair_weight`` of a training text. A text that is a task's
     name ("drawer-open-v3", "plate slide back side") resolves to that task, with confidence 1.
-    More frozen encoders can give second opinions (``classifier_encoders``): each has a classifier
-    of its own, fitted alike on its features of the same texts, whose logits are added to the
-    first classifier's at :data:`SECOND_OPINION_WEIGHT`; the context, the nearest text and its
-    similarity stay ``encoder``'s.
+    More frozen encoders can give second opinions (``classifier_encoders``): the classifier reads
+    the :class:`~lexpol.encoder.JointEncoder` of ``encoder`` and them, so each has a classifier of
+    its own, fitted alike on its features of the same texts, whose logits are added to the
+    first's at :data:`~lexpol.encoder.SECOND_OPINION_WEIGHT`; the context, the nearest text and
+    its similarity stay ``encoder``'s. A joint ``encoder`` gives its later parts' opinions alike,
+    and serves their context too.
 
     :param encoder: the frozen text encoder (the served context's).
     :param tasks: benchmark or task names the texts may resolve to (``MT10``, ``MT50``, ...).
@@ -100,6 +102,9 @@ class ContextResolver:
         self.classifier_encoders = tuple(classifier_encoders)
         self.tasks = catalogue.benchmark(tasks)
         self.resolution = resolution
+        self.classified = (JointEncoder.of([encoder, *self.classifier_encoders])
+                           if self.classifier_encoders else encoder)
+        """The encoder the classifier reads: ``encoder`` and the second opinions'."""
         texts, owners = [], []
         for i, name in enumerate(self.tasks):
             for text in catalogue.task(name).training_texts:
@@ -115,18 +120,16 @@ class ContextResolver:
             weights = (np.concatenate([np.ones(len(texts)), np.full(len(pairs), pair_weight)])
                        if pairs else None)
 
-            def fit(e: TextEncoder, embedded: np.ndarray) -> TaskClassifier:
-                x = np.vstack([embedded, e.encode(pair_texts)]) if pairs else embedded
-                return TaskClassifier(x, y, len(self.tasks), sample_weights=weights)
-
-            self._classifier = fit(encoder, self._index)
-            self._second_opinions = [fit(e, e.encode(texts)) for e in self.classifier_encoders]
+            x = self._index if self.classified is encoder else self.classified.encode(texts)
+            if pairs:
+                x = np.vstack([x, self.classified.encode(pair_texts)])
+            self.classifier = TaskClassifier(x, y, len(self.tasks), sample_weights=weights,
+                                             blocks=self.classified.blocks)
 
     def _probabilities(self, emb: np.ndarray, text: str) -> np.ndarray:
-        logits = self._classifier.logits(emb)
-        for e, classifier in zip(self.classifier_encoders, self._second_opinions, strict=True):
-            logits = logits + SECOND_OPINION_WEIGHT * classifier.logits(e.encode(text))
-        return _softmax(logits)
+        if self.classified is not self.encoder:
+            emb = self.classified.encode(text)
+        return self.classifier.probabilities(emb)
 
     def resolve(self, text: str | bytes) -> ResolvedContext:
         """Encode ``text``; raises :class:`~lexpol.encoder.InvalidTaskTextError` on bad text."""
@@ -221,23 +224,28 @@ class TaskClassifier:
     :param n_tasks: number of tasks.
     :param l2: weight of the squared-weight penalty.
     :param sample_weights: each row's weight in the fit ``(N,)``; ``None``: all 1.
+    :param blocks: ``(size, weight)`` of column blocks fit apart, their logits added at the
+        weights (a joint encoder's :attr:`~lexpol.encoder.TextEncoder.blocks`); ``None``: one.
     :param cache: keep and reuse fits on disk.
     """
 
     def __init__(self, x: np.ndarray, y: np.ndarray, n_tasks: int, l2: float = 1e-3,
-                 sample_weights: np.ndarray | None = None, cache: bool = True) -> None:
+                 sample_weights: np.ndarray | None = None,
+                 blocks: Sequence[tuple[int, float]] | None = None, cache: bool = True) -> None:
         self.mean, self.std = x.mean(0), x.std(0) + 1e-6
         feats = np.ascontiguousarray((x - self.mean) / self.std, dtype=np.float32)
         labels = np.ascontiguousarray(y, dtype=np.int64)
         weights = None if sample_weights is None else np.ascontiguousarray(sample_weights,
                                                                            dtype=np.float32)
-        path = _fit_path(feats, labels, n_tasks, l2, weights) if cache else None
+        blocks = tuple(blocks) if blocks is not None and len(blocks) > 1 else None
+        path = _fit_path(feats, labels, n_tasks, l2, weights, blocks) if cache else None
         if path is not None and path.is_file():
             with np.load(path) as fit:
                 self.w, self.b = fit["w"], fit["b"]
             return
         w, b = fit_softmax_regression(torch.from_numpy(feats), torch.from_numpy(labels), n_tasks,
-                                      l2, None if weights is None else torch.from_numpy(weights))
+                                      l2, None if weights is None else torch.from_numpy(weights),
+                                      blocks)
         self.w, self.b = w.numpy(), b.numpy()
         if path is not None:
             save_to_cache(path, lambda f: np.savez(f, w=self.w, b=self.b))
@@ -257,8 +265,9 @@ def _softmax(logits: np.ndarray) -> np.ndarray:
 
 
 def _fit_path(feats: np.ndarray, labels: np.ndarray, n_tasks: int, l2: float,
-              weights: np.ndarray | None) -> Path:
-    digest = hashlib.sha256(f"{FIT_VERSION}|{feats.shape}|{n_tasks}|{l2!r}".encode())
+              weights: np.ndarray | None, blocks: tuple | None) -> Path:
+    key = f"{FIT_VERSION}|{feats.shape}|{n_tasks}|{l2!r}" + (f"|{blocks}" if blocks else "")
+    digest = hashlib.sha256(key.encode())
     for array in (feats, labels, weights):
         digest.update(b"-" if array is None else array.tobytes())
     return cache_root() / "classifiers" / f"{digest.hexdigest()}.npz"
@@ -266,10 +275,11 @@ def _fit_path(feats: np.ndarray, labels: np.ndarray, n_tasks: int, l2: float,
 
 def context_settings(bundle: str | Path) -> tuple[str, str]:
     """``(encoder, tasks)``: the encoder and the benchmark a context node serving ``bundle``
-    resolves texts with. The encoder is the bundle's when it is the default model with or
-    without feature suffixes (+goal, +words); a local model folder's id is not its path, so the
-    default model stands in. The tasks are the benchmark made of the bundle's tasks (TMAZE for
-    the T-maze's). Raises :class:`~lexpol.bundle.BundleError` when the manifest is unreadable."""
+    resolves texts with. The encoder is the bundle's when it is made of models known by id (the
+    default and those of :data:`~lexpol.encoder.SPLIT_MODELS`, with or without feature suffixes,
+    alone or joined); a local model folder's id is not its path, so the default model stands in.
+    The tasks are the benchmark made of the bundle's tasks (TMAZE for the T-maze's). Raises
+    :class:`~lexpol.bundle.BundleError` when the manifest is unreadable."""
     manifest = read_manifest(bundle)
     tasks = tuple(manifest.get("tasks", ()))
     if any(t.startswith("tmaze-") for t in tasks):
@@ -277,17 +287,20 @@ def context_settings(bundle: str | Path) -> tuple[str, str]:
     else:
         benchmark = load_catalogue().benchmark_of(tasks) if tasks else DEFAULT_TASKS
     encoder = manifest.get("encoder", {}).get("id") or DEFAULT_ENCODER
-    if split_encoder_id(encoder)[0] != DEFAULT_ENCODER:
+    known = (DEFAULT_ENCODER, *SPLIT_MODELS)
+    if any(split_encoder_id(part)[0] not in known for part in encoder.split(JOINT_SEPARATOR)):
         encoder = DEFAULT_ENCODER
     return encoder, benchmark
 
 
-def classifier_encoders(tasks: str, setting: str = "auto") -> tuple[str, ...]:
+def classifier_encoders(tasks: str, setting: str = "auto", encoder: str = "") -> tuple[str, ...]:
     """The encoders whose own classifiers give the task classifier second opinions:
     ``setting`` ``"auto"`` gives those of :data:`CLASSIFIER_ENCODERS` for ``tasks`` (none for
-    other task lists), else it names them, comma-separated ("" for none)."""
+    other task lists) less the parts of ``encoder`` (a joint encoder already gives them), else it
+    names them, comma-separated ("" for none)."""
     if setting.strip() == "auto":
-        return CLASSIFIER_ENCODERS.get(tasks, ())
+        served = set(encoder.split(JOINT_SEPARATOR))
+        return tuple(e for e in CLASSIFIER_ENCODERS.get(tasks, ()) if e not in served)
     return tuple(e.strip() for e in setting.split(",") if e.strip())
 
 
@@ -305,7 +318,7 @@ def warm_caches(bundles: Iterable[str | Path],
             continue
         encoder_id, tasks = settings
         start = time.monotonic()
-        beside = classifier_encoders(tasks)
+        beside = classifier_encoders(tasks, encoder=encoder_id)
         for needed in (encoder_id, *beside):
             if needed not in encoders:  # one model load per encoder, not per setting
                 encoders[needed] = TextEncoder(needed)

@@ -56,7 +56,8 @@ class ContextNode(Node):
                        read_only=True)
         self.resolver = ContextResolver(
             TextEncoder(encoder), tasks, resolution,
-            classifier_encoders=[TextEncoder(e) for e in classifier_encoders(tasks, also)])
+            classifier_encoders=[TextEncoder(e)
+                                 for e in classifier_encoders(tasks, also, encoder)])
         self.revision = 0
         self.pub = self.create_publisher(TaskContext, TOPIC_CONTEXT, LATCHED)
         self.worker = LatestOnlyWorker(self.publish_context, self.on_resolve_error,
@@ -64,7 +65,7 @@ class ContextNode(Node):
         # raw=True: the bytes arrive undecoded, so non-UTF-8 text is rejected here, not crashed on
         self.create_subscription(String, TOPIC_TASK, self.on_text, STREAM, raw=True)
         beside = "".join(f", second opinion from {e.encoder_id}"
-                         for e in self.resolver.classifier_encoders)
+                         for e in self.resolver.classified.parts[1:])
         self.get_logger().info(f"ready: encoder {self.resolver.encoder.encoder_id}, "
                                f"resolving to {len(self.resolver.tasks)} tasks{beside}")
 

@@ -82,7 +82,7 @@ def main() -> None:
         own = near = 0
         for task, text in heldout:
             emb = encoder.encode(text)
-            k = int(resolver._classifier.probabilities(emb).argmax())
+            k = int(resolver.classifier.probabilities(emb).argmax())
             if k in binary:
                 ia, ib, pair_model = binary[k]
                 k = ib if pair_model.probabilities(emb)[1] > 0.5 else ia
