@@ -29,7 +29,7 @@ def main() -> None:
     for name, beside in (("alone", ()), ("with", classifier_encoders("MT50"))):
         encoders = [TextEncoder(args.encoder), *(TextEncoder(e) for e in beside)]
         for e in encoders:
-            e._load()  # model loading is the same either way: not timed here
+            e.load()  # model loading is the same either way: not timed here
         start = time.perf_counter()
         resolver = ContextResolver(encoders[0], "MT50", classifier_encoders=encoders[1:])
         started = time.perf_counter() - start

@@ -263,6 +263,12 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("A ring with a handle is resting around a post on the table; lift the ring off the post.",
      "lift the ring off the post"),
     ("The plate is on the table: slide it in.", "slide the plate in"),
+    # "please" ends a clause before "it's"; "its" before a state and "and"; "and it is" begins a
+    # clause; a time phrase in a state clause (sets BL and BM)
+    ("close the door pls its wide open", "close the door"),
+    ("close the door, it is wide open and it is freezing", "close the door it is freezing"),
+    ("Honestly, the window remains shut after all this time. Slide it across so it opens.",
+     "honestly slide the window across so the window opens"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal

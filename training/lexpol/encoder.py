@@ -390,7 +390,8 @@ class TextEncoder:
         stamp = ";".join(f"{w.name}:{w.stat().st_size}" for w in weights)
         self._cache_key = f"{base_id}|{stamp}"  # the sentence vectors, shared by both features
 
-    def _load(self) -> None:
+    def load(self) -> None:
+        """Load the model now (``encode`` loads it at the first text the cache lacks)."""
         from transformers import AutoModel, AutoTokenizer
 
         self._tokenizer = AutoTokenizer.from_pretrained(self._folder, local_files_only=True)
@@ -401,7 +402,7 @@ class TextEncoder:
     @torch.no_grad()
     def _encode_uncached(self, texts: list[str]) -> np.ndarray:
         if self._model is None:
-            self._load()
+            self.load()
         # Batches of similar length: one batch padded to the longest of thousands wastes most of
         # its work on padding.
         order = sorted(range(len(texts)), key=lambda i: len(texts[i]))
@@ -501,6 +502,10 @@ class JointEncoder(TextEncoder):
         self.dim = sum(p.dim for p in parts)
         self.blocks = tuple((p.dim, 1.0 if i == 0 else SECOND_OPINION_WEIGHT)
                             for i, p in enumerate(parts))
+
+    def load(self) -> None:
+        for part in self.parts:
+            part.load()
 
     def read_as(self, text: str) -> str:
         return self.parts[0].read_as(text)

@@ -197,11 +197,12 @@ ajar" -> "... standing open"; "*flush against the frame*" -> "shut", "*at the to
 -> "up", "is down *at the bottom*" -> "is down down"; not "the button at the top"). A start "ajar"
 stays: the training texts name it so."""
 _ITS_STATE = re.compile(r"\bits\b(?= (?:(?:wide|fully|still|already|now) )*(?:open|shut|closed|"
-                        r"locked|unlocked|on|off|out|in|up|down)\s*(?:[,.;:!?]|$))")
-""""its" for "it's" before a state that ends a clause ("*its* wide open")."""
+                        r"locked|unlocked|on|off|out|in|up|down)"
+                        r"\s*(?:[,.;:!?]|$| (?:and|but|so)\b))")
+""""its" for "it's" before a state that ends a clause ("*its* wide open", "its open and ...")."""
 
-_TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|for now|"
-                           r"(?:like|as) it is now)\b")
+_TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|for now|by now|"
+                           r"(?:after|for) all this time|(?:like|as) it is now)\b")
 """When a state holds ("the window is shut *right now*"): a degree, like "already"."""
 _STATES = "locked|unlocked|open|closed|shut|on|off|out|in"
 _NEGATED_STATE = re.compile(
@@ -395,12 +396,14 @@ def _acts_on(compared: re.Match, words: list[str]) -> bool:
 
 
 _CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\s\(|\)(?=[\s,.;:!?])|\s[-–—]+\s|"
+                           r"\b(?:please|pls|plz)\b(?= (?:it's|it is)\b)|"
                            r"\bthen\b(?! (?:the|its) [a-z' -]+? (?:is|are) )|"
-                           r"\band\b(?= (?:i|we|i'd|i'm|it's|should|must|needs|ought)\b|"
+                           r"\band\b(?= (?:i|we|i'd|i'm|it's|it is|should|must|needs|ought)\b|"
                            r" (?:the|its) (?:[a-z'-]+ ){1,3}(?:is|are) (?:set|turned|switched) "
                            r"to\b))\s*")
 """Where a clause ends (a parenthesis too, but not one inside an arrow: "--(cw)-->"); "then"
-begins one unless a state follows it ("*then the door is locked*": where things end)."""
+begins one unless a state follows it ("*then the door is locked*": where things end), and
+"please" ends one before "it's" ("close the door *pls* it's wide open")."""
 _MODALS = frozenset("should must needs ought".split())
 """What a clause may begin with that goes on with the subject of the state clause before it ("the
 lock is unlocked *and should* end up locked")."""
