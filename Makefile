@@ -6,7 +6,7 @@ ROS := source scripts/ros_env.sh &&
 export MUJOCO_GL ?= egl
 export LEXPOL_CACHE ?= $(CURDIR)/.cache/lexpol
 
-.PHONY: setup demo test lint mt10-gate mt50-gate mt10-distilled mt50-distilled mt50-residual mt10-100k bf16-check repro bench bench-graph bench-recorder bench-storm bench-resolver clean
+.PHONY: setup demo test lint mt10-gate mt50-gate mt50-gate-minilm-mpnet mt10-distilled mt50-distilled mt50-residual mt10-100k bf16-check repro bench bench-graph bench-recorder bench-storm bench-resolver clean
 
 setup:
 	bash scripts/setup.sh
@@ -34,6 +34,12 @@ mt10-gate: setup
 mt50-gate: setup
 	.venv/bin/lexpol train training/lexpol/configs/mt50-scripted-gate.yaml --bundle training/bundles/mt50-scripted-gate
 	.venv/bin/lexpol eval training/bundles/mt50-scripted-gate --seeds 100 --ceiling --heldout --routing --matrix training/results/mt50-scripted-gate/expert_by_task.csv --gate-plot training/results/mt50-scripted-gate/gate.png --report training/bundles/mt50-scripted-gate/report.json
+
+## The same gate reading MiniLM's and all-mpnet-base-v2's features (a joint encoder), refit on
+## the bandit statistics mt50-gate committed (no rollouts), and its report.
+mt50-gate-minilm-mpnet: setup
+	$(PY) scripts/refit_gate.py training/lexpol/configs/mt50-scripted-gate-minilm-mpnet.yaml training/results/mt50-scripted-gate/bandit.csv --bundle training/bundles/mt50-scripted-gate-minilm-mpnet
+	.venv/bin/lexpol eval training/bundles/mt50-scripted-gate-minilm-mpnet --seeds 100 --heldout --report training/bundles/mt50-scripted-gate-minilm-mpnet/report.json
 
 ## The scripted controllers distilled by DAgger into a LEXPOL network (experts + gate), bundled.
 mt10-distilled: setup

@@ -74,7 +74,8 @@ the peg" -> "lifted off the peg"). "It" may be a state clause's subject ("the dr
 *it's still closed*"), a time phrase may come anywhere in one ("when the door is shut *like it is
 now*"), and "and I" begins a clause ("the tap's off *and I* need water"), as does "and should",
 which goes on with the state clause's subject ("the drawer is open *and should* be shut" -> "the
-drawer should be shut"). A note's field for an absent thing goes ("*wall: none*"), as does what a
+drawer should be shut"), and "and it is" does too; "please" before "it's" ends one ("close the
+door *pls* its wide open"). A note's field for an absent thing goes ("*wall: none*"), as does what a
 thing should not end as ("it *shouldn't end up* in any hole") or what a task is not about ("this
 *isn't about* pulling the nut off"); "CCW" and "CW" are spelt out. A state alone ("*currently
 shut*", "*pulled open*") after a clause that says how things are is a state clause too, "and
