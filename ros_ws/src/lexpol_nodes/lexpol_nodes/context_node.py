@@ -4,7 +4,7 @@ Subscribes: /task_description (std_msgs/String)
 Publishes:  /task_context (lexpol_msgs/TaskContext, transient local)
 Parameters: encoder (str, "all-MiniLM-L6-v2": encoder id or local model folder, with "+goal"
             for the goal phrasing and/or "+words" for the sentence-plus-words features;
-            lexpol up sets the bundle's),
+            several joined by "|" for a joint encoder; lexpol up sets the bundle's),
             tasks (str, "MT10": the tasks a text may resolve to),
             resolution (str, "classifier" or "nearest": how a text picks its task),
             classifier_encoders (str, "auto": encoders whose own classifiers give the task
@@ -40,8 +40,8 @@ class ContextNode(Node):
         super().__init__("context")
         encoder = declare(self, "encoder", DEFAULT_ENCODER,
                           "frozen text encoder: id or local model folder, +goal for the goal "
-                          "phrasing, +words for the sentence-plus-words features (lexpol up "
-                          "sets the bundle's)",
+                          "phrasing, +words for the sentence-plus-words features, several "
+                          "joined by | for a joint encoder (lexpol up sets the bundle's)",
                           read_only=True)
         tasks = declare(self, "tasks", DEFAULT_TASKS,
                         "benchmark or task names a text may resolve to", read_only=True)
