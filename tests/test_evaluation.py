@@ -85,6 +85,38 @@ def test_expert_by_task_matrix_is_written_as_csv_and_heatmap(tmp_path):
     assert png == tmp_path / "m.png" and png.stat().st_size > 10_000
 
 
+def test_a_written_matrix_reads_back_in_any_order_and_a_missing_row_is_named(tmp_path):
+    import pytest
+
+    from lexpol.routing import read_matrix, write_matrix
+
+    tasks, experts = ["a-v3", "b-v3", "c-v3"], ["x-v3", "y-v3"]
+    matrix = np.array([[0.2, 1.0], [0.6, 0.0], [1.0, 0.4]])
+    write_matrix(tasks, experts, matrix, tmp_path / "m.csv")
+    np.testing.assert_allclose(read_matrix(tmp_path / "m.csv", ["c-v3", "a-v3"], ["y-v3", "x-v3"]),
+                               [[0.4, 1.0], [1.0, 0.2]])
+    with pytest.raises(ValueError, match=r"no row for tasks \['d-v3'\]"):
+        read_matrix(tmp_path / "m.csv", ["a-v3", "d-v3"], experts)
+    with pytest.raises(ValueError, match=r"no column for experts \['z-v3'\]"):
+        read_matrix(tmp_path / "m.csv", tasks, ["z-v3"])
+
+
+def test_routing_reads_the_committed_mt50_matrix_instead_of_measuring_it():
+    """`lexpol eval --routing --matrix-from CSV` on the two-encoder MT50 gate, one task: the
+    routing reports come from the committed expert-by-task matrix (no expert is rolled out for
+    it), and the canonical description goes to reach's own controller."""
+    from lexpol.bundle_eval import evaluate_bundle
+
+    lines = []
+    report = evaluate_bundle("training/bundles/mt50-scripted-gate-minilm-mpnet", "reach-v3",
+                             routing=True, log=lines.append,
+                             matrix_from="training/results/mt50-scripted-gate/expert_by_task.csv")
+    assert not any(line.startswith("[matrix]") for line in lines)
+    assert report["matrix"]["tasks"] == ["reach-v3"] and len(report["matrix"]["experts"]) == 50
+    assert report["routing"]["canonical"]["to_own"] == 1.0
+    assert report["routing"]["training paraphrases"]["n"] > 100
+
+
 def test_the_ceiling_drives_each_task_with_its_own_expert_and_needs_task_named_experts():
     """`lexpol eval --ceiling`: each task's own scripted controller alone, beside the gate; a
     bundle whose experts are not named by task is refused by name."""

@@ -19,6 +19,7 @@ from lexpol.evaluation import evaluate, mean_stderr
 from lexpol.routing import (
     expert_task_matrix,
     plot_gate_weights,
+    read_matrix,
     route_texts,
     routing_report,
     solves,
@@ -47,12 +48,16 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
                     episodes: int = 5, heldout: bool = False, routing: bool = False,
                     gate_plot: str | None = None, texts: str | Path | None = None,
                     matrix_csv: str | Path | None = None, ceiling: bool = False,
+                    matrix_from: str | Path | None = None,
                     log: Callable[[str], object] = print) -> dict:
     """Everything ``lexpol eval`` reports, as a dict; progress lines go to ``log``.
 
     :param benchmark: tasks to evaluate on (default: the bundle's own tasks).
     :param matrix_csv: with ``routing``, also write the expert-by-task matrix here (CSV, and a
         heatmap PNG beside it).
+    :param matrix_from: with ``routing``, read the matrix from this CSV (as ``matrix_csv``
+        writes it) instead of measuring it: 50 x 50 task-expert pairs take hours on two cores,
+        and a gate refit over the same experts has the same matrix.
     :param texts: a ``task<TAB>text`` file: each of its lines drives its task with that text
         (see :func:`evaluate_texts`); then only those are evaluated.
     :param ceiling: also drive each task with its own expert alone (experts named by task, as
@@ -119,7 +124,12 @@ def evaluate_bundle(path: str | Path, benchmark: str | None = None, seeds: Seque
         report["gate_weights"] = {"tasks": list(tasks), "weights": weights.tolist()}
         log(f"gate weights per task written to {gate_plot}")
     if routing:
-        names, matrix = expert_task_matrix(policy.experts, bench, episodes=episodes, log=log)
+        if matrix_from:
+            names = tuple(tasks)
+            matrix = read_matrix(matrix_from, names, policy.expert_names)
+            log(f"expert-by-task matrix read from {matrix_from}")
+        else:
+            names, matrix = expert_task_matrix(policy.experts, bench, episodes=episodes, log=log)
         report["matrix"] = {"tasks": list(names), "experts": list(policy.expert_names),
                             "success": matrix.tolist(), "solves": solves(matrix).tolist()}
         if matrix_csv:

@@ -170,7 +170,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
     try:
         report = evaluate_bundle(args.bundle, args.benchmark, args.seeds, args.episodes,
                                  args.heldout, args.routing, args.gate_plot, args.texts,
-                                 args.matrix, args.ceiling)
+                                 args.matrix, args.ceiling, args.matrix_from)
     except TaskTextsError as e:
         raise SystemExit(f"lexpol eval: {e}") from None
     if args.report:
@@ -382,6 +382,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--matrix", metavar="CSV",
                    help="with --routing: write the expert-by-task matrix here (and a heatmap "
                         "PNG beside it)")
+    e.add_argument("--matrix-from", metavar="CSV",
+                   help="with --routing: read the expert-by-task matrix from this CSV (as "
+                        "--matrix writes it) instead of measuring it (hours for MT50)")
     e.add_argument("--ceiling", action="store_true",
                    help="also each task with its own expert alone (scripted experts): what a "
                         "perfect gate gets, and the gate's share of it")

@@ -23,7 +23,7 @@ from lexpol.experts import FrozenExperts
 from lexpol.plotting import saved_figure
 
 __all__ = ["RoutingReport", "expert_task_matrix", "plot_gate_weights", "plot_task_heatmap",
-           "route_texts", "routing_report", "solves", "write_matrix"]
+           "read_matrix", "route_texts", "routing_report", "solves", "write_matrix"]
 
 SOLVE_THRESHOLD = 0.8
 
@@ -145,3 +145,21 @@ def write_matrix(tasks: Sequence[str], experts: Sequence[str], matrix: np.ndarra
     plot_task_heatmap(matrix, tasks, experts, png,
                       "success of each scripted expert (column) on each task (row)")
     return png
+
+
+def read_matrix(csv_path: str | Path, tasks: Sequence[str], experts: Sequence[str]
+                ) -> np.ndarray:
+    """The expert-by-task matrix a :func:`write_matrix` CSV holds, rows in the order of
+    ``tasks`` and columns of ``experts``; raises ``ValueError`` naming the tasks or experts the
+    file lacks."""
+    with open(csv_path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows or rows[0][:1] != ["task"]:
+        raise ValueError(f"{csv_path}: not an expert-by-task matrix (first column 'task')")
+    header, by_task = rows[0][1:], {r[0]: r[1:] for r in rows[1:] if r}
+    if missing := [e for e in experts if e not in header]:
+        raise ValueError(f"{csv_path}: no column for experts {missing}")
+    if missing := [t for t in tasks if t not in by_task]:
+        raise ValueError(f"{csv_path}: no row for tasks {missing}")
+    cols = [header.index(e) for e in experts]
+    return np.array([[float(by_task[t][c]) for c in cols] for t in tasks])
