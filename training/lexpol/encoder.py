@@ -511,8 +511,12 @@ class JointEncoder(TextEncoder):
         return self.parts[0].read_as(text)
 
     def encode(self, texts: str | Sequence[str]) -> np.ndarray:
-        parts = [p.encode(texts) for p in self.parts]
-        return (np.concatenate(parts, axis=-1) / np.sqrt(len(parts))).astype(np.float32)
+        return self.join([p.encode(texts) for p in self.parts])
+
+    def join(self, pieces: Sequence[np.ndarray]) -> np.ndarray:
+        """The context of the parts' embeddings, given side by side in ``pieces`` (their widths
+        adding up to :attr:`dim`; a piece may hold several parts)."""
+        return (np.concatenate(pieces, axis=-1) / np.sqrt(len(self.parts))).astype(np.float32)
 
 
 def _read_json(path: Path) -> dict:

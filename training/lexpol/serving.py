@@ -120,16 +120,24 @@ class ContextResolver:
             weights = (np.concatenate([np.ones(len(texts)), np.full(len(pairs), pair_weight)])
                        if pairs else None)
 
-            x = self._index if self.classified is encoder else self.classified.encode(texts)
+            x = self._classified_features(self._index, texts)
             if pairs:
                 x = np.vstack([x, self.classified.encode(pair_texts)])
             self.classifier = TaskClassifier(x, y, len(self.tasks), sample_weights=weights,
                                              blocks=self.classified.blocks)
 
+    def _classified_features(self, emb: np.ndarray, texts: str | list[str]) -> np.ndarray:
+        """What the classifier reads of ``texts``, from ``encoder``'s embedding ``emb`` of them
+        and the second opinions' (``encoder`` is not run again)."""
+        if self.classified is self.encoder:
+            return emb
+        # a joint encoder's context is its parts' over sqrt(their number): undo that for its
+        # pieces before the joint classified encoder divides by its own
+        served = emb * np.sqrt(len(self.encoder.parts))
+        return self.classified.join([served, *(e.encode(texts) for e in self.classifier_encoders)])
+
     def _probabilities(self, emb: np.ndarray, text: str) -> np.ndarray:
-        if self.classified is not self.encoder:
-            emb = self.classified.encode(text)
-        return self.classifier.probabilities(emb)
+        return self.classifier.probabilities(self._classified_features(emb, text))
 
     def resolve(self, text: str | bytes) -> ResolvedContext:
         """Encode ``text``; raises :class:`~lexpol.encoder.InvalidTaskTextError` on bad text."""
