@@ -10,7 +10,6 @@ From the repo root with the ROS env sourced:
         BUNDLE training/lexpol/data/heldout_mt50_q.tsv ...
 """
 
-import csv
 import sys
 
 import numpy as np
@@ -18,7 +17,7 @@ import numpy as np
 from lexpol.bundle import load_bundle
 from lexpol.catalogue import load_catalogue, read_task_texts
 from lexpol.encoder import TextEncoder
-from lexpol.routing import route_texts
+from lexpol.routing import read_matrix, route_texts
 
 MATRIX = "training/results/mt50-scripted-gate/expert_by_task.csv"
 
@@ -26,10 +25,8 @@ MATRIX = "training/results/mt50-scripted-gate/expert_by_task.csv"
 def main() -> None:
     policy = load_bundle(sys.argv[1])
     catalogue = load_catalogue()
-    with open(MATRIX) as f:
-        rows = list(csv.reader(f))
-    columns = [rows[0][1:].index(name) for name in policy.expert_names]
-    success = {r[0]: np.array([float(x) for x in r[1:]])[columns] for r in rows[1:]}
+    success = dict(zip(policy.tasks, read_matrix(MATRIX, policy.tasks, policy.expert_names),
+                       strict=True))
     encoder = TextEncoder(policy.encoder_id)
 
     def estimate(pairs: list[tuple[str, str]]) -> np.ndarray:

@@ -8,7 +8,6 @@ reported success."""
 
 from __future__ import annotations
 
-import csv
 import sys
 
 import numpy as np
@@ -16,7 +15,7 @@ import numpy as np
 from lexpol.bundle import load_bundle, read_manifest
 from lexpol.catalogue import load_catalogue, task_texts
 from lexpol.encoder import TextEncoder
-from lexpol.routing import route_texts
+from lexpol.routing import read_matrix, route_texts
 from lexpol.serving import ContextResolver, classifier_encoders
 
 BUNDLE = "training/bundles/mt50-scripted-gate"
@@ -27,10 +26,8 @@ def main() -> None:
     policy = load_bundle(BUNDLE)
     catalogue = load_catalogue()
     classes = read_manifest(BUNDLE)["gate"]["classes"]
-    with open(MATRIX) as f:
-        rows = list(csv.reader(f))
-    columns = [rows[0][1:].index(name) for name in policy.expert_names]
-    success = {r[0]: np.array([float(x) for x in r[1:]])[columns] for r in rows[1:]}
+    success = dict(zip(policy.tasks, read_matrix(MATRIX, policy.tasks, policy.expert_names),
+                       strict=True))
     encoder = TextEncoder(policy.encoder_id)
     resolvers = {
         "MiniLM alone": ContextResolver(encoder, "MT50"),
