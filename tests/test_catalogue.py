@@ -43,7 +43,8 @@ def test_heldout_phrasings_are_never_training_texts():
     assert list(sets) == ["A", "AD", "AE", "AF", "AG", "AH", "AI", "AJ", "AK", "AL", "AM", "AN",
                           "AO", "AP", "AQ", "AR", "AS", "AT", "AU", "AV", "AW", "AX", "AY", "AZ",
                           "BA", "BB", "BC", "BD", "BE", "BF", "BG", "BH", "BI", "BJ", "BK", "BL",
-                          "BM", "BN", "BO", "BP", "BQ"]
+                          "BM", "BN", "BO", "BP", "BQ", "BR",
+                          "BS"]
     seen = {text_key(t) for task in cat.tasks.values() for t in task.training_texts}
     seen |= {text_key(t) for _, t in cat.pair_texts(tuple(cat.tasks))}
     for name, pairs in sets.items():
