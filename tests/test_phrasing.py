@@ -269,6 +269,21 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("close the door, it is wide open and it is freezing", "close the door it is freezing"),
     ("Honestly, the window remains shut after all this time. Slide it across so it opens.",
      "honestly slide the window across so the window opens"),
+    # what is wrong, then a request to put it right: the state's opposite, or what it says should
+    # be instead; a thing left or found in a state is a state clause (set BQ)
+    ("the drawer is pulled out and left open - fix that", "the drawer is pushed in and left closed"),
+    ("The tap is running, please sort it out.", "the tap is off"),
+    ("the window's open, can you deal with that?", "the window's closed"),
+    ("The door lock is set to unlocked. Fix it.", "the door lock is set to locked"),
+    ("the handle is in the raised position; fix that", "the handle is in the lowered position"),
+    ("the nut sits around the peg, make it right", "the nut sits off the peg"),
+    ("the mug is out in front of the machine, not under the spout -- fix that",
+     "the mug should be under the spout"),
+    ("The puck is on the table and the shelf above is empty — fix that.",
+     "the puck is on the table and the shelf above is empty"),   # another thing's state: as said
+    ("Drawer found shut; pull it out.", "pull the drawer out"),
+    ("BREAKING: window left open overnight, slide it shut", "breaking slide the window shut"),
+    ("news: the door found swinging open, shut it", "news shut the door"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -330,6 +345,10 @@ def test_the_start_state_is_dropped(text, goal):
     "Should the handle be pressed down?",              # a question with nothing after it
     "The button is pressed in behind the wall; press it again.",  # "behind a wall" names a task
     "press the button at the top",                     # no state before "at the top"
+    "fix it",                                          # nothing said wrong: no state to turn
+    "the button hasn't been pressed, fix that",        # nothing to turn
+    "turn the knob left until it's unlocked",          # "left" as a direction, not a state's
+    "push the block left of the goal",
     "Turn the lock so it clicks and the door is locked.",  # a second subject outside a
     # subordinate clause is where things end
 ])

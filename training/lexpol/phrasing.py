@@ -115,6 +115,14 @@ stops before a surface ("around an upright peg *on the table*"), and a surface i
 where the rest goes ("the plate is on the table: slide it in"); a state clause whose thing the
 rest names again goes as one with "it" would ("a nut ... is around the peg; lift *the nut* off").
 
+A text that only says what is wrong and asks for it to be put right ("the drawer is pulled out
+and left open *-- fix that*", "the tap is running, *please sort it out*") asks for the state's
+opposite: it reads as that ("the drawer is pushed in and left closed"), the state and place words
+after its copula
+turned (open/closed, locked/unlocked, on/off, up/down, in/out, under -> out from under, around ->
+off); where it says what should be instead ("the mug is in front of the machine, *not under the
+spout*"), that is the goal ("the mug should be under the spout").
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
 not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
@@ -203,9 +211,13 @@ _ITS_STATE = re.compile(r"\bits\b(?= (?:(?:wide|fully|still|already|now) )*(?:op
 """"its" for "it's" before a state that ends a clause ("*its* wide open", "its open and ...")."""
 
 _TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|for now|by now|"
-                           r"(?:after|for) all this time|(?:like|as) it is now)\b")
+                           r"(?:after|for) all this time|(?:like|as) it is now|overnight)\b")
 """When a state holds ("the window is shut *right now*"): a degree, like "already"."""
 _STATES = "locked|unlocked|open|closed|shut|on|off|out|in"
+_LEFT_FOUND = frozenset("left found".split())
+"""A thing *left* or *found* in a state begins a state clause, as a copula does ("BREAKING: door
+*left* unlocked overnight, a turn of the lock ordered"); the subject may be a headline's, with
+no determiner."""
 _NEGATED_STATE = re.compile(
     r"\b(?:(is|are|should|must|will)(?:n't| not| no longer)( be| stay| remain)?|(won't|wont)"
     r"( be)|no longer|not) "
@@ -225,6 +237,70 @@ _AWAY = {"on": "off", "in": "out of", "inside": "out of", "under": "out from und
 
 def _opposite_place(match: re.Match) -> str:
     return f"{match[1] or ''} {_AWAY[match[2] or match[3]]}".strip()
+
+
+_REPAIR = re.compile(
+    r"(?:\s*[-–—,.;:!]+)?\s*\b(?:(?:please|pls|now|so|and|just|then|go|can you|could you|would you) )*"
+    r"(?:fix|sort|correct|repair|remedy|rectify|deal with|take care of|make)"
+    r" (?:that|this|it)(?: (?:out|up|right|please|pls|now|already|for me))*\s*[.!?]*\s*$")
+"""A request to put right what the text before it says is wrong ("*-- fix that*", "*please sort
+it out*", "*can you deal with that?*", "*make it right*")."""
+_REPAIR_TURNS = [(re.compile(rf"\b{said}\b"), turned) for said, turned in (
+    (r"out from (?:under|beneath)", "under"), (r"out of", "into"), (r"far off", "close by"),
+    (r"in front of", "in front of"), (r"(?:in|at) (?:the|its) (?=[\w-]+ position)", r"\g<0>"),
+    (r"(?:on|off) (?:the )?(?:table|tabletop|surface|bench|counter|floor|to the side)", r"\g<0>"),
+    (r"(?:on|off) (?:this|that|one|the other|its|either) side", r"\g<0>"), (r"an? open", r"\g<0>"),
+    (r"(?:faces|facing|points|pointing) (?:up|down)", r"\g<0>"),
+    (r"pulled", "pushed"), (r"pushed", "pulled"), (r"running", "off"), (r"unlocked", "locked"), (r"locked", "unlocked"),
+    (r"unplugged", "plugged"), (r"plugged", "unplugged"), (r"opened|open|ajar", "closed"),
+    (r"closed|shut", "open"), (r"raised", "lowered"), (r"lowered", "raised"),
+    (r"on", "off"), (r"off", "on"), (r"up", "down"), (r"down", "up"), (r"inside", "outside"),
+    (r"outside", "inside"), (r"into|onto", "out of"), (r"in", "out"), (r"out", "in"),
+    (r"under|beneath", "out from under"), (r"around", "off"))]
+"""What a repaired state's words turn into, longest phrase first, each once ("\\g<0>": as it is)."""
+_REPAIR_JOINS = re.compile(r"(,\s*|\s+(?:and|while|with|but)\s+)")
+"""Where a repaired state's clause may end: a state joined by "and" with no thing of its own
+("pulled out *and left open*") is turned too, the rest is not."""
+_REPAIR_TURN = re.compile("|".join(f"(?P<t{i}>{rx.pattern})" for i, (rx, _) in
+                                  enumerate(_REPAIR_TURNS)))
+_INSTEAD = re.compile(r"(?:,\s*|\s+)\b(?:not|instead of|rather than) (.+)$")
+"""Where a state to repair says what should be instead ("..., *not under the spout*")."""
+
+
+def _repaired(text: str) -> str | None:
+    """What a text that only says what is wrong asks for, or None where it is not one."""
+    request = _REPAIR.search(text)
+    if request is None or request.start() == 0:
+        return None
+    state = text[:request.start()].strip(" ,.;:!-–—")
+    words = _WORD.findall(state)
+    copula = next((i for i, w in enumerate(words) if w in _COPULAS or w.endswith("'s")), None)
+    if copula is None or copula == 0:
+        return None  # it names no state of a thing ("that bug -- fix it")
+    subject = words[copula][:-2] if words[copula].endswith("'s") else None
+    subject = " ".join(words[:copula] + ([subject] if subject else []))
+    if (instead := _INSTEAD.search(state)) is not None:
+        return f"{subject} should be {instead[1]}"
+    found = re.search(rf"\b{re.escape(words[copula])}\b", state)
+    start = found.end() - 2 if words[copula].endswith("'s") else found.start()
+    predicate = state[start:]  # the subject's words stay
+    if _REPAIR_TURN.search(predicate) is None:
+        return None  # nothing to turn ("the button hasn't been pressed, fix that")
+    out, parts = [], _REPAIR_JOINS.split(predicate)
+    for n in range(0, len(parts), 2):
+        part = parts[n]
+        first = (_WORD.findall(part) or [""])[0]
+        if n and not (parts[n - 1].strip() == "and" and (
+                is_state_word(first) or first in _POSTURES or first in ("left", "still"))):
+            out += parts[n - 1:]  # another thing's state ("... *and the hoop is empty*"): as said
+            break
+        turned, pos = [], 0
+        for m in _REPAIR_TURN.finditer(part):
+            said = _REPAIR_TURNS[int(m.lastgroup[1:])][1]
+            turned += [part[pos:m.start()], m[0] if said == r"\g<0>" else said]
+            pos = m.end()
+        out += ([parts[n - 1]] if n else []) + turned + [part[pos:]]
+    return state[:start] + "".join(out)
 
 
 _ABSENT_FIELD = re.compile(r"\b[a-z]+\s*[:=]\s*(?:none|no|absent|n/a|nil|false)\b")
@@ -493,6 +569,15 @@ def _state_clause(words: list[str]) -> _StateClause | None:
             return _StateClause([], [], False)
         place = _placed_state(rest) if rest else None
         return None if place is None else _StateClause([], place, False)  # where it starts
+    left = next((i for i, w in enumerate(words[:4]) if w in _LEFT_FOUND), None)
+    if left and left + 1 < len(words) and words[left + 1] not in _DETERMINERS and not any(
+            w in _FUNCTION_WORDS or w in _COPULAS or w in _PREPOSITIONS or w in _AUXILIARIES
+            or w.endswith("'s") or w == "been" for w in words[1 if words[0] in _DETERMINERS else 0:left]):
+        ends = [n for n, w in enumerate(words) if n > left and w in _SUBORDINATORS]
+        state = words[left + 1:ends[0] if ends else None]  # "left open *as rain approaches*"
+        if len(state) > 1 and _is_gerund(state[0]) and is_state_word(state[1]):
+            state = state[1:]  # "found *swinging* open"
+        words = ([] if words[0] in _DETERMINERS else ["the"]) + words[:left] + ["is"] + state
     if words[:2] == ["now", "that"]:
         words = words[2:]
     elif words and words[0] in _SUBORDINATORS:
@@ -877,6 +962,8 @@ def _second_subject(words: list[str]) -> int:
 def goal_phrasing(text: str) -> str:
     """``text`` less the start state it names (see the module doc); unchanged where it names
     none, or where nothing but a state description would be left."""
+    if (repaired := _repaired(text.lower())) is not None:
+        return repaired
     said = _clauses(text.lower())
     rewritten = _CLOCKWISE.sub("clockwise", _SPELLINGS.sub("counter-clockwise", text.lower()))
     rewritten = _ITS_STATE.sub("it's", rewritten)
