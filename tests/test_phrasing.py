@@ -271,7 +271,8 @@ from lexpol.phrasing import goal_phrasing, is_state_word
      "honestly slide the window across so the window opens"),
     # what is wrong, then a request to put it right: the state's opposite, or what it says should
     # be instead; a thing left or found in a state is a state clause (set BQ)
-    ("the drawer is pulled out and left open - fix that", "the drawer is pushed in and left closed"),
+    ("the drawer is pulled out and left open - fix that",
+     "the drawer is pushed in and left closed"),
     ("The tap is running, please sort it out.", "the tap is off"),
     ("the window's open, can you deal with that?", "the window's closed"),
     ("The door lock is set to unlocked. Fix it.", "the door lock is set to locked"),

@@ -240,7 +240,8 @@ def _opposite_place(match: re.Match) -> str:
 
 
 _REPAIR = re.compile(
-    r"(?:\s*[-–—,.;:!]+)?\s*\b(?:(?:please|pls|now|so|and|just|then|go|can you|could you|would you) )*"
+    r"(?:\s*[-–—,.;:!]+)?\s*\b"
+    r"(?:(?:please|pls|now|so|and|just|then|go|can you|could you|would you) )*"
     r"(?:fix|sort|correct|repair|remedy|rectify|deal with|take care of|make)"
     r" (?:that|this|it)(?: (?:out|up|right|please|pls|now|already|for me))*\s*[.!?]*\s*$")
 """A request to put right what the text before it says is wrong ("*-- fix that*", "*please sort
@@ -251,7 +252,8 @@ _REPAIR_TURNS = [(re.compile(rf"\b{said}\b"), turned) for said, turned in (
     (r"(?:on|off) (?:the )?(?:table|tabletop|surface|bench|counter|floor|to the side)", r"\g<0>"),
     (r"(?:on|off) (?:this|that|one|the other|its|either) side", r"\g<0>"), (r"an? open", r"\g<0>"),
     (r"(?:faces|facing|points|pointing) (?:up|down)", r"\g<0>"),
-    (r"pulled", "pushed"), (r"pushed", "pulled"), (r"running", "off"), (r"unlocked", "locked"), (r"locked", "unlocked"),
+    (r"pulled", "pushed"), (r"pushed", "pulled"), (r"running", "off"), (r"unlocked", "locked"),
+    (r"locked", "unlocked"),
     (r"unplugged", "plugged"), (r"plugged", "unplugged"), (r"opened|open|ajar", "closed"),
     (r"closed|shut", "open"), (r"raised", "lowered"), (r"lowered", "raised"),
     (r"on", "off"), (r"off", "on"), (r"up", "down"), (r"down", "up"), (r"inside", "outside"),
@@ -570,9 +572,10 @@ def _state_clause(words: list[str]) -> _StateClause | None:
         place = _placed_state(rest) if rest else None
         return None if place is None else _StateClause([], place, False)  # where it starts
     left = next((i for i, w in enumerate(words[:4]) if w in _LEFT_FOUND), None)
+    named = words[1 if words and words[0] in _DETERMINERS else 0:left or 0]
     if left and left + 1 < len(words) and words[left + 1] not in _DETERMINERS and not any(
             w in _FUNCTION_WORDS or w in _COPULAS or w in _PREPOSITIONS or w in _AUXILIARIES
-            or w.endswith("'s") or w == "been" for w in words[1 if words[0] in _DETERMINERS else 0:left]):
+            or w.endswith("'s") or w == "been" for w in named):
         ends = [n for n, w in enumerate(words) if n > left and w in _SUBORDINATORS]
         state = words[left + 1:ends[0] if ends else None]  # "left open *as rain approaches*"
         if len(state) > 1 and _is_gerund(state[0]) and is_state_word(state[1]):
