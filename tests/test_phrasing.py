@@ -285,6 +285,15 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("Drawer found shut; pull it out.", "pull the drawer out"),
     ("BREAKING: window left open overnight, slide it shut", "breaking slide the window shut"),
     ("news: the door found swinging open, shut it", "news shut the door"),
+    # a repair after "has been left", with ", please", after a sentence of its own, or with what
+    # should be instead (sets BR and BS)
+    ("The tap has been left running. Sort it out.", "the tap has been left off"),
+    ("The window is sticking out, open. Fix this, please.", "the window is sticking in, closed"),
+    ("The lights are on, but the drawer is still open. Correct it.", "the drawer is still closed"),
+    ("The plate is in the cabinet when it should be out to the side -- make it right.",
+     "the plate should be out to the side"),
+    ("The nut is on the table when it belongs on the peg. Fix it.",
+     "the nut should be on the peg"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -350,6 +359,7 @@ def test_the_start_state_is_dropped(text, goal):
     "the button hasn't been pressed, fix that",        # nothing to turn
     "turn the knob left until it's unlocked",          # "left" as a direction, not a state's
     "push the block left of the goal",
+    "The puck sits by the hole; it should have been pushed in. Fix that.",  # it says what it wants
     "Turn the lock so it clicks and the door is locked.",  # a second subject outside a
     # subordinate clause is where things end
 ])

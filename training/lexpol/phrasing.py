@@ -115,13 +115,16 @@ stops before a surface ("around an upright peg *on the table*"), and a surface i
 where the rest goes ("the plate is on the table: slide it in"); a state clause whose thing the
 rest names again goes as one with "it" would ("a nut ... is around the peg; lift *the nut* off").
 
-A text that only says what is wrong and asks for it to be put right ("the drawer is pulled out
-and left open *-- fix that*", "the tap is running, *please sort it out*") asks for the state's
-opposite: it reads as that ("the drawer is pushed in and left closed"), the state and place words
-after its copula
-turned (open/closed, locked/unlocked, on/off, up/down, in/out, under -> out from under, around ->
-off); where it says what should be instead ("the mug is in front of the machine, *not under the
-spout*"), that is the goal ("the mug should be under the spout").
+A text that only says what is wrong and asks for it to be put right ("the drawer is pulled out and
+left open *-- fix that*", "the tap is running, *please sort it out*", "the door *has been left*
+unlocked. *Sort it out.*") asks for the state's opposite (the last sentence's that has one: "the
+coffee is done, *but the mug is under the spout*. Correct it."): it reads as that ("the drawer is
+pushed in and left closed"), the state and place words after its copula turned (open/closed,
+locked/unlocked, on/off, up/down, in/out, under -> out from under, around -> off); where it says
+what should be instead ("the mug is in front of the machine, *not under the spout*", "the door is
+closed *when it should be open*"), that is the goal ("the mug should be under the spout"). A text
+that says what it wants besides ("...; it *should* have been swept in. Fix it.") is read by the
+other rules.
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
@@ -243,15 +246,18 @@ _REPAIR = re.compile(
     r"(?:\s*[-–—,.;:!]+)?\s*\b"
     r"(?:(?:please|pls|now|so|and|just|then|go|can you|could you|would you) )*"
     r"(?:fix|sort|correct|repair|remedy|rectify|deal with|take care of|make)"
-    r" (?:that|this|it)(?: (?:out|up|right|please|pls|now|already|for me))*\s*[.!?]*\s*$")
+    r" (?:that|this|it)(?:,? (?:out|up|right|please|pls|now|already|for me|thanks))*\s*[.!?]*\s*$")
 """A request to put right what the text before it says is wrong ("*-- fix that*", "*please sort
-it out*", "*can you deal with that?*", "*make it right*")."""
+it out*", "*can you deal with that?*", "*make it right*", "*fix this, please*")."""
 _REPAIR_TURNS = [(re.compile(rf"\b{said}\b"), turned) for said, turned in (
     (r"out from (?:under|beneath)", "under"), (r"out of", "into"), (r"far off", "close by"),
     (r"in front of", "in front of"), (r"(?:in|at) (?:the|its) (?=[\w-]+ position)", r"\g<0>"),
-    (r"(?:on|off) (?:the )?(?:table|tabletop|surface|bench|counter|floor|to the side)", r"\g<0>"),
-    (r"(?:on|off) (?:this|that|one|the other|its|either) side", r"\g<0>"), (r"an? open", r"\g<0>"),
+    (r"(?:on|off) (?:the |an? )?(?:open |empty )?(?:table|tabletop|surface|bench|counter|floor)|"
+     r"(?:on|off) to the side", r"\g<0>"),
+    (r"(?:on|off) (?:this|that|one|the other|its|either) side", r"\g<0>"),
+    (r"an? open", r"\g<0>"),
     (r"(?:faces|facing|points|pointing) (?:up|down)", r"\g<0>"),
+    (r"on (?:its|the) hinges?|on the (?:wrong|other|far|near|same) side", r"\g<0>"),
     (r"pulled", "pushed"), (r"pushed", "pulled"), (r"running", "off"), (r"unlocked", "locked"),
     (r"locked", "unlocked"),
     (r"unplugged", "plugged"), (r"plugged", "unplugged"), (r"opened|open|ajar", "closed"),
@@ -265,8 +271,21 @@ _REPAIR_JOINS = re.compile(r"(,\s*|\s+(?:and|while|with|but)\s+)")
 ("pulled out *and left open*") is turned too, the rest is not."""
 _REPAIR_TURN = re.compile("|".join(f"(?P<t{i}>{rx.pattern})" for i, (rx, _) in
                                   enumerate(_REPAIR_TURNS)))
-_INSTEAD = re.compile(r"(?:,\s*|\s+)\b(?:not|instead of|rather than) (.+)$")
-"""Where a state to repair says what should be instead ("..., *not under the spout*")."""
+_INSTEAD = re.compile(r"(?:,\s*|\s+)\b(?:not|instead of|rather than|"
+                      r"(?:when|but|though|and|while|where) "
+                      r"(?:it|they) (?:should (?:be|end up|stay)|belongs?|needs? to be)) (.+)$")
+"""Where a state to repair says what should be instead ("..., *not under the spout*", "closed
+*when it should be* open")."""
+_STATE_SENTENCES = re.compile(r"[.;!?]+\s+|,?\s+but\s+")
+"""A repair follows the state it is about: the last sentence that has one ("The coffee is done,
+*but the mug is still under the spout*. Correct it.")."""
+
+
+def _copula(words: list[str]) -> int | None:
+    """Where a state's copula is ("the door *is* open", "the door*'s* open", "the tap *has* been
+    left running"), or None."""
+    return next((i for i, w in enumerate(words) if w in _COPULAS or w.endswith("'s") or (
+        w in ("has", "have", "had") and words[i + 1:i + 2] == ["been"])), None)
 
 
 def _repaired(text: str) -> str | None:
@@ -275,14 +294,19 @@ def _repaired(text: str) -> str | None:
     if request is None or request.start() == 0:
         return None
     state = text[:request.start()].strip(" ,.;:!-–—")
+    said = [part for part in _STATE_SENTENCES.split(state) if _copula(_WORD.findall(part))]
+    if said and said[-1] != state:
+        state = said[-1].strip(" ,.;:!-–—")
     words = _WORD.findall(state)
-    copula = next((i for i, w in enumerate(words) if w in _COPULAS or w.endswith("'s")), None)
+    copula = _copula(words)
     if copula is None or copula == 0:
         return None  # it names no state of a thing ("that bug -- fix it")
     subject = words[copula][:-2] if words[copula].endswith("'s") else None
     subject = " ".join(words[:copula] + ([subject] if subject else []))
     if (instead := _INSTEAD.search(state)) is not None:
         return f"{subject} should be {instead[1]}"
+    if set(_WORD.findall(text[:request.start()])) & (_MODALS | {"need", "needs", "belongs"}):
+        return None  # it says what it wants ("...; it should have been pushed forward. Fix it.")
     found = re.search(rf"\b{re.escape(words[copula])}\b", state)
     start = found.end() - 2 if words[copula].endswith("'s") else found.start()
     predicate = state[start:]  # the subject's words stay
@@ -292,7 +316,7 @@ def _repaired(text: str) -> str | None:
     for n in range(0, len(parts), 2):
         part = parts[n]
         first = (_WORD.findall(part) or [""])[0]
-        if n and not (parts[n - 1].strip() == "and" and (
+        if n and not (parts[n - 1].strip() in ("and", ",", "") and (
                 is_state_word(first) or first in _POSTURES or first in ("left", "still"))):
             out += parts[n - 1:]  # another thing's state ("... *and the hoop is empty*"): as said
             break
