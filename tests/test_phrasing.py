@@ -294,6 +294,7 @@ from lexpol.phrasing import goal_phrasing, is_state_word
      "the plate should be out to the side"),
     ("The nut is on the table when it belongs on the peg. Fix it.",
      "the nut should be on the peg"),
+    ("The door has been left open; please shut it.", "please shut the door"),  # a state clause
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -360,6 +361,7 @@ def test_the_start_state_is_dropped(text, goal):
     "turn the knob left until it's unlocked",          # "left" as a direction, not a state's
     "push the block left of the goal",
     "The puck sits by the hole; it should have been pushed in. Fix that.",  # it says what it wants
+    "The drawer is way out. Push it in and fix that.",  # it asks for something before the repair
     "Turn the lock so it clicks and the door is locked.",  # a second subject outside a
     # subordinate clause is where things end
 ])

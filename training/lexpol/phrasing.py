@@ -123,8 +123,8 @@ pushed in and left closed"), the state and place words after its copula turned (
 locked/unlocked, on/off, up/down, in/out, under -> out from under, around -> off); where it says
 what should be instead ("the mug is in front of the machine, *not under the spout*", "the door is
 closed *when it should be open*"), that is the goal ("the mug should be under the spout"). A text
-that says what it wants besides ("...; it *should* have been swept in. Fix it.") is read by the
-other rules.
+that says what it wants besides ("...; it *should* have been swept in. Fix it.") or asks for it
+first ("... *Push it in* and fix that.") is read by the other rules.
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
@@ -218,9 +218,9 @@ _TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|fo
 """When a state holds ("the window is shut *right now*"): a degree, like "already"."""
 _STATES = "locked|unlocked|open|closed|shut|on|off|out|in"
 _LEFT_FOUND = frozenset("left found".split())
-"""A thing *left* or *found* in a state begins a state clause, as a copula does ("BREAKING: door
-*left* unlocked overnight, a turn of the lock ordered"); the subject may be a headline's, with
-no determiner."""
+"""A thing *left* (or *has been left*) or *found* in a state begins a state clause, as a copula
+does ("BREAKING: door *left* unlocked overnight, a turn of the lock ordered"); the subject may be
+a headline's, with no determiner."""
 _NEGATED_STATE = re.compile(
     r"\b(?:(is|are|should|must|will)(?:n't| not| no longer)( be| stay| remain)?|(won't|wont)"
     r"( be)|no longer|not) "
@@ -294,9 +294,10 @@ def _repaired(text: str) -> str | None:
     if request is None or request.start() == 0:
         return None
     state = text[:request.start()].strip(" ,.;:!-–—")
-    said = [part for part in _STATE_SENTENCES.split(state) if _copula(_WORD.findall(part))]
-    if said and said[-1] != state:
-        state = said[-1].strip(" ,.;:!-–—")
+    sentences = [part for part in _STATE_SENTENCES.split(state) if part.strip(" ,.;:!-–—")]
+    if not sentences or _copula(_WORD.findall(sentences[-1])) is None:
+        return None  # it asks for something first ("... Use the stick to haul it back and fix it.")
+    state = sentences[-1].strip(" ,.;:!-–—")
     words = _WORD.findall(state)
     copula = _copula(words)
     if copula is None or copula == 0:
@@ -595,6 +596,10 @@ def _state_clause(words: list[str]) -> _StateClause | None:
             return _StateClause([], [], False)
         place = _placed_state(rest) if rest else None
         return None if place is None else _StateClause([], place, False)  # where it starts
+    for i in range(1, min(len(words) - 2, 5)):
+        if words[i:i + 3] in (["has", "been", "left"], ["have", "been", "left"]):
+            words = words[:i] + words[i + 2:]  # "the door *has been left* unlocked": "left"
+            break
     left = next((i for i, w in enumerate(words[:4]) if w in _LEFT_FOUND), None)
     named = words[1 if words and words[0] in _DETERMINERS else 0:left or 0]
     if left and left + 1 < len(words) and words[left + 1] not in _DETERMINERS and not any(
