@@ -45,6 +45,7 @@ CLEAN = {
     "BN": "sets-bn-bq/heldout-bn-ba895be.json", "BO": "sets-bn-bq/heldout-bo-ba895be.json",
     "BP": "sets-bn-bq/heldout-bp-058848a.json", "BQ": None,  # BQ: measured only after round eleven
     "BR": "sets-bn-bq/heldout-br-058848a.json", "BS": "sets-bn-bq/heldout-bs-058848a.json",
+    "BT": "sets-bn-bq/heldout-bt-a785ba3.json", "BU": "sets-bn-bq/heldout-bu-a785ba3.json",
 }
 LATER = {
     "AE": "sets-af-ah/heldout-ae.json", "AF": "sets-af-ah/heldout-af.json",
@@ -61,8 +62,10 @@ TWO_ENCODER = {
     "BP": "sets-bn-bq/heldout-bp-joint-058848a.json",
     "BR": "sets-bn-bq/heldout-br-joint-058848a.json",
     "BS": "sets-bn-bq/heldout-bs-joint-058848a.json",
+    "BT": "sets-bn-bq/heldout-bt-joint-a785ba3.json",
+    "BU": "sets-bn-bq/heldout-bu-joint-a785ba3.json",
 }
-RESOLVER = "sets-bn-bq/resolver-all-058848a.txt"
+RESOLVER = "sets-bn-bq/resolver-all-07c48cf.txt"
 
 
 def canonical(bundle: str) -> float:
