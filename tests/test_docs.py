@@ -5,6 +5,7 @@ heading slugs)."""
 from __future__ import annotations
 
 import re
+from functools import cache
 from pathlib import Path
 
 import pytest
@@ -22,6 +23,7 @@ def slug(heading: str) -> str:
     return text.replace(" ", "-")
 
 
+@cache
 def anchors(page: Path) -> set[str]:
     found: set[str] = set()
     for line in FENCE.sub("", page.read_text()).splitlines():

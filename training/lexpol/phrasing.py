@@ -242,6 +242,28 @@ def _opposite_place(match: re.Match) -> str:
     return f"{match[1] or ''} {_AWAY[match[2] or match[3]]}".strip()
 
 
+_ABSENT_FIELD = re.compile(r"\b[a-z]+\s*[:=]\s*(?:none|no|absent|n/a|nil|false)\b")
+"""A note's field for a thing that is not there ("*wall: none*"): the encoder pools it with the
+thing."""
+_GOAL_IDIOMS = ((re.compile(r"\b(?:until|till) (?:it|the (?:door|window|pane|sash|panel)) "
+                             r"(?:meets|met|touches|touched|hits|reaches|reached) (?:the|its) "
+                             r"frame\b"),
+                  "until it is shut"),
+                 (re.compile(r"\b(?:until|till|so) the gap is (?:gone|closed)|,? ?(?:with )?no gap "
+                             r"(?:left|remaining)\b"), " until it is shut"),
+                 (re.compile(r"\b(comes?|came|is|are|it's|gets?|got|lifted|pulled|raised) (?:free|"
+                             r"clear) (?:of|from|above)\b"), r"\1 off"))
+"""Goals said by what they look like, in the catalogue's words ("until it *meets the frame*" ->
+"until it is shut", "lifted *clear of* the peg" -> "off the peg")."""
+_STOP_WHEN = re.compile(r"\bstop(?:ping)? (?:when|once|as soon as)\b")
+"""A motion's end said as when to stop ("finally *stop when* it's open"): "until"; "stop" alone
+reads as turning a thing off."""
+_OPPOSITE_STATE = {"locked": "unlocked", "unlocked": "locked", "open": "closed",
+                   "closed": "open", "shut": "open", "on": "off", "off": "on", "out": "in",
+                   "in": "out", "up": "down", "down": "up"}
+"""A negated state says its opposite ("so the door is *no longer locked*" -> "is unlocked")."""
+
+
 _REPAIR = re.compile(
     r"(?:\s*[-–—,.;:!]+)?\s*\b"
     r"(?:(?:please|pls|now|so|and|just|then|go|can you|could you|would you) )*"
@@ -249,28 +271,26 @@ _REPAIR = re.compile(
     r" (?:that|this|it)(?:,? (?:out|up|right|please|pls|now|already|for me|thanks))*\s*[.!?]*\s*$")
 """A request to put right what the text before it says is wrong ("*-- fix that*", "*please sort
 it out*", "*can you deal with that?*", "*make it right*", "*fix this, please*")."""
-_REPAIR_TURNS = [(re.compile(rf"\b{said}\b"), turned) for said, turned in (
+_REPAIR_TURNS = [  # longest phrase first; None: the phrase stays as it is
     (r"out from (?:under|beneath)", "under"), (r"out of", "into"), (r"far off", "close by"),
-    (r"in front of", "in front of"), (r"(?:in|at) (?:the|its) (?=[\w-]+ position)", r"\g<0>"),
+    (r"in front of", None), (r"(?:in|at) (?:the|its) (?=[\w-]+ position)", None),
     (r"(?:on|off) (?:the |an? )?(?:open |empty )?(?:table|tabletop|surface|bench|counter|floor)|"
-     r"(?:on|off) to the side", r"\g<0>"),
-    (r"(?:on|off) (?:this|that|one|the other|its|either) side", r"\g<0>"),
-    (r"an? open", r"\g<0>"),
-    (r"(?:faces|facing|points|pointing) (?:up|down)", r"\g<0>"),
-    (r"on (?:its|the) hinges?|on the (?:wrong|other|far|near|same) side", r"\g<0>"),
-    (r"pulled", "pushed"), (r"pushed", "pulled"), (r"running", "off"), (r"unlocked", "locked"),
-    (r"locked", "unlocked"),
-    (r"unplugged", "plugged"), (r"plugged", "unplugged"), (r"opened|open|ajar", "closed"),
-    (r"closed|shut", "open"), (r"raised", "lowered"), (r"lowered", "raised"),
-    (r"on", "off"), (r"off", "on"), (r"up", "down"), (r"down", "up"), (r"inside", "outside"),
-    (r"outside", "inside"), (r"into|onto", "out of"), (r"in", "out"), (r"out", "in"),
-    (r"under|beneath", "out from under"), (r"around", "off"))]
-"""What a repaired state's words turn into, longest phrase first, each once ("\\g<0>": as it is)."""
+     r"(?:on|off) to the side", None),
+    (r"(?:on|off) (?:this|that|one|the other|its|either) side", None), (r"an? open", None),
+    (r"(?:faces|facing|points|pointing) (?:up|down)", None),
+    (r"on (?:its|the) hinges?|on the (?:wrong|other|far|near|same) side", None),
+    (r"pulled", "pushed"), (r"pushed", "pulled"), (r"running", "off"),
+    (r"unplugged", "plugged"), (r"plugged", "unplugged"), (r"opened|ajar", "closed"),
+    (r"raised", "lowered"), (r"lowered", "raised"), (r"inside", "outside"),
+    (r"outside", "inside"), (r"into|onto", "out of"), *_OPPOSITE_STATE.items(),
+    (r"under|beneath", "out from under"), (r"around", "off")]
+"""What a repaired state's words turn into: the negated states' opposites and a few more, each
+word turned once."""
 _REPAIR_JOINS = re.compile(r"(,\s*|\s+(?:and|while|with|but)\s+)")
 """Where a repaired state's clause may end: a state joined by "and" with no thing of its own
 ("pulled out *and left open*") is turned too, the rest is not."""
-_REPAIR_TURN = re.compile("|".join(f"(?P<t{i}>{rx.pattern})" for i, (rx, _) in
-                                  enumerate(_REPAIR_TURNS)))
+_REPAIR_TURN = re.compile("|".join(rf"(?P<t{i}>\b(?:{said})\b)"
+                                  for i, (said, _) in enumerate(_REPAIR_TURNS)))
 _INSTEAD = re.compile(r"(?:,\s*|\s+)\b(?:not|instead of|rather than|"
                       r"(?:when|but|though|and|while|where) "
                       r"(?:it|they) (?:should (?:be|end up|stay)|belongs?|needs? to be)) (.+)$")
@@ -298,19 +318,17 @@ def _repaired(text: str) -> str | None:
     if not sentences or _copula(_WORD.findall(sentences[-1])) is None:
         return None  # it asks for something first ("... Use the stick to haul it back and fix it.")
     state = sentences[-1].strip(" ,.;:!-–—")
-    words = _WORD.findall(state)
-    copula = _copula(words)
-    if copula is None or copula == 0:
+    found = list(_WORD.finditer(state))
+    copula = _copula([m[0] for m in found])
+    if copula == 0:
         return None  # it names no state of a thing ("that bug -- fix it")
-    subject = words[copula][:-2] if words[copula].endswith("'s") else None
-    subject = " ".join(words[:copula] + ([subject] if subject else []))
+    said = found[copula]  # the subject's words stay, the predicate's are turned
+    subject = state[:said.end() - 2 if said[0].endswith("'s") else said.start()]
     if (instead := _INSTEAD.search(state)) is not None:
-        return f"{subject} should be {instead[1]}"
+        return f"{' '.join(_WORD.findall(subject))} should be {instead[1]}"
     if set(_WORD.findall(text[:request.start()])) & (_MODALS | {"need", "needs", "belongs"}):
         return None  # it says what it wants ("...; it should have been pushed forward. Fix it.")
-    found = re.search(rf"\b{re.escape(words[copula])}\b", state)
-    start = found.end() - 2 if words[copula].endswith("'s") else found.start()
-    predicate = state[start:]  # the subject's words stay
+    predicate = state[len(subject):]
     if _REPAIR_TURN.search(predicate) is None:
         return None  # nothing to turn ("the button hasn't been pressed, fix that")
     out, parts = [], _REPAIR_JOINS.split(predicate)
@@ -323,33 +341,11 @@ def _repaired(text: str) -> str | None:
             break
         turned, pos = [], 0
         for m in _REPAIR_TURN.finditer(part):
-            said = _REPAIR_TURNS[int(m.lastgroup[1:])][1]
-            turned += [part[pos:m.start()], m[0] if said == r"\g<0>" else said]
+            turned += [part[pos:m.start()], _REPAIR_TURNS[int(m.lastgroup[1:])][1] or m[0]]
             pos = m.end()
         out += ([parts[n - 1]] if n else []) + turned + [part[pos:]]
-    return state[:start] + "".join(out)
+    return subject + "".join(out)
 
-
-_ABSENT_FIELD = re.compile(r"\b[a-z]+\s*[:=]\s*(?:none|no|absent|n/a|nil|false)\b")
-"""A note's field for a thing that is not there ("*wall: none*"): the encoder pools it with the
-thing."""
-_GOAL_IDIOMS = ((re.compile(r"\b(?:until|till) (?:it|the (?:door|window|pane|sash|panel)) "
-                             r"(?:meets|met|touches|touched|hits|reaches|reached) (?:the|its) "
-                             r"frame\b"),
-                  "until it is shut"),
-                 (re.compile(r"\b(?:until|till|so) the gap is (?:gone|closed)|,? ?(?:with )?no gap "
-                             r"(?:left|remaining)\b"), " until it is shut"),
-                 (re.compile(r"\b(comes?|came|is|are|it's|gets?|got|lifted|pulled|raised) (?:free|"
-                             r"clear) (?:of|from|above)\b"), r"\1 off"))
-"""Goals said by what they look like, in the catalogue's words ("until it *meets the frame*" ->
-"until it is shut", "lifted *clear of* the peg" -> "off the peg")."""
-_STOP_WHEN = re.compile(r"\bstop(?:ping)? (?:when|once|as soon as)\b")
-"""A motion's end said as when to stop ("finally *stop when* it's open"): "until"; "stop" alone
-reads as turning a thing off."""
-_OPPOSITE_STATE = {"locked": "unlocked", "unlocked": "locked", "open": "closed",
-                   "closed": "open", "shut": "open", "on": "off", "off": "on", "out": "in",
-                   "in": "out", "up": "down", "down": "up"}
-"""A negated state says its opposite ("so the door is *no longer locked*" -> "is unlocked")."""
 
 _NEGATORS = frozenset("no not nothing nothing's never neither nor without don't dont".split())
 _NEGATED_GOALS = frozenset("shouldn't shouldnt mustn't".split())
@@ -580,6 +576,27 @@ class _StateClause(NamedTuple):
     without one may name a tool ("with the stick in the gripper, pull the box")."""
 
 
+def _left_as_copula(words: list[str]) -> list[str]:
+    """A thing *left*, *has been left* or *found* in a state said with a copula ("door left
+    unlocked overnight" -> "the door is unlocked"), or ``words`` as they are."""
+    for i in range(1, min(len(words) - 2, 5)):
+        if words[i:i + 3] in (["has", "been", "left"], ["have", "been", "left"]):
+            words = words[:i] + words[i + 2:]  # "the door *has been left* unlocked": "left"
+            break
+    left = next((i for i, w in enumerate(words[:4]) if w in _LEFT_FOUND), None)
+    if not left or left + 1 == len(words) or words[left + 1] in _DETERMINERS:
+        return words
+    if any(w in _FUNCTION_WORDS or w in _COPULAS or w in _PREPOSITIONS or w in _AUXILIARIES
+           or w.endswith("'s") or w == "been"
+           for w in words[1 if words[0] in _DETERMINERS else 0:left]):
+        return words  # not a thing before it ("turn it left", "it's been left")
+    ends = [n for n, w in enumerate(words) if n > left and w in _SUBORDINATORS]
+    state = words[left + 1:ends[0] if ends else None]  # "left open *as rain approaches*"
+    if len(state) > 1 and _is_gerund(state[0]) and is_state_word(state[1]):
+        state = state[1:]  # "found *swinging* open"
+    return ([] if words[0] in _DETERMINERS else ["the"]) + words[:left] + ["is"] + state
+
+
 def _state_clause(words: list[str]) -> _StateClause | None:
     """A clause that only describes a thing's state ("the drawer is out", "the nut is off the
     peg"), also an absolute or subordinate one ("with the drawer pulled out", "once the door is
@@ -596,20 +613,7 @@ def _state_clause(words: list[str]) -> _StateClause | None:
             return _StateClause([], [], False)
         place = _placed_state(rest) if rest else None
         return None if place is None else _StateClause([], place, False)  # where it starts
-    for i in range(1, min(len(words) - 2, 5)):
-        if words[i:i + 3] in (["has", "been", "left"], ["have", "been", "left"]):
-            words = words[:i] + words[i + 2:]  # "the door *has been left* unlocked": "left"
-            break
-    left = next((i for i, w in enumerate(words[:4]) if w in _LEFT_FOUND), None)
-    named = words[1 if words and words[0] in _DETERMINERS else 0:left or 0]
-    if left and left + 1 < len(words) and words[left + 1] not in _DETERMINERS and not any(
-            w in _FUNCTION_WORDS or w in _COPULAS or w in _PREPOSITIONS or w in _AUXILIARIES
-            or w.endswith("'s") or w == "been" for w in named):
-        ends = [n for n, w in enumerate(words) if n > left and w in _SUBORDINATORS]
-        state = words[left + 1:ends[0] if ends else None]  # "left open *as rain approaches*"
-        if len(state) > 1 and _is_gerund(state[0]) and is_state_word(state[1]):
-            state = state[1:]  # "found *swinging* open"
-        words = ([] if words[0] in _DETERMINERS else ["the"]) + words[:left] + ["is"] + state
+    words = _left_as_copula(words)
     if words[:2] == ["now", "that"]:
         words = words[2:]
     elif words and words[0] in _SUBORDINATORS:
