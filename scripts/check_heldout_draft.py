@@ -2,7 +2,8 @@
 it is checked against (``python scripts/check_heldout_draft.py DRAFT.tsv``, ROS env sourced):
 exactly 6 lines per MT50 task, no line twice, none repeating a training text, a pair text or a
 line of a committed held-out set (up to case and punctuation: ``text_key``), and none within
-sentence cosine 0.95 of a training or pair text (all-MiniLM-L6-v2). It prints only the draft's
+sentence cosine 0.95 of a training text, a pair text or a committed held-out line
+(all-MiniLM-L6-v2), so that a new set stays a clean test when older sets become training texts. It prints only the draft's
 own flagged lines, never the text they collide with. ``--brief`` prints what an independent
 author is given instead: each MT50 task's name and one-line description."""
 
@@ -33,19 +34,18 @@ def main() -> None:
     count = Counter(t for t, _ in draft)
     problems += [f"COUNT {t}: {count[t]} lines, need exactly {LINES_PER_TASK}"
                  for t in tasks if count[t] != LINES_PER_TASK]
-    train = [x for t in tasks for x in cat.task(t).training_texts]
-    pairs = [x for _, x in cat.pair_texts(tuple(cat.tasks))]
-    seen = {text_key(x) for x in known_texts()}
+    others = known_texts()
+    seen = {text_key(x) for x in others}
     own = Counter(text_key(x) for _, x in draft)
     for t, x in draft:
         if text_key(x) in seen:
             problems.append(f"REPEAT {t}\t{x}   (an existing text says exactly this: rewrite)")
         if own[text_key(x)] > 1:
             problems.append(f"DUPLICATE {t}\t{x}   (twice in the draft)")
-    known = TextEncoder("all-MiniLM-L6-v2").encode(train + pairs)  # cached: they change rarely
+    known = TextEncoder("all-MiniLM-L6-v2").encode(list(others))  # cached: they change rarely
     encoder = TextEncoder("all-MiniLM-L6-v2", cache=False)  # drafts stay out of the cache
     cosine = (encoder.encode([x for _, x in draft]) @ known.T).max(1)
-    problems += [f"TOO CLOSE {t}\t{x}   (cosine {c:.3f} >= {MAX_COSINE} to a training text: "
+    problems += [f"TOO CLOSE {t}\t{x}   (cosine {c:.3f} >= {MAX_COSINE} to an existing text: "
                  "reword it more)" for (t, x), c in zip(draft, cosine, strict=True)
                  if c >= MAX_COSINE]
     for line in problems:
