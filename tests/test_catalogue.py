@@ -44,7 +44,7 @@ def test_heldout_phrasings_are_never_training_texts():
                           "AO", "AP", "AQ", "AR", "AS", "AT", "AU", "AV", "AW", "AX", "AY", "AZ",
                           "BA", "BB", "BC", "BD", "BE", "BF", "BG", "BH", "BI", "BJ", "BK", "BL",
                           "BM", "BN", "BO", "BP", "BQ", "BR",
-                          "BS", "BT", "BU"]
+                          "BS", "BT", "BU", "BV", "BW"]
     seen = {text_key(t) for task in cat.tasks.values() for t in task.training_texts}
     seen |= {text_key(t) for _, t in cat.pair_texts(tuple(cat.tasks))}
     for name, pairs in sets.items():
