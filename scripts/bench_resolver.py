@@ -20,7 +20,7 @@ from lexpol.serving import ContextResolver, classifier_encoders
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--encoder", default="all-MiniLM-L6-v2+goal+words")
-    p.add_argument("--texts", default="BG", help="held-out set whose first line per task is timed")
+    p.add_argument("--texts", default="BV", help="held-out set whose first line per task is timed")
     args = p.parse_args()
     tasks = load_catalogue().benchmark("MT50")
     texts = list({task: text for task, text in reversed(task_texts(args.texts, tasks))}.values())

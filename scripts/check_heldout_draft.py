@@ -3,9 +3,10 @@ it is checked against (``python scripts/check_heldout_draft.py DRAFT.tsv``, ROS 
 exactly 6 lines per MT50 task, no line twice, none repeating a training text, a pair text or a
 line of a committed held-out set (up to case and punctuation: ``text_key``), and none within
 sentence cosine 0.95 of a training text, a pair text or a committed held-out line
-(all-MiniLM-L6-v2), so that a new set stays a clean test when older sets become training texts. It prints only the draft's
-own flagged lines, never the text they collide with. ``--brief`` prints what an independent
-author is given instead: each MT50 task's name and one-line description."""
+(all-MiniLM-L6-v2), so that a new set stays a clean test when older sets become training texts.
+It prints only the draft's own flagged lines, never the text they collide with. ``--brief``
+prints what an independent author is given instead: each MT50 task's name and one-line
+description."""
 
 from __future__ import annotations
 

@@ -21,7 +21,7 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("benchmark", nargs="?", default="MT50")
     p.add_argument("--texts", metavar="TSV|SET[,SET..]", help="task<TAB>text lines, or held-out "
-                   "sets' names (AD or AD,AE,...), instead of set A")
+                   "sets' names (BV or BV,BW,...), instead of set A")
     p.add_argument("--resolution", choices=RESOLUTIONS, help="only this resolution (default: each)")
     p.add_argument("--encoder", default=DEFAULT_ENCODER, help=f"encoder id (default "
                    f"{DEFAULT_ENCODER}; {DEFAULT_ENCODER}{WORDS_SUFFIX} adds the word features)")

@@ -46,8 +46,8 @@ def mt10():
 
 def fewer_paraphrases(keep: int):
     """The packaged catalogue with each task's first ``keep`` training paraphrases only. Catalogue
-    1.8's ~200 texts per MT50 task resolve on their own the phrasings that show what the goal
-    phrasing and the pair texts do, so the tests of those mechanisms fit on fewer."""
+    1.8's ~200 texts per MT50 task (1.9 has ~460) resolve on their own the phrasings that show
+    what the goal phrasing and the pair texts do, so the tests of those mechanisms fit on fewer."""
     import dataclasses
 
     from lexpol.catalogue import load_catalogue

@@ -34,7 +34,7 @@ def test_new_paraphrases_go_at_the_end_of_their_tasks_list_comments_kept():
 
 
 def test_a_draft_line_that_repeats_a_known_text_or_nears_a_heldout_line_is_dropped():
-    held = [x for _, x in load_heldout_sets()["AD"][:3]]
+    held = [x for _, x in load_heldout_sets()["BV"][:3]]
     trained = load_catalogue().task("reach-v3").paraphrases[0]
     encoder = TextEncoder("all-MiniLM-L6-v2", cache=False)
     seen = {text_key(x) for x in [*held, trained]}

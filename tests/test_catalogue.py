@@ -32,19 +32,15 @@ def test_faucet_descriptions_are_not_swapped():
 
 
 def test_heldout_phrasings_are_never_training_texts():
-    """Set A (heldout_paraphrases.yaml), then AD to BK (heldout_mt50_*.tsv; B to AC are
-    training texts since catalogue 1.8): at least 6 lines per MT50 task, none a training text, a
-    pair text or a line of another set, up to case and punctuation."""
+    """Set A (heldout_paraphrases.yaml), then BV and BW (heldout_mt50_*.tsv; B to AC are
+    training texts since catalogue 1.8, AD to BU since 1.9): at least 6 lines per MT50 task, none a
+    training text, a pair text or a line of another set, up to case and punctuation."""
     from lexpol.catalogue import load_heldout_sets, text_key
 
     cat = load_catalogue()
     mt50 = cat.benchmark("MT50")
     sets = load_heldout_sets()
-    assert list(sets) == ["A", "AD", "AE", "AF", "AG", "AH", "AI", "AJ", "AK", "AL", "AM", "AN",
-                          "AO", "AP", "AQ", "AR", "AS", "AT", "AU", "AV", "AW", "AX", "AY", "AZ",
-                          "BA", "BB", "BC", "BD", "BE", "BF", "BG", "BH", "BI", "BJ", "BK", "BL",
-                          "BM", "BN", "BO", "BP", "BQ", "BR",
-                          "BS", "BT", "BU", "BV", "BW"]
+    assert list(sets) == ["A", "BV", "BW"]
     seen = {text_key(t) for task in cat.tasks.values() for t in task.training_texts}
     seen |= {text_key(t) for _, t in cat.pair_texts(tuple(cat.tasks))}
     for name, pairs in sets.items():
@@ -100,14 +96,14 @@ def test_task_texts_reads_a_held_out_set_by_name_or_a_file(tmp_path, mt10):
     tasks) or a task<TAB>text file; anything else is refused by name."""
     from lexpol.catalogue import TaskTextsError, load_heldout_sets, task_texts
 
-    ak = task_texts("ak", mt10)
-    assert ak == [(t, x) for t, x in load_heldout_sets()["AK"] if t in mt10]
-    assert {t for t, _ in ak} == set(mt10) and len(ak) == 6 * len(mt10)
-    assert len(task_texts("AK")) == 300
+    bv = task_texts("bv", mt10)
+    assert bv == [(t, x) for t, x in load_heldout_sets()["BV"] if t in mt10]
+    assert {t for t, _ in bv} == set(mt10) and len(bv) == 6 * len(mt10)
+    assert len(task_texts("BV")) == 300
     path = tmp_path / "mine.tsv"
     path.write_text("reach-v3\tgo to the goal\n")
     assert task_texts(path, mt10) == [("reach-v3", "go to the goal")]
-    with pytest.raises(TaskTextsError, match=r"nor a held-out set \(A, AD"):
+    with pytest.raises(TaskTextsError, match=r"nor a held-out set \(A, BV"):
         task_texts(tmp_path / "missing.tsv")
     with pytest.raises(TaskTextsError, match="no line for these tasks"):
-        task_texts("AK", ("tmaze-blue",))
+        task_texts("BV", ("tmaze-blue",))

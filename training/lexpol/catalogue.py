@@ -155,8 +155,8 @@ def load_heldout() -> dict[str, tuple[str, ...]]:
 def load_heldout_sets() -> dict[str, tuple[tuple[str, str], ...]]:
     """Every held-out set by its name, as ``(task, text)`` pairs, for evaluation only: A is
     ``heldout_paraphrases.yaml``, the others (B to Z, then AA, AB, ... as spreadsheet columns)
-    ``heldout_mt50_<name>.tsv``, in that order. B to AC are training texts since catalogue 1.8;
-    AD is the first set held out from it."""
+    ``heldout_mt50_<name>.tsv``, in that order. B to AC are training texts since catalogue 1.8,
+    AD to BU since 1.9; BV is the first set held out from 1.9."""
     sets = {"A": tuple((t, x) for t, texts in load_heldout().items() for x in texts)}
     data = resources.files("lexpol.data")
     names = [f.name.removeprefix("heldout_mt50_").removesuffix(".tsv")
@@ -168,7 +168,7 @@ def load_heldout_sets() -> dict[str, tuple[tuple[str, str], ...]]:
 
 def task_texts(source: str | Path, tasks: tuple[str, ...] | None = None
                ) -> list[tuple[str, str]]:
-    """``(task, text)`` pairs of the held-out set named ``source`` (A, AD, ... as
+    """``(task, text)`` pairs of the held-out set named ``source`` (A, BV, ... as
     :func:`load_heldout_sets` names them; its lines for ``tasks``, default all) or else of the
     ``task<TAB>text`` file ``source`` (:func:`read_task_texts`)."""
     sets = load_heldout_sets()

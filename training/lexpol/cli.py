@@ -390,7 +390,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "perfect gate gets, and the gate's share of it")
     e.add_argument("--texts", metavar="TSV|SET",
                    help="drive each task with the texts of this file (lines task<TAB>text) or of "
-                        "the held-out set of this name (A, AD, ...); per-line success and the "
+                        "the held-out set of this name (A, BV, ...); per-line success and the "
                         "mean")
     e.add_argument("--report", help="write everything measured as JSON here")
     e.set_defaults(func=cmd_eval)

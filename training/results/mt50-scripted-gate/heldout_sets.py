@@ -46,11 +46,14 @@ CLEAN = {
     "BP": "sets-bn-bq/heldout-bp-058848a.json", "BQ": None,  # BQ: measured only after round eleven
     "BR": "sets-bn-bq/heldout-br-058848a.json", "BS": "sets-bn-bq/heldout-bs-058848a.json",
     "BT": "sets-bn-bq/heldout-bt-a785ba3.json", "BU": "sets-bn-bq/heldout-bu-a785ba3.json",
+    "BV": "catalogue-1.9/heldout-bv-1.8.json", "BW": "catalogue-1.9/heldout-bw-1.8.json",
+    "BX": "catalogue-1.9/heldout-bx-1.9.json", "BY": "catalogue-1.9/heldout-by-1.9.json",
 }
 LATER = {
     "AE": "sets-af-ah/heldout-ae.json", "AF": "sets-af-ah/heldout-af.json",
     "AJ": "sets-aj-ak/heldout-aj.json", "AV": "sets-bl-bm/heldout-av-f9d219c.json",
     "BQ": "sets-bn-bq/heldout-bq-058848a.json",
+    "BV": "catalogue-1.9/heldout-bv-1.9.json", "BW": "catalogue-1.9/heldout-bw-1.9.json",
 }
 TWO_ENCODER = {
     "AV": "sets-bl-bm/heldout-av-joint-f9d219c.json",
@@ -64,8 +67,14 @@ TWO_ENCODER = {
     "BS": "sets-bn-bq/heldout-bs-joint-058848a.json",
     "BT": "sets-bn-bq/heldout-bt-joint-a785ba3.json",
     "BU": "sets-bn-bq/heldout-bu-joint-a785ba3.json",
+    "BV": "catalogue-1.9/heldout-bv-joint-1.9.json",
+    "BW": "catalogue-1.9/heldout-bw-joint-1.9.json",
+    "BX": "catalogue-1.9/heldout-bx-joint-1.9.json",
+    "BY": "catalogue-1.9/heldout-by-joint-1.9.json",
 }
-RESOLVER = "sets-bn-bq/resolver-all-07c48cf.txt"
+RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "catalogue-1.9/resolver-a-by-1.9.txt")
+"""The sets held out at catalogue 1.8 (A-BU) as round thirteen resolved them, then those held out
+at 1.9 (A, BV-BY) with catalogue 1.9: a later file's sets replace an earlier's."""
 
 
 def canonical(bundle: str) -> float:
@@ -82,12 +91,15 @@ def share(path: str | None, base: float) -> float | None:
 
 
 def resolver_counts() -> dict[str, tuple[int, int]]:
-    """``set -> (own task, near-opposite misses)`` from a ``resolve_sets.py`` output."""
-    file = HERE / RESOLVER
-    if not file.exists():
-        return {}
-    found = re.findall(r"^== (\w+): (\d+)/\d+ near-opp (\d+)", file.read_text(), re.M)
-    return {s: (int(own), int(near)) for s, own, near in found}
+    """``set -> (own task, near-opposite misses)`` from the ``resolve_sets.py`` outputs."""
+    counts = {}
+    for file in (HERE / name for name in RESOLVERS):
+        if not file.exists():
+            print(f"no resolver output at {file}", file=sys.stderr)
+            continue
+        found = re.findall(r"^== (\w+): (\d+)/\d+ near-opp (\d+)", file.read_text(), re.M)
+        counts |= {s: (int(own), int(near)) for s, own, near in found}
+    return counts
 
 
 def main() -> None:
@@ -118,7 +130,7 @@ def main() -> None:
         near = sum(n for _, n in resolved.values())
         own = sum(o for o, _ in resolved.values())
         none = sum(n == 0 for _, n in resolved.values())
-        print(f"resolver on {len(resolved)} sets ({RESOLVER}): own task {own} of "
+        print(f"resolver on {len(resolved)} sets ({', '.join(RESOLVERS)}): own task {own} of "
               f"{300 * len(resolved)}, {near} near-opposite misses, none on {none} sets")
 
     fig, ax = plt.subplots(figsize=(12, 3.8))
