@@ -138,16 +138,15 @@ def test_the_pair_texts_teach_the_task_classes_gate_the_direction_a_text_asks_fo
         assert [policy.tasks[i] for i in classes.tolist()] == expected, weight
 
 
-# Lines of held-out set BI the MiniLM gate classifies as another task (formal words, an opposite
-# refused first), each with its own task.
+# Lines of held-out sets A and BW the catalogue 1.9 MiniLM gate classifies as another task (two
+# words, a wall said another way, only the end state), each with its own task. (Set BI's formal
+# lines it misread before became training texts in 1.9.)
 SECOND_OPINION_LINES = [
-    ("button-press-wall-v3", "I would esteem it a considerable favour if you would circumvent the "
-     "intervening wall and thereafter depress the button frontally."),
-    ("coffee-pull-v3", "Don't push the mug toward the coffee machine; pull it back out and away "
-     "from it."),
-    ("disassemble-v3", "I would be much obliged if you would extricate the nut from the peg upon "
-     "which it presently rests."),
-    ("push-wall-v3", "No, not through the wall, slide the puck around it to the goal."),
+    ("coffee-push-v3", "coffee push"),
+    ("push-back-v3", "push back"),
+    ("pick-place-wall-v3", "I never liked that divider in the middle, it just blocks everything, "
+     "so, hmm, get the puck up and over it and set it down at the goal."),
+    ("sweep-into-v3", "Finished: the block has fallen into the hole in the table."),
 ]
 
 
