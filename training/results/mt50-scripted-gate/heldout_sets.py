@@ -47,7 +47,7 @@ CLEAN = {
     "BR": "sets-bn-bq/heldout-br-058848a.json", "BS": "sets-bn-bq/heldout-bs-058848a.json",
     "BT": "sets-bn-bq/heldout-bt-a785ba3.json", "BU": "sets-bn-bq/heldout-bu-a785ba3.json",
     "BV": "catalogue-1.9/heldout-bv-1.8.json", "BW": "catalogue-1.9/heldout-bw-1.8.json",
-    "BX": "catalogue-1.9/heldout-bx-1.9.json", "BY": "catalogue-1.9/heldout-by-1.9.json",
+    "BX": None, "BY": None,  # BX, BY: the resolver only so far
 }
 LATER = {
     "AE": "sets-af-ah/heldout-ae.json", "AF": "sets-af-ah/heldout-af.json",
@@ -67,10 +67,6 @@ TWO_ENCODER = {
     "BS": "sets-bn-bq/heldout-bs-joint-058848a.json",
     "BT": "sets-bn-bq/heldout-bt-joint-a785ba3.json",
     "BU": "sets-bn-bq/heldout-bu-joint-a785ba3.json",
-    "BV": "catalogue-1.9/heldout-bv-joint-1.9.json",
-    "BW": "catalogue-1.9/heldout-bw-joint-1.9.json",
-    "BX": "catalogue-1.9/heldout-bx-joint-1.9.json",
-    "BY": "catalogue-1.9/heldout-by-joint-1.9.json",
 }
 RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "catalogue-1.9/resolver-a-by-1.9.txt")
 """The sets held out at catalogue 1.8 (A-BU) as round thirteen resolved them, then those held out
