@@ -47,7 +47,7 @@ CLEAN = {
     "BR": "sets-bn-bq/heldout-br-058848a.json", "BS": "sets-bn-bq/heldout-bs-058848a.json",
     "BT": "sets-bn-bq/heldout-bt-a785ba3.json", "BU": "sets-bn-bq/heldout-bu-a785ba3.json",
     "BV": "catalogue-1.9/heldout-bv-1.8.json", "BW": "catalogue-1.9/heldout-bw-1.8.json",
-    "BX": None, "BY": None, "BZ": None, "CA": None,  # the resolver only so far
+    "BX": None, "BY": None, "BZ": None, "CA": None, "CB": None, "CC": None,  # resolver only
 }
 LATER = {
     "AE": "sets-af-ah/heldout-ae.json", "AF": "sets-af-ah/heldout-af.json",
