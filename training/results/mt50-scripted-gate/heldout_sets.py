@@ -47,7 +47,8 @@ CLEAN = {
     "BR": "sets-bn-bq/heldout-br-058848a.json", "BS": "sets-bn-bq/heldout-bs-058848a.json",
     "BT": "sets-bn-bq/heldout-bt-a785ba3.json", "BU": "sets-bn-bq/heldout-bu-a785ba3.json",
     "BV": "catalogue-1.9/heldout-bv-1.8.json", "BW": "catalogue-1.9/heldout-bw-1.8.json",
-    "BX": None, "BY": None, "BZ": None, "CA": None, "CB": None, "CC": None,  # resolver only
+    "BX": "catalogue-1.9/heldout-bx-1.9.json", "BY": "catalogue-1.9/heldout-by-1.9.json",
+    "BZ": None, "CA": None, "CB": None, "CC": None,  # the resolver only so far
 }
 LATER = {
     "AE": "sets-af-ah/heldout-ae.json", "AF": "sets-af-ah/heldout-af.json",
@@ -68,9 +69,10 @@ TWO_ENCODER = {
     "BT": "sets-bn-bq/heldout-bt-joint-a785ba3.json",
     "BU": "sets-bn-bq/heldout-bu-joint-a785ba3.json",
 }
-RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "catalogue-1.9/resolver-a-by-1.9.txt")
+RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "catalogue-1.9/resolver-a-by-1.9.txt",
+             "catalogue-1.9/resolver-bz-ca-1.9.txt", "catalogue-1.9/resolver-cb-cc-1.9.txt")
 """The sets held out at catalogue 1.8 (A-BU) as round thirteen resolved them, then those held out
-at 1.9 (A, BV-BY) with catalogue 1.9: a later file's sets replace an earlier's."""
+at 1.9 (A, BV-CC) with catalogue 1.9: a later file's sets replace an earlier's."""
 
 
 def canonical(bundle: str) -> float:
