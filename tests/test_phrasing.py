@@ -295,6 +295,30 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("The nut is on the table when it belongs on the peg. Fix it.",
      "the nut should be on the peg"),
     ("The door has been left open; please shut it.", "please shut the door"),  # a state clause
+    # a clause break at " / ", a state "currently" holds, one joined by "and" to a short remark,
+    # a participle not in -ed, "flat in its frame" (sets BX-CA)
+    ("The drawer is out / push it back in.", "push the drawer back in"),
+    ("Currently the door is shut; swing it open.", "swing the door open"),
+    ("The window is shut and the room is hot; slide it open.",
+     "the room is hot slide the window open"),
+    ("the box is open and the lid is off; put the lid on the box", "put the lid on the box"),
+    ("The box is open and its lid is lying next to it. Cap the box.",  # a thing "it" may be
+     "The box is open and its lid is lying next to it. Cap the box."),
+    ("The window is slid shut; push it open.", "push the window open"),
+    ("The door is shut flat in its frame; open it.", "open the door"),
+    # an order not to leave a thing in a state is that state's clause (set BX)
+    ("Don't leave the side-mounted handle down, pull it up.", "pull the side-mounted handle up"),
+    ("Don't leave the drawer hanging open, slide it shut.", "slide the drawer shut"),
+    ("Don't leave the cup under the coffee machine, slide it back out toward you.",
+     "slide the cup back out of the coffee machine toward you"),
+    # a telegram's STOP, a note's state without a copula by its opposite, a state tucked away or
+    # flush against a thing (sets BV and BW)
+    ("DOOR SHUT STOP SWING IT OPEN STOP", "swing the door open"),
+    ("tap off, turn it on", "turn the tap on"),
+    ("The drawer is shut flush against the cabinet right now. Pull it out so it's standing open.",
+     "pull the drawer out so it's standing open"),
+    ("The plate is currently tucked away inside the cabinet. Slide it back out.",
+     "slide the plate back out of the cabinet"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -319,7 +343,8 @@ def test_the_start_state_is_dropped(text, goal):
     "pick up the ring-shaped nut",
     "The arm ought to twist the door latch clockwise until it is locked, okay?",
     "End result: the handle is pressed all the way down.",   # a labelled goal, not a start state
-    "the box is open and the lid is off; put the lid on the box",   # two clauses joined by "and"
+    "Turn the lock until it clicks and the door is locked.",  # "and" after a goal, not a state
+    "Don't leave the door open.",                      # nothing but the state would be left
     "the handle points sideways and is down; pull it up",           # not a subject and a state
     "the nut is on the peg and loose; take it off",                 # a place, then no state
     "push the red block to the goal",
@@ -364,6 +389,10 @@ def test_the_start_state_is_dropped(text, goal):
     "The drawer is way out. Push it in and fix that.",  # it asks for something before the repair
     "Turn the lock so it clicks and the door is locked.",  # a second subject outside a
     # subordinate clause is where things end
+    "Faucet off - twist it clockwise.",                # a note without its opposite: the goal
+    "drawer open",                                     # an order, not a note
+    "PRESS THE BUTTON AND STOP",                       # one STOP: not a telegram
+    "The puck is up against the wall, push it to the goal.",  # the wall names the task
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

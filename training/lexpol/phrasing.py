@@ -126,6 +126,21 @@ closed *when it should be open*"), that is the goal ("the mug should be under th
 that says what it wants besides ("...; it *should* have been swept in. Fix it.") or asks for it
 first ("... *Push it in* and fix that.") is read by the other rules.
 
+A telegram's "STOP" ends a sentence ("DOOR SHUT *STOP* SWING IT OPEN *STOP*", where a text has two
+or more), and a note's state without a copula is a state clause where "it" refers back to it and
+the rest names its opposite ("*door shut*, swing it open"; not "faucet off, twist it clockwise",
+where the note is the goal). A state may be "*tucked away* inside the cabinet" or "shut *flush
+against* the cabinet" (but "against the wall" names the task, and stays).
+
+" / " ends a clause as " - " does ("the drawer is out */* push it back in"); a state clause may
+say when it holds ("*currently* the door is shut") and be joined by "and" to a short remark of
+its own ("the window is shut *and the room is hot*"; not "... and its lid is lying next to it",
+which names a thing "it" may mean); "slid", "swung" and "spun" carry a state as an ``-ed``
+participle does ("the window is *slid* shut"); "shut *flat in its frame*" is shut. An order not
+to leave a thing in a state or place is that state's clause ("*don't leave the drawer hanging
+open*, slide it shut" -> "slide the drawer shut", "don't leave the cup under the coffee machine,
+slide it back out" -> "slide the cup back out of the coffee machine").
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
 not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
@@ -152,7 +167,7 @@ _RELATIVE_COPULAS = frozenset("that's which's".split())
 _PREPOSITIONS = frozenset("to into toward towards onto in at on from of for over under with by "
                           "until till".split())
 _DEGREE = frozenset("already still yet fully partly partially now currently wide halfway half "
-                    "completely tight tightly snug snugly deep high low and but".split())
+                    "completely tight tightly snug snugly deep high low flush and but".split())
 """Words a state predicate may carry besides state words ("is already wide open", "is shut but
 unlocked"; "all the way" too, but "in the way" says where a thing is)."""
 _ARRIVALS = frozenset("reach reaches reached reaching hits meets".split())
@@ -197,8 +212,8 @@ _CLOCK_WAYS = ((re.compile(r"\b(?:(?:the )?(?:opposite|other|reverse) (?:way|dir
 clock ticks*"): a comparison the encoder reads as a clock, and no direction."""
 _LOOKS = ((re.compile(r"\b((?:finish|finishes|end|ends) (?:up )?(?:standing |sitting |hanging )?|"
                       r"(?:until|till|so) it(?:'s| is| stands) (?:standing )?)ajar\b"), r"\1open"),
-          (re.compile(r"\b(?:(?:flush|tight|snug|shut|closed|latched) )+(?:against|with|to) "
-                      r"(?:the|its) (?:frame|jamb|sill)\b"), "shut"),
+          (re.compile(r"\b(?:(?:flush|tight|snug|flat|shut|closed|latched) )+"
+                      r"(?:against|with|to|in) (?:the|its) (?:frame|jamb|sill)\b"), "shut"),
           (re.compile(r"\bat (?:the )?(top|bottom) of (?:its|the) (?:travel|range|stroke|slot|"
                       r"track)\b"), lambda m: "up" if m[1] == "top" else "down"),
           (re.compile(r"\b(is|are|sits|sitting|rests|resting|stands|standing|stays|down|up) at "
@@ -214,6 +229,7 @@ _ITS_STATE = re.compile(r"\bits\b(?= (?:(?:wide|fully|still|already|now) )*(?:op
 """"its" for "it's" before a state that ends a clause ("*its* wide open", "its open and ...")."""
 
 _TIME_PHRASES = re.compile(r"\b(?:right now|just now|at the moment|at present|for now|by now|"
+                           r"currently|presently|at this point|as of now|as things stand|"
                            r"(?:after|for) all this time|(?:like|as) it is now|overnight)\b")
 """When a state holds ("the window is shut *right now*"): a degree, like "already"."""
 _STATES = "locked|unlocked|open|closed|shut|on|off|out|in"
@@ -495,7 +511,7 @@ def _acts_on(compared: re.Match, words: list[str]) -> bool:
     return bool(after) and _is_gerund(after[0])
 
 
-_CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\s\(|\)(?=[\s,.;:!?])|\s[-–—]+\s|"
+_CLAUSE_BREAK = re.compile(r"\s*(?:[,:;.!?]+|\s\(|\)(?=[\s,.;:!?])|\s[-–—/]+\s|"
                            r"\b(?:please|pls|plz)\b(?= (?:it's|it is)\b)|"
                            r"\bthen\b(?! (?:the|its) [a-z' -]+? (?:is|are) )|"
                            r"\band\b(?= (?:i|we|i'd|i'm|it's|it is|should|must|needs|ought)\b|"
@@ -508,6 +524,14 @@ _MODALS = frozenset("should must needs ought".split())
 """What a clause may begin with that goes on with the subject of the state clause before it ("the
 lock is unlocked *and should* end up locked")."""
 _WORD = re.compile(r"[a-z']+(?:-[a-z']+)*")
+_TELEGRAM_STOP = re.compile(r"\s*\bSTOP\b[.!]?")
+"""A telegram's full stop ("DOOR SHUT STOP SWING IT OPEN STOP"), where a text has two or more."""
+_NOTED_THINGS = frozenset("door drawer window faucet tap water lock".split())
+_NOTED_STATES = {"open": {"shut", "closed"}, "shut": {"open"}, "closed": {"open"},
+                 "locked": {"unlocked"}, "unlocked": {"locked"}, "on": {"off"}, "off": {"on"}}
+"""A note's state without a copula ("*door shut*, swing it open"), by its opposites: a state clause
+where "it" refers back to it and the rest names an opposite (not "faucet off, twist it clockwise":
+a goal); only these things and states, since "push in" or "drawer open" are orders."""
 
 
 def is_state_word(word: str) -> bool:
@@ -520,8 +544,13 @@ def is_state_word(word: str) -> bool:
     return _is_state_part(word)
 
 
+_STATE_PARTICIPLES = frozenset("slid swung spun".split())
+"""Participles not in ``-ed`` that a state may carry ("the window is *slid* shut")."""
+
+
 def _is_state_part(word: str) -> bool:
-    return word in STATE_WORDS or (len(word) > 3 and word.endswith("ed"))
+    return word in STATE_WORDS or word in _STATE_PARTICIPLES or (
+        len(word) > 3 and word.endswith("ed"))
 
 
 def _is_state_predicate(words: list[str]) -> bool:
@@ -542,6 +571,8 @@ def _placed_state(words: list[str]) -> list[str] | None:
             return None
         words = words[:cut]
     rest = [w for w in words if w not in _DEGREE and w not in _POSTURES]
+    if rest[1:2] == ["away"] and is_state_word(rest[0]):
+        del rest[1]  # "tucked away inside the cabinet"; not "far away"
     while rest and rest[0] not in _PLACE_PARTICLES and is_state_word(rest[0]):
         rest = rest[1:]  # "seated on the peg"
     if len(rest) < 3 or rest[0] not in _PLACE_PARTICLES | _STATE_PLACES:
@@ -555,10 +586,11 @@ def _placed_state(words: list[str]) -> list[str] | None:
     return None
 
 
-_NEAR = re.compile(r" ?\b(?:next to|beside|near|close to|in front of|to the (?:left|right) of) "
-                   r"(?:the|you|your|a|it)\b")
+_NEAR = re.compile(r" ?\b(?:next to|beside|near|close to|in front of|to the (?:left|right) of|"
+                   r"flush against) (?:the|you|your|a|it)\b")
 """Where a thing stands beside a state ("the door is standing wide open *next to the robot*"):
-the clause only describes the scene (not "behind a wall": that names the task)."""
+the clause only describes the scene (not "behind a wall" or "against the wall": that names the
+task)."""
 
 
 _SURFACES = frozenset("table tabletop surface bench counter floor".split())
@@ -774,6 +806,26 @@ def _opposite_wish(match: re.Match) -> str:
     return f"{match[1] or ''}{match[2]} {_OPPOSITE_STATE[match[3]]}".strip()
 
 
+_NOT_LEFT = re.compile(r"\b(?:don't|dont|do not|never) (?:leave|keep) "
+                       r"(?=(?:the|that|this|its|your|my) )")
+_LEFT_AT = _PLACE_PARTICLES | _STATE_PLACES | {"behind", "stuck"}
+
+
+def _not_left(text: str) -> str:
+    """``text`` with an order not to leave a thing in a state as that state's clause ("*don't
+    leave the drawer* hanging open, slide it shut" -> "the drawer is hanging open, ..."), which
+    names the state it starts from and, for "it" in the rest, the thing; unchanged where no state
+    or place follows the thing's first three words."""
+    for match in reversed(list(_NOT_LEFT.finditer(text))):
+        words = text[match.end():].split(" ")
+        for n in range(2, min(5, len(words))):
+            after = words[n].strip(",;.!?")
+            if is_state_word(after) or after in _POSTURES or after in _LEFT_AT:
+                text = text[:match.start()] + " ".join(words[:n] + ["is"] + words[n:])
+                break
+    return text
+
+
 _SCENE_LEAD_IN = re.compile(r"(?:(?:oh|ah|ok|okay|hmm|well|hey) )*(?:i (?:can )?(?:see|notice)|"
                             r"(?:it )?(?:looks|seems) like|i think)(?: that)? ")
 """What may open a state clause and says only that the speaker sees it ("*oh, I see* the door
@@ -975,15 +1027,30 @@ def _head(phrase: list[str]) -> str:
 def _clauses(text: str) -> list[list[str]]:
     """The words of each clause of ``text``, empty clauses left out; a subordinate clause's "and"
     before a thing and a copula begins a clause under the same subordinator ("*since* I want to
-    rinse my hands *and the tap is* off" -> "since I want ...", "since the tap is off")."""
+    rinse my hands *and the tap is* off" -> "since I want ...", "since the tap is off"), and so
+    does one after a state clause ("the window is shut *and the room is* hot")."""
     out = []
     for words in (_WORD.findall(part) for part in _CLAUSE_BREAK.split(text)):
         while words and words[0] in _SUBORDINATORS and (at := _second_subject(words)):
             out.append(words[:at])
             words = [words[0]] + words[at + 1:]
+        while (at := _second_subject(words)) and _joins_a_remark(words[:at], words[at + 1:]):
+            out.append(words[:at])  # "the window is shut *and the room is* hot"
+            words = words[at + 1:]
         if words:
             out.append(words)
     return out
+
+
+def _joins_a_remark(state: list[str], remark: list[str]) -> bool:
+    """Whether ``state`` is a state clause of no place and ``remark`` a thing's short description
+    ("the window is shut *and the room is hot*"), which names nothing "it" could refer to; not
+    "the box is open and *its lid is lying off to the side*", nor "the puck is *on the table* and
+    ...": a place may be where the rest goes."""
+    clause = _state_clause(state)
+    copula = next((i for i, w in enumerate(remark) if w in _COPULAS), len(remark))
+    return clause is not None and not clause.place and len(remark) - copula <= 2 and not (
+        set(remark) & _PREPOSITIONS)
 
 
 def _second_subject(words: list[str]) -> int:
@@ -998,12 +1065,14 @@ def _second_subject(words: list[str]) -> int:
 def goal_phrasing(text: str) -> str:
     """``text`` less the start state it names (see the module doc); unchanged where it names
     none, or where nothing but a state description would be left."""
+    if len(_TELEGRAM_STOP.findall(text)) >= 2:
+        text = _TELEGRAM_STOP.sub(".", text)
     if (repaired := _repaired(text.lower())) is not None:
         return repaired
     said = _clauses(text.lower())
     rewritten = _CLOCKWISE.sub("clockwise", _SPELLINGS.sub("counter-clockwise", text.lower()))
     rewritten = _ITS_STATE.sub("it's", rewritten)
-    rewritten = _STOP_WHEN.sub("until", _NEGATED_PLACE.sub(_opposite_place, rewritten))
+    rewritten = _STOP_WHEN.sub("until", _NEGATED_PLACE.sub(_opposite_place, _not_left(rewritten)))
     rewritten = _ABSENT_FIELD.sub("", rewritten)
     for idiom, goal in _GOAL_IDIOMS + _CLOCK_WAYS + _LOOKS:
         rewritten = idiom.sub(goal, rewritten)
@@ -1031,6 +1100,10 @@ def goal_phrasing(text: str) -> str:
     for n, words in enumerate(clauses):
         labelled = n > 0 and " ".join(clauses[n - 1]) in _GOAL_LABELS  # "end result: the ..."
         state = None if labelled else _state_clause(words)
+        rest = sum(clauses[n + 1:], [])
+        if state is None and not labelled and len(words) == 2 and words[0] in _NOTED_THINGS and (
+                "it" in rest and _NOTED_STATES.get(words[1], set()) & set(rest)):
+            state = _StateClause(["the", words[0]], [], False)  # "door shut, swing it open"
         if state is None and scene and _is_state_predicate(words) and words[0] not in STATE_WORDS:
             state = _StateClause([], [], False)  # "a drawer is sticking out, *pulled open*"
         scene = state is not None or words[0] in ("there's", "there") or (
@@ -1038,7 +1111,6 @@ def goal_phrasing(text: str) -> str:
         if state is None and (described := _less_state_conjuncts(words)) is not None:
             words, subject = described
         modal_next = n + 1 < len(clauses) and clauses[n + 1][0] in _MODALS
-        rest = sum(clauses[n + 1:], [])
         if state is None or state.needs_it and not modal_next and "it" not in rest and (
                 not state.subject or _head(state.subject) not in rest):
             if places and not kept and words[0] in _CONJUNCTIONS and len(words) > 1:
