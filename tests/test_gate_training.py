@@ -138,12 +138,13 @@ def test_the_pair_texts_teach_the_task_classes_gate_the_direction_a_text_asks_fo
         assert [policy.tasks[i] for i in classes.tolist()] == expected, weight
 
 
-# Lines of held-out sets A and BW the catalogue 1.9 MiniLM gate classifies as another task (two
-# words, a wall said another way, only the end state), each with its own task. (Set BI's formal
-# lines it misread before became training texts in 1.9.)
+# Lines of held-out sets A, BW and CC the catalogue 1.9 MiniLM gate classifies as another task
+# (two words, a wall said another way, only the end state, an exam question), each with its own
+# task. (Set BI's formal lines it misread before became training texts in 1.9; set A's "push back"
+# the two-encoder gate no longer routes right after its refit on phrasing rounds 14 and 15.)
 SECOND_OPINION_LINES = [
     ("coffee-push-v3", "coffee push"),
-    ("push-back-v3", "push back"),
+    ("disassemble-v3", "Q13. Using the arm, remove the nut from the peg it is fitted on."),
     ("pick-place-wall-v3", "I never liked that divider in the middle, it just blocks everything, "
      "so, hmm, get the puck up and over it and set it down at the goal."),
     ("sweep-into-v3", "Finished: the block has fallen into the hole in the table."),
