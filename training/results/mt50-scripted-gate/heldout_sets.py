@@ -48,13 +48,16 @@ CLEAN = {
     "BT": "sets-bn-bq/heldout-bt-a785ba3.json", "BU": "sets-bn-bq/heldout-bu-a785ba3.json",
     "BV": "catalogue-1.9/heldout-bv-1.8.json", "BW": "catalogue-1.9/heldout-bw-1.8.json",
     "BX": "catalogue-1.9/heldout-bx-1.9.json", "BY": "catalogue-1.9/heldout-by-1.9.json",
-    "BZ": None, "CA": None, "CB": None, "CC": None,  # the resolver only so far
+    "BZ": None, "CA": None,  # the resolver only so far
+    "CB": "catalogue-1.9/heldout-cb-1.9.json", "CC": "catalogue-1.9/heldout-cc-1.9.json",
 }
 LATER = {
     "AE": "sets-af-ah/heldout-ae.json", "AF": "sets-af-ah/heldout-af.json",
     "AJ": "sets-aj-ak/heldout-aj.json", "AV": "sets-bl-bm/heldout-av-f9d219c.json",
     "BQ": "sets-bn-bq/heldout-bq-058848a.json",
     "BV": "catalogue-1.9/heldout-bv-1.9.json", "BW": "catalogue-1.9/heldout-bw-1.9.json",
+    "BX": "rounds-14-15/heldout-bx.json",
+    "CB": "rounds-14-15/heldout-cb.json", "CC": "rounds-14-15/heldout-cc.json",
 }
 TWO_ENCODER = {
     "AV": "sets-bl-bm/heldout-av-joint-f9d219c.json",
@@ -69,10 +72,10 @@ TWO_ENCODER = {
     "BT": "sets-bn-bq/heldout-bt-joint-a785ba3.json",
     "BU": "sets-bn-bq/heldout-bu-joint-a785ba3.json",
 }
-RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "catalogue-1.9/resolver-a-by-1.9.txt",
-             "catalogue-1.9/resolver-bz-ca-1.9.txt", "catalogue-1.9/resolver-cb-cc-1.9.txt")
+RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "rounds-14-15/resolver-all-rounds-14-15.txt")
 """The sets held out at catalogue 1.8 (A-BU) as round thirteen resolved them, then those held out
-at 1.9 (A, BV-CC) with catalogue 1.9: a later file's sets replace an earlier's."""
+at 1.9 (A, BV-CC) as the committed rounds fourteen and fifteen do (each set's clean measure with
+catalogue 1.9 is in ``catalogue-1.9/``): a later file's sets replace an earlier's."""
 
 
 def canonical(bundle: str) -> float:
