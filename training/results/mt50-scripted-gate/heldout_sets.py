@@ -48,7 +48,7 @@ CLEAN = {
     "BT": "sets-bn-bq/heldout-bt-a785ba3.json", "BU": "sets-bn-bq/heldout-bu-a785ba3.json",
     "BV": "catalogue-1.9/heldout-bv-1.8.json", "BW": "catalogue-1.9/heldout-bw-1.8.json",
     "BX": "catalogue-1.9/heldout-bx-1.9.json", "BY": "catalogue-1.9/heldout-by-1.9.json",
-    "BZ": None, "CA": None,  # the resolver only so far
+    "BZ": "catalogue-1.9/heldout-bz-1.9.json", "CA": "catalogue-1.9/heldout-ca-1.9.json",
     "CB": "catalogue-1.9/heldout-cb-1.9.json", "CC": "catalogue-1.9/heldout-cc-1.9.json",
 }
 LATER = {
@@ -56,7 +56,8 @@ LATER = {
     "AJ": "sets-aj-ak/heldout-aj.json", "AV": "sets-bl-bm/heldout-av-f9d219c.json",
     "BQ": "sets-bn-bq/heldout-bq-058848a.json",
     "BV": "catalogue-1.9/heldout-bv-1.9.json", "BW": "catalogue-1.9/heldout-bw-1.9.json",
-    "BX": "rounds-14-15/heldout-bx.json",
+    "BX": "rounds-14-15/heldout-bx.json", "BY": "rounds-14-15/heldout-by.json",
+    "BZ": "rounds-14-15/heldout-bz.json", "CA": "rounds-14-15/heldout-ca.json",
     "CB": "rounds-14-15/heldout-cb.json", "CC": "rounds-14-15/heldout-cc.json",
 }
 TWO_ENCODER = {
