@@ -72,6 +72,7 @@ TWO_ENCODER = {
     "BS": "sets-bn-bq/heldout-bs-joint-058848a.json",
     "BT": "sets-bn-bq/heldout-bt-joint-a785ba3.json",
     "BU": "sets-bn-bq/heldout-bu-joint-a785ba3.json",
+    "CB": "rounds-14-15/heldout-cb-joint.json", "CC": "rounds-14-15/heldout-cc-joint.json",
 }
 RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "rounds-14-15/resolver-all-rounds-14-15.txt")
 """The sets held out at catalogue 1.8 (A-BU) as round thirteen resolved them, then those held out
