@@ -50,7 +50,7 @@ CLEAN = {
     "BX": "catalogue-1.9/heldout-bx-1.9.json", "BY": "catalogue-1.9/heldout-by-1.9.json",
     "BZ": "catalogue-1.9/heldout-bz-1.9.json", "CA": "catalogue-1.9/heldout-ca-1.9.json",
     "CB": "catalogue-1.9/heldout-cb-1.9.json", "CC": "catalogue-1.9/heldout-cc-1.9.json",
-    "CD": None,  # the resolver only so far
+    "CD": None, "CE": None,  # the resolver only so far
 }
 LATER = {
     "AE": "sets-af-ah/heldout-ae.json", "AF": "sets-af-ah/heldout-af.json",
