@@ -17,7 +17,7 @@ from lexpol.encoder import TextEncoder
 
 HEADER = """# Near-opposite pair texts: written by scripts/pair_texts.py from its templates (each
 # pair's two tasks share objects and differ in the verb phrase), less every expansion that
-# repeats a held-out line of sets A to M or has sentence cosine >= 0.95 to one. Training texts
+# repeats a line of a held-out set (A, BV on) or has sentence cosine >= 0.95 to one. Training texts
 # of the context node's classifier only (lexpol.serving.ContextResolver, PAIR_TEXT_WEIGHT).
 """
 
@@ -31,14 +31,17 @@ PAIRS = {
                            "push {o} closed", "push on {o} until it is closed",
                            "swing {o} closed on its hinge", "get {o} shut", "leave {o} shut"]}),
     ("door-lock-v3", "door-unlock-v3"): (
-        ["the door", "the door's lock", "the lock on the door", "the door latch"],
+        ["the door", "the door's lock", "the lock on the door", "the door latch",
+         "the lock lever on the door"],
         {"door-lock-v3": ["lock {o}", "turn {o} to locked", "set {o} to locked", "bolt {o}",
                           "twist {o} clockwise", "rotate {o} clockwise", "latch {o}",
-                          "leave {o} locked", "make {o} locked"],
+                          "leave {o} locked", "make {o} locked", "push {o} down",
+                          "turn {o} downward", "rotate {o} down", "press {o} downward"],
          "door-unlock-v3": ["unlock {o}", "turn {o} to unlocked", "set {o} to unlocked",
                             "unbolt {o}", "twist {o} counter-clockwise",
                             "rotate {o} counter-clockwise", "unlatch {o}", "leave {o} unlocked",
-                            "make {o} unlocked"]}),
+                            "make {o} unlocked", "push {o} up", "turn {o} upward",
+                            "rotate {o} up", "lift {o} upward"]}),
     ("drawer-open-v3", "drawer-close-v3"): (
         ["the drawer", "the desk drawer", "the drawer of the dresser", "the little drawer"],
         {"drawer-open-v3": ["open {o}", "pull {o} open", "pull {o} out", "slide {o} out",

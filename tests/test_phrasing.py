@@ -62,6 +62,11 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("the window won't be open", "the window will be closed"),
     ("The window must not be open; slide it.", "the window must be closed slide it"),
     ("The door shouldn't stay closed; swing it open.", "the door should stay open swing it open"),
+    # ... but "not in front" says where a thing is not, not that it is out (set BW)
+    ("The button is on the side, not in front; press it from the side.",
+     "press the button from the side"),
+    ("the plate goes in the side cabinet, not in front of you, so slide it in sideways",
+     "the plate goes in the side cabinet slide it in sideways"),
     # ... as does a wish that a state not hold
     ("I don't want that door standing open anymore.", "i want that door standing closed"),
     ("I no longer want the faucet on.", "i want the faucet off"),

@@ -75,14 +75,15 @@ DIRECTION_PHRASINGS = [  # near-opposite misses without the pair texts (developm
     ("coffee-push-v3", "shove the mug away from you into the coffee maker"),
     ("faucet-close-v3", "cut the water by twisting the faucet"),
     ("push-back-v3", "slide the puck backward to the goal"),
+    ("door-unlock-v3", "flip the door's lock lever up"),  # the lever's way (set A's last miss)
 ]
 
 
 def test_the_pair_texts_teach_the_classifier_the_direction_a_text_asks_for(monkeypatch):
     """Fit on the descriptions without the near-opposite pair texts, the classifier sends all
-    three to the pair's other task; with them (the default weight), each to its own (with all of
-    catalogue 1.8's paraphrases, the three resolve either way). MT10 fits on the pairs it holds
-    both tasks of only."""
+    four to the pair's other task; with them (the default weight), each to its own (with all of
+    catalogue 1.8's paraphrases, the first three resolve either way). MT10 fits on the pairs it
+    holds both tasks of only."""
     import lexpol.serving as serving
 
     monkeypatch.setattr(serving, "load_catalogue", lambda: fewer_paraphrases(0))
@@ -329,7 +330,10 @@ def test_warming_the_caches_serves_a_bundles_resolver_without_encoding_or_fittin
     monkeypatch.setattr(serving, "fit_softmax_regression", refuse)
     monkeypatch.setattr(TextEncoder, "_encode_uncached", refuse)
     warm = serving.ContextResolver(TextEncoder("all-MiniLM-L6-v2+words"), ",".join(tasks))
-    np.testing.assert_allclose(warm.classifier.w, cold.classifier.w)
+    # The warm fit read each embedding as the warming computed it, in batches of other texts than
+    # the cold encoding's: the floats differ in their last bits, and so do the fitted weights.
+    w = cold.classifier.w
+    np.testing.assert_allclose(warm.classifier.w, w, rtol=0, atol=1e-3 * np.abs(w).max())
     # catalogue texts, which the warming embedded too
     assert [warm.resolve(text).task for text in texts] == cold_tasks == list(tasks)
 

@@ -241,7 +241,7 @@ _NEGATED_STATE = re.compile(
     r"\b(?:(is|are|should|must|will)(?:n't| not| no longer)( be| stay| remain)?|(won't|wont)"
     r"( be)|no longer|not) "
     rf"((?:lying |sitting |standing |sticking |hanging |left )?)({_STATES})\b"
-    r"(?! (?:the|a|an|its|of|my|your|this|that)\b)")
+    r"(?! (?:the|a|an|its|of|my|your|this|that|front)\b)")
 _PLACED = "(?:(?:sunk|sitting|lying|resting|seated|left|stuck) )?"
 _NEGATED_PLACE = re.compile(
     rf"\b(?:(is|are|should be|must be|will be)(?:n't| not| no longer) {_PLACED}(on|in|inside)|"
