@@ -50,7 +50,7 @@ CLEAN = {
     "BX": "catalogue-1.9/heldout-bx-1.9.json", "BY": "catalogue-1.9/heldout-by-1.9.json",
     "BZ": "catalogue-1.9/heldout-bz-1.9.json", "CA": "catalogue-1.9/heldout-ca-1.9.json",
     "CB": "catalogue-1.9/heldout-cb-1.9.json", "CC": "catalogue-1.9/heldout-cc-1.9.json",
-    "CD": None, "CE": None,  # the resolver only so far
+    "CD": "round-16/heldout-cd-before.json", "CE": "round-16/heldout-ce-before.json",
 }
 LATER = {
     "AE": "sets-af-ah/heldout-ae.json", "AF": "sets-af-ah/heldout-af.json",
@@ -60,6 +60,7 @@ LATER = {
     "BX": "rounds-14-15/heldout-bx.json", "BY": "rounds-14-15/heldout-by.json",
     "BZ": "rounds-14-15/heldout-bz.json", "CA": "rounds-14-15/heldout-ca.json",
     "CB": "rounds-14-15/heldout-cb.json", "CC": "rounds-14-15/heldout-cc.json",
+    "CD": "round-16/heldout-cd.json", "CE": "round-16/heldout-ce.json",
 }
 TWO_ENCODER = {
     "AV": "sets-bl-bm/heldout-av-joint-f9d219c.json",
@@ -74,11 +75,13 @@ TWO_ENCODER = {
     "BT": "sets-bn-bq/heldout-bt-joint-a785ba3.json",
     "BU": "sets-bn-bq/heldout-bu-joint-a785ba3.json",
     "CB": "rounds-14-15/heldout-cb-joint.json", "CC": "rounds-14-15/heldout-cc-joint.json",
+    "CD": "round-16/heldout-cd-joint.json", "CE": "round-16/heldout-ce-joint.json",
 }
-RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "rounds-14-15/resolver-all-rounds-14-15.txt")
+RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "round-16/resolver-all-round-16.txt")
 """The sets held out at catalogue 1.8 (A-BU) as round thirteen resolved them, then those held out
-at 1.9 (A, BV-CC) as the committed rounds fourteen and fifteen do (each set's clean measure with
-catalogue 1.9 is in ``catalogue-1.9/``): a later file's sets replace an earlier's."""
+at 1.9 (A, BV-CE) as the committed rounds fourteen to sixteen do (each set's clean measure with
+catalogue 1.9 is in ``catalogue-1.9/``, CD's and CE's before round sixteen in ``round-16/``): a
+later file's sets replace an earlier's."""
 
 
 def canonical(bundle: str) -> float:
