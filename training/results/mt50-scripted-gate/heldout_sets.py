@@ -56,7 +56,7 @@ LATER = {
     "AE": "sets-af-ah/heldout-ae.json", "AF": "sets-af-ah/heldout-af.json",
     "AJ": "sets-aj-ak/heldout-aj.json", "AV": "sets-bl-bm/heldout-av-f9d219c.json",
     "BQ": "sets-bn-bq/heldout-bq-058848a.json",
-    "BV": "catalogue-1.9/heldout-bv-1.9.json", "BW": "catalogue-1.9/heldout-bw-1.9.json",
+    "BV": "round-16/heldout-bv.json", "BW": "round-16/heldout-bw.json",
     "BX": "rounds-14-15/heldout-bx.json", "BY": "rounds-14-15/heldout-by.json",
     "BZ": "rounds-14-15/heldout-bz.json", "CA": "rounds-14-15/heldout-ca.json",
     "CB": "rounds-14-15/heldout-cb.json", "CC": "rounds-14-15/heldout-cc.json",
@@ -74,6 +74,9 @@ TWO_ENCODER = {
     "BS": "sets-bn-bq/heldout-bs-joint-058848a.json",
     "BT": "sets-bn-bq/heldout-bt-joint-a785ba3.json",
     "BU": "sets-bn-bq/heldout-bu-joint-a785ba3.json",
+    "BV": "round-16/heldout-bv-joint.json", "BW": "round-16/heldout-bw-joint.json",
+    "BX": "round-16/heldout-bx-joint.json", "BY": "round-16/heldout-by-joint.json",
+    "BZ": "round-16/heldout-bz-joint.json", "CA": "round-16/heldout-ca-joint.json",
     "CB": "rounds-14-15/heldout-cb-joint.json", "CC": "rounds-14-15/heldout-cc-joint.json",
     "CD": "round-16/heldout-cd-joint.json", "CE": "round-16/heldout-ce-joint.json",
 }
