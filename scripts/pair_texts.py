@@ -10,8 +10,6 @@ from __future__ import annotations
 
 from importlib import resources
 
-import numpy as np
-
 from lexpol.catalogue import load_catalogue, load_heldout_sets, text_key
 from lexpol.encoder import TextEncoder
 
@@ -153,22 +151,28 @@ def expansions() -> list[tuple[str, str]]:
             for obj in objects]
 
 
-def main() -> None:
-    catalogue = load_catalogue()
-    pairs = {tuple(sorted(p)) for p in catalogue.opposites.items()}
-    assert {tuple(sorted(p)) for p in PAIRS} == pairs, "one template per near-opposite pair"
+def kept_expansions() -> list[tuple[str, str]]:
+    """The expansions the file holds: those repeating no held-out line (up to case and
+    punctuation) and within sentence cosine 0.95 of none."""
     held = [x for lines in load_heldout_sets().values() for _, x in lines]
     made = expansions()
     encoder = TextEncoder("all-MiniLM-L6-v2")
     cosine = (encoder.encode([x for _, x in made]) @ encoder.encode(held).T).max(1)
     seen = {text_key(x) for x in held}
-    kept = [(t, x) for (t, x), c in zip(made, cosine, strict=True)
+    return [(t, x) for (t, x), c in zip(made, cosine, strict=True)
             if c < 0.95 and text_key(x) not in seen]
+
+
+def main() -> None:
+    catalogue = load_catalogue()
+    pairs = {tuple(sorted(p)) for p in catalogue.opposites.items()}
+    assert {tuple(sorted(p)) for p in PAIRS} == pairs, "one template per near-opposite pair"
+    kept = kept_expansions()
     path = resources.files("lexpol.data") / "pair_texts.tsv"
     with open(str(path), "w") as f:
         f.write(HEADER + "".join(f"{t}\t{x}\n" for t, x in kept))
-    print(f"{len(kept)} of {len(made)} pair texts written to {path} "
-          f"({int(np.sum(cosine >= 0.95))} within cosine 0.95 of a held-out line)")
+    print(f"{len(kept)} of {len(expansions())} pair texts written to {path} "
+          f"({len(expansions()) - len(kept)} repeat or are within cosine 0.95 of a held-out line)")
 
 
 if __name__ == "__main__":

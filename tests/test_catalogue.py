@@ -107,3 +107,17 @@ def test_task_texts_reads_a_held_out_set_by_name_or_a_file(tmp_path, mt10):
         task_texts(tmp_path / "missing.tsv")
     with pytest.raises(TaskTextsError, match="no line for these tasks"):
         task_texts("BV", ("tmaze-blue",))
+
+
+def test_the_pair_texts_file_is_what_its_script_writes_from_the_templates():
+    """``data/pair_texts.tsv`` is never hand-edited or left stale: it holds exactly the template
+    expansions that repeat no held-out line and are within cosine 0.95 of none, in order."""
+    import importlib.util
+
+    from conftest import ROOT
+
+    spec = importlib.util.spec_from_file_location("pair_texts", ROOT / "scripts" / "pair_texts.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    cat = load_catalogue()
+    assert cat.pair_texts(tuple(cat.tasks)) == script.kept_expansions()

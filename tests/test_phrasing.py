@@ -324,6 +324,28 @@ from lexpol.phrasing import goal_phrasing, is_state_word
      "pull the drawer out so it's standing open"),
     ("The plate is currently tucked away inside the cabinet. Slide it back out.",
      "slide the plate back out of the cabinet"),
+    # a note's state with a degree, the thing named again or a short order after it; a clock's
+    # way in older English; a degree before an attributive state; "been" in a relative clause; a
+    # state and when it held; "inside" alone; a goal's label "when done"; a rare word for a wall
+    # (sets BW-CE)
+    ("Status: door wide open -- swing that door closed.", "status swing that door closed"),
+    ("drawer open, we push, drawer shut", "we push drawer shut"),
+    ("WINDOW SHUT STOP PUSH OPEN STOP", "window push open"),  # the thing stays, its state goes
+    ("Turn the lock against the clock's course.", "turn the lock counter-clockwise"),
+    ("Turn the tap as the clock hand goeth.", "turn the tap clockwise"),
+    ("spin the dial widdershins", "spin the dial counter-clockwise"),
+    ("twist the knob sunwise", "twist the knob clockwise"),
+    ("open the presently shut door", "open the door"),
+    ("Open the door that's been shut.", "open the door"),
+    ("The drawer was open when I came in; push it shut.", "push the drawer shut"),
+    ("The plate's inside; slide it out.", "slide the plate out"),
+    ("When done, the handle sits at the bottom.", "when done the handle sits down"),
+    ("Reach round the bulkhead to the goal.", "reach round the wall to the goal"),
+    ("WINDOW WIDE OPEN IN ITS FRAME! GET IT SHUT.", "get the window shut"),
+    ("push the block over the wall-free table", "push the block over the table"),
+    # a subject that is a clause is no thing's: its "it" stays (it was the clause, twice)
+    ("The arm shall cause the door to swing until it stands ajar and passable.",
+     "the arm shall cause the door to swing until it stands open and passable"),
 ])
 def test_the_start_state_is_dropped(text, goal):
     assert goal_phrasing(text) == goal
@@ -398,6 +420,7 @@ def test_the_start_state_is_dropped(text, goal):
     "drawer open",                                     # an order, not a note
     "PRESS THE BUTTON AND STOP",                       # one STOP: not a telegram
     "The puck is up against the wall, push it to the goal.",  # the wall names the task
+    "push the puck, racing against the clock",          # how fast, not which way
 ])
 def test_texts_that_name_no_start_state_come_back_unchanged(text):
     assert goal_phrasing(text) == text

@@ -141,6 +141,18 @@ to leave a thing in a state or place is that state's clause ("*don't leave the d
 open*, slide it shut" -> "slide the drawer shut", "don't leave the cup under the coffee machine,
 slide it back out" -> "slide the cup back out of the coffee machine").
 
+A note's state may carry a degree ("*door wide open* -- swing that door closed") and a place ("DOOR
+WIDE OPEN *ON ITS HINGE*! GET IT CLOSED"), and be followed by the thing's name rather than "it"
+("window open, you push, window closed"); before a short order with no thing ("WINDOW SHUT. PUSH
+OPEN.") only its state goes. A clock's way may be said in older English ("*against the clock's
+course*", "*as the clock hand goeth*", "widdershins", "sunwise"; not "against the clock", which says
+how fast), and rarer words for a wall ("bulkhead", "rampart") read "wall"; "*wall-free*" goes, as
+"no wall" does. A degree before an attributive state goes with it ("the *presently* shut door"), as
+does "been" in a relative clause ("the door *that's been* shut"); a state may say when it held ("the
+door was closed *when I walked up to it*"), "inside" alone is "in", and "*when done*" labels a goal.
+A clause is no thing: a copula's subject with a modal, "to" or "it" in it ("the robot shall cause
+the door to pivot until it stands open and ...") describes no state.
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
 not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
@@ -187,6 +199,8 @@ _GOAL_PREPOSITIONS = frozenset("to into toward towards onto in at on off out ove
 _CONJUNCTIONS = frozenset("so and".split())
 """What may join a state clause to the rest ("the door is shut, *so* open it"): it goes with it."""
 _SUBORDINATORS = frozenset("once when whenever if since as because now while given".split())
+_WHEN_THEN = frozenset("when while before since as".split())
+"""What may follow a state to say when it held ("the door was closed *when* I walked up to it")."""
 _JOINS_CLAUSES = frozenset("so until till unless then".split()) | {"should", "must", "will", "can"}
 """Words in what comes before a copula that make it no state clause's subject."""
 
@@ -197,19 +211,30 @@ _GOAL_OF_MOTION = {"leaves": ["out", "of"], "exits": ["out", "of"], "enters": ["
 cabinet" -> "*out of* the cabinet"; "until it *has left* ...": an auxiliary before it goes too;
 "*having left* it sideways" -> "*out of* it sideways")."""
 _AUXILIARIES = frozenset("has have had is was".split())
-_SPELLINGS = re.compile(r"\b(?:anti-?clockwise|counter ?clockwise|ccw)\b")
+_SPELLINGS = re.compile(r"\b(?:anti-?clockwise|counter ?clockwise|ccw|widdershins)\b")
 """Spellings of "counter-clockwise", the catalogue's."""
-_CLOCKWISE = re.compile(r"\bcw\b")
-_CLOCK = (r"(?:a |the )?clock(?:'s hands| hands)?(?: (?:tick|turn|go|run|move|travel|march|spin|"
-          r"sweep)(?:s|es)?(?: round| around)?)?\b")
+_CLOCKWISE = re.compile(r"\b(?:cw|sunwise|deasil)\b")
+_WALL = re.compile(r"\b(?:bulkhead|rampart|palisade|parapet)(s?)\b")
+_WALL_FREE = re.compile(r",? ?\b(?:wall|walls|obstacle|barrier)-free\b")
+"""No wall, said as one word ("the open, *wall-free* table"): the encoder hears a wall."""
+"""Rare words for a wall, which the encoder reads as a ship or a castle, not as the wall of the
+``-wall`` tasks ("reach round *the bulkhead*", "around *yon rampart*")."""
+_CLOCK = (r"(?:(?:a |the )?clock's (?:course|way|direction|path|motion)|(?:a |the )?clock(?:'s "
+          r"hands?| hands?)?(?: (?:tick|turn|go|run|move|travel|march|spin|sweep)(?:s|es|eth)?"
+          r"(?: round| around)?)?)\b")
 _CLOCK_WAYS = ((re.compile(r"\b(?:(?:the )?(?:opposite|other|reverse) (?:way|direction) "
                            r"(?:to|from|of)|against the (?:way|direction)(?: of)?|(?:opposite|"
                            r"contrary) to(?: the (?:way|direction)(?: of)?)?) " + _CLOCK),
                 "counter-clockwise"),
+               (re.compile(r"\bagainst (?:the |a )?clock's (?:course|way|direction|path|motion|"
+                           r"hands?)\b"), "counter-clockwise"),
                (re.compile(r"\b(?:(?:the )?same (?:way|direction) as|(?:in )?the (?:way|"
-                           r"direction)(?: of)?) " + _CLOCK), "clockwise"))
+                           r"direction)(?: of)?) " + _CLOCK), "clockwise"),
+               (re.compile(r"\b(?:as|with) (?:the |a )?clock(?:'s)? hands? (?:tick|turn|go|run|"
+                           r"move|travel|march|spin|sweep)(?:s|es|eth)?\b"), "clockwise"))
 """A turn's direction said by a clock ("turn it *same way as the clock*", "*against the way a
-clock ticks*"): a comparison the encoder reads as a clock, and no direction."""
+clock ticks*", "*against the clock's course*", "*as the clock hand goeth*"; not "against the
+clock", which says how fast): a comparison the encoder reads as a clock, and no direction."""
 _LOOKS = ((re.compile(r"\b((?:finish|finishes|end|ends) (?:up )?(?:standing |sitting |hanging )?|"
                       r"(?:until|till|so) it(?:'s| is| stands) (?:standing )?)ajar\b"), r"\1open"),
           (re.compile(r"\b(?:(?:flush|tight|snug|flat|shut|closed|latched) )+"
@@ -381,9 +406,10 @@ _NEGATION_LEAD_INS = frozenset("with there there's is are so and but it's carefu
 
 _GOAL_LABELS = frozenset(["end result", "result", "goal", "target", "target state", "end state",
                           "desired state", "wanted", "want", "after", "postcondition", "outcome",
-                          "expected"])
+                          "expected", "when done", "once done", "when finished",
+                          "once finished", "at the end", "in the end"])
 """Labels of a note's goal: the state clause after one is what is wanted ("*target state:* the
-handle raised"), not where things start."""
+handle raised", "*when done,* the handle sits at the bottom"), not where things start."""
 _FUNCTION_WORDS = frozenset("i me we us you it they them please just now so and but the a an "
                             "this that".split())
 """Words that ask for nothing on their own: a goal phrasing of these only is no goal."""
@@ -534,6 +560,20 @@ where "it" refers back to it and the rest names an opposite (not "faucet off, tw
 a goal); only these things and states, since "push in" or "drawer open" are orders."""
 
 
+def _is_noted_state(words: list[str], rest: list[str]) -> bool:
+    """Whether ``words`` are a note's state without a copula (:data:`_NOTED_THINGS`), its thing
+    and state with degrees between ("*door wide open* -- swing that door closed"), where the rest
+    names an opposite and refers back to the thing by "it" or its name, or is a short order
+    ("window open, you push, window closed", "WINDOW SHUT. PUSH OPEN.")."""
+    if len(words) >= 5 and words[-3] in ("on", "in", "at") and words[-2] in _DETERMINERS:
+        words = words[:-3]  # "DOOR WIDE OPEN *ON ITS HINGE*! GET IT CLOSED"
+    if len(words) < 2 or words[0] not in _NOTED_THINGS or any(
+            w not in _DEGREE or w in _CONJUNCTIONS | {"but"} for w in words[1:-1]):
+        return False
+    return bool(_NOTED_STATES.get(words[-1], set()) & set(rest)) and (
+        "it" in rest or words[0] in rest or len(rest) <= 3)
+
+
 def is_state_word(word: str) -> bool:
     """Whether ``word`` names a state (a hyphenated one: each of its parts a state word, a degree
     or a posture, one of them a state word)."""
@@ -559,6 +599,8 @@ def _is_state_predicate(words: list[str]) -> bool:
     if " the way" in f" {text}":
         return False  # "in the way", "out of the way": where a thing is
     rest = [w for w in text.split() if w not in _DEGREE and w not in _POSTURES]
+    if rest[-1:] in (["inside"], ["outside"]):
+        rest[-1] = rest[-1][:-4]  # "the plate's *inside*": in, with no place said
     return bool(rest) and all(is_state_word(w) for w in rest)
 
 
@@ -700,6 +742,9 @@ def _state_clause(words: list[str]) -> _StateClause | None:
             subject = ["the", *subject]  # it stands in for "it": "turn the water on"
         if _is_state_predicate(predicate):
             return _StateClause(subject, [], False)
+        when = next((k for k, w in enumerate(predicate) if k and w in _WHEN_THEN), None)
+        if when is not None and _is_state_predicate(predicate[:when]):
+            return _StateClause(subject, [], False)  # "the door was closed *when I walked up*"
         if (near := _NEAR.search(" ".join(predicate))) is not None and _is_state_predicate(
                 predicate[:len(" ".join(predicate)[:near.start()].split())]):
             return _StateClause(subject, [], True)  # "... is standing open *next to the robot*"
@@ -724,8 +769,9 @@ def _less_state_conjuncts(words: list[str]) -> tuple[list[str], list[str]] | Non
     if len(words) < 5 or words[0] not in _DETERMINERS:
         return None
     i = next((i for i, w in enumerate(words) if w in _COPULAS), None)
-    if i is None or i < 2 or "and" not in words[i + 1:]:
-        return None
+    if i is None or i < 2 or i > 5 or "and" not in words[i + 1:] or set(words[:i]) & (
+            _JOINS_CLAUSES | _MODALS | {"it", "to"}):
+        return None  # not a thing's ("the robot shall cause the door to ... until it stands")
     conjuncts, current = [], []
     for w in words[i + 1:]:
         if w == "and":
@@ -757,7 +803,8 @@ def _relative_state_end(words: list[str], i: int) -> int:
     else:
         return i
     for end in range(len(words), start, -1):
-        state = [w for w in words[start:end] if w not in ("to", "at")]  # "turned *to* unlocked"
+        state = [w for w in words[start:end]  # "turned *to* unlocked", "that's *been* shut"
+                 if w not in ("to", "at") and not (w == "been" and start == i + 1)]
         if _is_state_predicate(state) and (
                 end == len(words) or words[end] not in _DETERMINERS and words[end] != "of"):
             return end
@@ -783,6 +830,10 @@ def _drop_state_modifiers(words: list[str], subject: list[str] | None) -> list[s
                        and words[i] not in _DETERMINERS)  # "shut *pulled-out* drawer"
         if attributive and is_state_word(w):
             continue
+        if (attributive and (w in _DEGREE or w == "presently") and w not in _CONJUNCTIONS
+                and is_state_word(words[i]) and i + 1 < len(words)
+                and words[i + 1] not in _PREPOSITIONS | _DETERMINERS):
+            continue  # "the *presently* shut door", "the *wide* open window": its state's degree
         out.append(w)
     return out
 
@@ -1071,6 +1122,7 @@ def goal_phrasing(text: str) -> str:
         return repaired
     said = _clauses(text.lower())
     rewritten = _CLOCKWISE.sub("clockwise", _SPELLINGS.sub("counter-clockwise", text.lower()))
+    rewritten = _WALL_FREE.sub("", _WALL.sub(r"wall\1", rewritten))
     rewritten = _ITS_STATE.sub("it's", rewritten)
     rewritten = _STOP_WHEN.sub("until", _NEGATED_PLACE.sub(_opposite_place, _not_left(rewritten)))
     rewritten = _ABSENT_FIELD.sub("", rewritten)
@@ -1101,9 +1153,11 @@ def goal_phrasing(text: str) -> str:
         labelled = n > 0 and " ".join(clauses[n - 1]) in _GOAL_LABELS  # "end result: the ..."
         state = None if labelled else _state_clause(words)
         rest = sum(clauses[n + 1:], [])
-        if state is None and not labelled and len(words) == 2 and words[0] in _NOTED_THINGS and (
-                "it" in rest and _NOTED_STATES.get(words[1], set()) & set(rest)):
-            state = _StateClause(["the", words[0]], [], False)  # "door shut, swing it open"
+        if state is None and not labelled and _is_noted_state(words, rest):
+            if "it" in rest or words[0] in rest:
+                state = _StateClause(["the", words[0]], [], False)  # "door shut, swing it open"
+            else:
+                words = words[:1]  # "WINDOW SHUT. PUSH OPEN.": the thing stays, its state goes
         if state is None and scene and _is_state_predicate(words) and words[0] not in STATE_WORDS:
             state = _StateClause([], [], False)  # "a drawer is sticking out, *pulled open*"
         scene = state is not None or words[0] in ("there's", "there") or (
