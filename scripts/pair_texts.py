@@ -167,12 +167,12 @@ def main() -> None:
     catalogue = load_catalogue()
     pairs = {tuple(sorted(p)) for p in catalogue.opposites.items()}
     assert {tuple(sorted(p)) for p in PAIRS} == pairs, "one template per near-opposite pair"
-    kept = kept_expansions()
+    kept, made = kept_expansions(), len(expansions())
     path = resources.files("lexpol.data") / "pair_texts.tsv"
     with open(str(path), "w") as f:
         f.write(HEADER + "".join(f"{t}\t{x}\n" for t, x in kept))
-    print(f"{len(kept)} of {len(expansions())} pair texts written to {path} "
-          f"({len(expansions()) - len(kept)} repeat or are within cosine 0.95 of a held-out line)")
+    print(f"{len(kept)} of {made} pair texts written to {path} "
+          f"({made - len(kept)} repeat or are within cosine 0.95 of a held-out line)")
 
 
 if __name__ == "__main__":

@@ -215,10 +215,10 @@ _SPELLINGS = re.compile(r"\b(?:anti-?clockwise|counter ?clockwise|ccw|widdershin
 """Spellings of "counter-clockwise", the catalogue's."""
 _CLOCKWISE = re.compile(r"\b(?:cw|sunwise|deasil)\b")
 _WALL = re.compile(r"\b(?:bulkhead|rampart|palisade|parapet)(s?)\b")
-_WALL_FREE = re.compile(r",? ?\b(?:wall|walls|obstacle|barrier)-free\b")
-"""No wall, said as one word ("the open, *wall-free* table"): the encoder hears a wall."""
 """Rare words for a wall, which the encoder reads as a ship or a castle, not as the wall of the
 ``-wall`` tasks ("reach round *the bulkhead*", "around *yon rampart*")."""
+_WALL_FREE = re.compile(r",? ?\b(?:wall|walls|obstacle|barrier)-free\b")
+"""No wall, said as one word ("the open, *wall-free* table"): the encoder hears a wall."""
 _CLOCK = (r"(?:(?:a |the )?clock's (?:course|way|direction|path|motion)|(?:a |the )?clock(?:'s "
           r"hands?| hands?)?(?: (?:tick|turn|go|run|move|travel|march|spin|sweep)(?:s|es|eth)?"
           r"(?: round| around)?)?)\b")
