@@ -343,6 +343,23 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("Reach round the bulkhead to the goal.", "reach round the wall to the goal"),
     ("WINDOW WIDE OPEN IN ITS FRAME! GET IT SHUT.", "get the window shut"),
     ("push the block over the wall-free table", "push the block over the table"),
+    # a riddle the thing speaks before its answer; a thing that slips or slides clear of
+    # another, or comes off a support it leaves; "forth from" (sets BV-CD)
+    ("I'm glass in a frame and shut tight; what am I? A window. Push me open.",
+     "a window. push it open."),
+    ("I'm a stick on a pivot, lying flat; what am I? A lever. Pull me up.",
+     "a lever. pull it up."),
+    ("Draw the nut upward until it slips free of the top.",
+     "draw the nut upward until it slips off the top"),
+    ("Push the plate so it slides backward clear of the cabinet.",
+     "push the plate so it slides backward off the cabinet"),
+    ("Grip the nut and raise it until it leaves the peg's tip.",
+     "grip the nut and raise it off the peg's tip"),
+    ("Slide the plate until it leaves the cabinet sideways.",  # no support: out of it
+     "slide the plate out of the cabinet sideways"),
+    ("Bring the platter forth from the cupboard, sidelong.",
+     "bring the platter out of the cupboard sidelong"),
+    ("Draw the cup forth from beneath the machine.", "draw the cup out from beneath the machine"),
     # a subject that is a clause is no thing's: its "it" stays (it was the clause, twice)
     ("The arm shall cause the door to swing until it stands ajar and passable.",
      "the arm shall cause the door to swing until it stands open and passable"),
@@ -418,6 +435,7 @@ def test_the_start_state_is_dropped(text, goal):
     # subordinate clause is where things end
     "Faucet off - twist it clockwise.",                # a note without its opposite: the goal
     "drawer open",                                     # an order, not a note
+    "What am I doing wrong? Open the drawer.",         # no riddle: "what am I" asks no answer
     "PRESS THE BUTTON AND STOP",                       # one STOP: not a telegram
     "The puck is up against the wall, push it to the goal.",  # the wall names the task
     "push the puck, racing against the clock",          # how fast, not which way

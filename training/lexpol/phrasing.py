@@ -153,6 +153,13 @@ door was closed *when I walked up to it*"), "inside" alone is "in", and "*when d
 A clause is no thing: a copula's subject with a modal, "to" or "it" in it ("the robot shall cause
 the door to pivot until it stands open and ...") describes no state.
 
+A riddle the thing speaks before its answer goes ("I'm glass in a frame and shut tight; *what am
+I?* A window. Push me open." -> "a window. push it open."): it describes where the thing starts,
+and the answer names it. A thing that "slips" or "slides" (back, out, ...) "free of" or "clear of"
+another comes off it, as one that comes free of it does; "forth from" is "out of"; and a thing
+that leaves a peg, a post or the table comes off it rather than out of it ("until it leaves the
+peg's tip" -> "off the peg's tip").
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
 not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
@@ -292,10 +299,21 @@ _GOAL_IDIOMS = ((re.compile(r"\b(?:until|till) (?:it|the (?:door|window|pane|sas
                   "until it is shut"),
                  (re.compile(r"\b(?:until|till|so) the gap is (?:gone|closed)|,? ?(?:with )?no gap "
                              r"(?:left|remaining)\b"), " until it is shut"),
-                 (re.compile(r"\b(comes?|came|is|are|it's|gets?|got|lifted|pulled|raised) (?:free|"
-                             r"clear) (?:of|from|above)\b"), r"\1 off"))
+                 (re.compile(r"\b(comes?|came|is|are|it's|gets?|got|lifted|pulled|raised|slips?|"
+                             r"slipped|slides?|slid)( (?:back|backwards?|out|up|sideways|fully|"
+                             r"completely|right|well))? (?:free|clear) (?:of|from|above)\b"),
+                  r"\1\2 off"),
+                 (re.compile(r"\bforth (?:out )?(?:from|of) (?=(?:beneath|under|below)\b)"),
+                  "out from "),
+                 (re.compile(r"\bforth (?:out )?(?:from|of)\b"), "out of"))
 """Goals said by what they look like, in the catalogue's words ("until it *meets the frame*" ->
 "until it is shut", "lifted *clear of* the peg" -> "off the peg")."""
+_RIDDLE = re.compile(r"^.*?\bw(?:hat|ho) am i\s*[?!.]+\s*(?=[a-z])")
+"""A riddle the thing speaks before its answer and the request ("I'm glass in a frame and shut
+tight; *what am I?* A window. Push me open."): it describes the thing and where it starts, so it
+goes; the answer names the thing, and the request's "me" and "my" mean it (:data:`_SPOKEN_BY`)."""
+_SPOKEN_BY = ((re.compile(r"\bme\b"), "it"), (re.compile(r"\bmy\b"), "its"),
+              (re.compile(r"\bi'm\b"), "it's"), (re.compile(r"\bi am\b"), "it is"))
 _STOP_WHEN = re.compile(r"\bstop(?:ping)? (?:when|once|as soon as)\b")
 """A motion's end said as when to stop ("finally *stop when* it's open"): "until"; "stop" alone
 reads as turning a thing off."""
@@ -1022,6 +1040,18 @@ def _less_start_of_change(text: str) -> str:
     return text
 
 
+_SUPPORTS = frozenset("peg peg's post post's pin pin's rod rod's spindle shaft stud table".split())
+"""What a thing comes off rather than out of ("until it *leaves the peg's* tip" -> "off the
+peg's tip")."""
+
+
+def _left_by(verb: str, after: list[str]) -> list[str]:
+    """The preposition that says where ``verb`` takes a thing, for the words ``after`` it."""
+    if _GOAL_OF_MOTION[verb] == ["out", "of"] and _SUPPORTS.intersection(after[:3]):
+        return ["off"]
+    return _GOAL_OF_MOTION[verb]
+
+
 def _goal_of_motion(words: list[str]) -> list[str]:
     """``words`` with "until it leaves the cabinet" as "out of the cabinet" (see
     :data:`_GOAL_OF_MOTION`); the subject may be "it" or a short noun phrase ("until the plate
@@ -1029,7 +1059,7 @@ def _goal_of_motion(words: list[str]) -> list[str]:
     for i, w in enumerate(words):
         if (w == "having" and words[i + 1:i + 2] and words[i + 1] in _GOAL_OF_MOTION
                 and words[i + 2:i + 3] and (words[i + 2] == "it" or words[i + 2] in _DETERMINERS)):
-            return words[:i] + _GOAL_OF_MOTION[words[i + 1]] + words[i + 2:]
+            return words[:i] + _left_by(words[i + 1], words[i + 2:]) + words[i + 2:]
         if w not in ("until", "till", "so"):
             continue
         for j in range(i + 2, min(i + 5, len(words) - 1)):
@@ -1039,7 +1069,7 @@ def _goal_of_motion(words: list[str]) -> list[str]:
                 continue  # "so it *exits* the cabinet", not "so the puck is left there"
             if words[verb] in _GOAL_OF_MOTION and (subject == ["it"]
                                                    or subject[0] in _DETERMINERS):
-                return words[:i] + _GOAL_OF_MOTION[words[verb]] + words[verb + 1:]
+                return words[:i] + _left_by(words[verb], words[verb + 1:]) + words[verb + 1:]
     return words
 
 
@@ -1118,6 +1148,10 @@ def goal_phrasing(text: str) -> str:
     none, or where nothing but a state description would be left."""
     if len(_TELEGRAM_STOP.findall(text)) >= 2:
         text = _TELEGRAM_STOP.sub(".", text)
+    if (riddle := _RIDDLE.match(text.lower())) is not None:
+        text = text.lower()[riddle.end():]
+        for said, meant in _SPOKEN_BY:
+            text = said.sub(meant, text)
     if (repaired := _repaired(text.lower())) is not None:
         return repaired
     said = _clauses(text.lower())
