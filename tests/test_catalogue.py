@@ -32,7 +32,7 @@ def test_faucet_descriptions_are_not_swapped():
 
 
 def test_heldout_phrasings_are_never_training_texts():
-    """Set A (heldout_paraphrases.yaml), then BV to CH (heldout_mt50_*.tsv; B to AC are
+    """Set A (heldout_paraphrases.yaml), then BV to CI (heldout_mt50_*.tsv; B to AC are
     training texts since catalogue 1.8, AD to BU since 1.9): at least 6 lines per MT50 task, none a
     training text, a pair text or a line of another set, up to case and punctuation."""
     from lexpol.catalogue import load_heldout_sets, text_key
@@ -41,7 +41,7 @@ def test_heldout_phrasings_are_never_training_texts():
     mt50 = cat.benchmark("MT50")
     sets = load_heldout_sets()
     assert list(sets) == ["A", "BV", "BW", "BX", "BY", "BZ", "CA", "CB", "CC", "CD", "CE", "CF",
-                          "CG", "CH"]
+                          "CG", "CH", "CI"]
     seen = {text_key(t) for task in cat.tasks.values() for t in task.training_texts}
     seen |= {text_key(t) for _, t in cat.pair_texts(tuple(cat.tasks))}
     for name, pairs in sets.items():
