@@ -360,6 +360,11 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     ("Bring the platter forth from the cupboard, sidelong.",
      "bring the platter out of the cupboard sidelong"),
     ("Draw the cup forth from beneath the machine.", "draw the cup out from beneath the machine"),
+    # a clause of a state alone that holds "currently" is the start's (set CG)
+    ("The rig has a lever jutting out from its flank, currently raised. Shove it down.",
+     "the rig has a lever jutting out from its flank shove it down"),
+    ("Observe the lock on this door, presently engaged; turn it counter-clockwise.",
+     "observe the lock on this door turn it counter-clockwise"),
     # a subject that is a clause is no thing's: its "it" stays (it was the clause, twice)
     ("The arm shall cause the door to swing until it stands ajar and passable.",
      "the arm shall cause the door to swing until it stands open and passable"),
@@ -436,6 +441,8 @@ def test_the_start_state_is_dropped(text, goal):
     "Faucet off - twist it clockwise.",                # a note without its opposite: the goal
     "drawer open",                                     # an order, not a note
     "What am I doing wrong? Open the drawer.",         # no riddle: "what am I" asks no answer
+    # a navigator's arrival labels the goal: its state clause stays (set CG)
+    "Approach the door. Turn the lock clockwise. You have arrived: the door is locked.",
     "PRESS THE BUTTON AND STOP",                       # one STOP: not a telegram
     "The puck is up against the wall, push it to the goal.",  # the wall names the task
     "push the puck, racing against the clock",          # how fast, not which way

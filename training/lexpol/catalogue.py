@@ -194,6 +194,18 @@ def known_texts(except_sets: tuple[str, ...] = ()) -> tuple[str, ...]:
               for _, x in lines))
 
 
+@cache
+def training_words() -> frozenset[str]:
+    """Every word of the packaged training texts and pair texts (lower case, letters only: a
+    hyphenated or an apostrophe's word counts as its parts), held-out lines not among them: the
+    words the encoder's gates and classifiers were fit on, which :mod:`lexpol.spelling` never
+    changes."""
+    cat = load_catalogue()
+    texts = (*(x for task in cat.tasks.values() for x in task.training_texts),
+             *(x for _, x in _pair_texts()))
+    return frozenset(w for x in texts for w in re.findall(r"[a-z]+", x.lower()))
+
+
 def task_name_key(text: str) -> str:
     """``text`` as a task's name is compared: lower case, without its version ("-v3"), words
     joined by single spaces ("Plate-Slide-Back-Side-v3" and "plate slide back side" alike)."""

@@ -16,7 +16,9 @@ to separate them by (docs/results/mt50-scripted-gate.md measures both).
 
 ``+goal`` (``all-MiniLM-L6-v2+goal+words``) encodes each text as
 :func:`lexpol.phrasing.goal_phrasing` rewrites it: less the start state it names ("open the shut
-door" -> "open the door"), which both features would otherwise pool with the goal's words.
+door" -> "open the door"), which both features would otherwise pool with the goal's words; its
+typos first in the training texts' spelling (:func:`lexpol.spelling.respelled`: "shlef" ->
+"shelf"), which the subword tokenizer would otherwise split into pieces of other words.
 
 Besides the default model, ``all-mpnet-base-v2`` (110M parameters, 768-d; the task resolver's
 second encoder for MT50, :data:`lexpol.serving.CLASSIFIER_ENCODERS`) is known by id: PyPI
@@ -52,6 +54,7 @@ import torch
 from torch import nn
 
 from lexpol.phrasing import goal_phrasing
+from lexpol.spelling import respelled
 
 __all__ = [
     "DEFAULT_ENCODER",
@@ -419,9 +422,9 @@ class TextEncoder:
         return out
 
     def read_as(self, text: str) -> str:
-        """``text`` as this encoder encodes it: its goal phrasing with :data:`GOAL_SUFFIX`, else
-        the text itself."""
-        return goal_phrasing(text) if self.goal else text
+        """``text`` as this encoder encodes it: its goal phrasing, typos respelled, with
+        :data:`GOAL_SUFFIX`, else the text itself."""
+        return goal_phrasing(respelled(text)) if self.goal else text
 
     def encode(self, texts: str | Sequence[str]) -> np.ndarray:
         """Embed one text (returns ``(dim,)``) or a sequence of texts (returns ``(n, dim)``),

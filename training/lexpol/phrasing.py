@@ -160,6 +160,10 @@ another comes off it, as one that comes free of it does; "forth from" is "out of
 that leaves a peg, a post or the table comes off it rather than out of it ("until it leaves the
 peg's tip" -> "off the peg's tip").
 
+A navigator's "*you have arrived:*" labels a goal ("... You have arrived: the door is locked."),
+and a clause of a state alone that holds "currently", "presently", "still" or "already" is the
+start's wherever it stands ("a lever arm jutting out from its flank, *currently raised*").
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
 not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
@@ -189,6 +193,9 @@ _DEGREE = frozenset("already still yet fully partly partially now currently wide
                     "completely tight tightly snug snugly deep high low flush and but".split())
 """Words a state predicate may carry besides state words ("is already wide open", "is shut but
 unlocked"; "all the way" too, but "in the way" says where a thing is)."""
+_HOLDING_NOW = frozenset("currently presently still already".split())
+"""Words that make a clause of a state alone the start's ("a lever arm jutting out from its flank,
+*currently raised*"): a goal is not said to hold already."""
 _ARRIVALS = frozenset("reach reaches reached reaching hits meets".split())
 """Verbs of arriving at a state, which after them names the goal, as after a preposition ("until
 it *reaches* the closed position")."""
@@ -425,9 +432,12 @@ _NEGATION_LEAD_INS = frozenset("with there there's is are so and but it's carefu
 _GOAL_LABELS = frozenset(["end result", "result", "goal", "target", "target state", "end state",
                           "desired state", "wanted", "want", "after", "postcondition", "outcome",
                           "expected", "when done", "once done", "when finished",
-                          "once finished", "at the end", "in the end"])
+                          "once finished", "at the end", "in the end", "you have arrived",
+                          "you've arrived", "arrived", "destination", "destination reached",
+                          "you have reached your destination"])
 """Labels of a note's goal: the state clause after one is what is wanted ("*target state:* the
-handle raised", "*when done,* the handle sits at the bottom"), not where things start."""
+handle raised", "*when done,* the handle sits at the bottom", a navigator's "*you have arrived:*
+the door is locked"), not where things start."""
 _FUNCTION_WORDS = frozenset("i me we us you it they them please just now so and but the a an "
                             "this that".split())
 """Words that ask for nothing on their own: a goal phrasing of these only is no goal."""
@@ -1192,6 +1202,8 @@ def goal_phrasing(text: str) -> str:
                 state = _StateClause(["the", words[0]], [], False)  # "door shut, swing it open"
             else:
                 words = words[:1]  # "WINDOW SHUT. PUSH OPEN.": the thing stays, its state goes
+        if state is None and words[0] in _HOLDING_NOW and _is_state_predicate(words):
+            state = _StateClause([], [], False)  # "a lever jutting out, *currently raised*"
         if state is None and scene and _is_state_predicate(words) and words[0] not in STATE_WORDS:
             state = _StateClause([], [], False)  # "a drawer is sticking out, *pulled open*"
         scene = state is not None or words[0] in ("there's", "there") or (
