@@ -51,7 +51,8 @@ CLEAN = {
     "BZ": "catalogue-1.9/heldout-bz-1.9.json", "CA": "catalogue-1.9/heldout-ca-1.9.json",
     "CB": "catalogue-1.9/heldout-cb-1.9.json", "CC": "catalogue-1.9/heldout-cc-1.9.json",
     "CD": "round-16/heldout-cd-before.json", "CE": "round-16/heldout-ce-before.json",
-    "CF": "round-17/heldout-cf-before.json",
+    "CF": "round-17/heldout-cf-before.json", "CG": "round-18/heldout-cg-before.json",
+    "CH": "round-18/heldout-ch.json", "CI": "round-19/heldout-ci-before.json",
 }
 LATER = {
     "AE": "sets-af-ah/heldout-ae.json", "AF": "sets-af-ah/heldout-af.json",
@@ -62,7 +63,8 @@ LATER = {
     "BZ": "rounds-14-15/heldout-bz.json", "CA": "rounds-14-15/heldout-ca.json",
     "CB": "rounds-14-15/heldout-cb.json", "CC": "rounds-14-15/heldout-cc.json",
     "CD": "round-17/heldout-cd.json", "CE": "round-17/heldout-ce.json",
-    "CF": "round-17/heldout-cf.json",
+    "CF": "round-17/heldout-cf.json", "CG": "round-19/heldout-cg.json",
+    "CI": "round-19/heldout-ci.json",
 }
 TWO_ENCODER = {
     "AV": "sets-bl-bm/heldout-av-joint-f9d219c.json",
@@ -81,13 +83,15 @@ TWO_ENCODER = {
     "BZ": "round-16/heldout-bz-joint.json", "CA": "round-16/heldout-ca-joint.json",
     "CB": "rounds-14-15/heldout-cb-joint.json", "CC": "rounds-14-15/heldout-cc-joint.json",
     "CD": "round-16/heldout-cd-joint.json", "CE": "round-16/heldout-ce-joint.json",
-    "CF": "round-17/heldout-cf-joint.json",
+    "CF": "round-17/heldout-cf-joint.json", "CG": "round-19/heldout-cg-joint.json",
+    "CH": "round-18/heldout-ch-joint.json", "CI": "round-19/heldout-ci-joint.json",
 }
-RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "round-17/resolver-all-round-17.txt")
+RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "round-19/resolver-all-round-19.txt")
 """The sets held out at catalogue 1.8 (A-BU) as round thirteen resolved them, then those held out
-at 1.9 (A, BV-CF) as the committed rounds fourteen to seventeen do (each set's clean measure with
+at 1.9 (A, BV-CI) as the committed rounds fourteen to nineteen do (each set's clean measure with
 catalogue 1.9 is in ``catalogue-1.9/``, CD's and CE's before round sixteen in ``round-16/``, CF's
-before round seventeen in ``round-17/``): a later file's sets replace an earlier's."""
+before round seventeen in ``round-17/``, CG's before round eighteen and CH's in ``round-18/``,
+CI's before round nineteen in ``round-19/``): a later file's sets replace an earlier's."""
 
 
 def canonical(bundle: str) -> float:
