@@ -19,9 +19,9 @@ from pathlib import Path
 
 import yaml
 
-__all__ = ["Task", "TaskCatalogue", "TaskTextsError", "UnknownTaskError", "known_texts",
-           "load_catalogue", "load_heldout", "load_heldout_sets", "read_task_texts",
-           "task_name_key", "text_key"]
+__all__ = ["Task", "TaskCatalogue", "TaskTextsError", "UnknownTaskError", "fitted_texts",
+           "known_texts", "load_catalogue", "load_heldout", "load_heldout_sets", "read_task_texts",
+           "task_name_key", "text_key", "training_words"]
 
 
 class TaskTextsError(ValueError):
@@ -183,27 +183,29 @@ def task_texts(source: str | Path, tasks: tuple[str, ...] | None = None
     return read_task_texts(source, tasks)
 
 
-def known_texts(except_sets: tuple[str, ...] = ()) -> tuple[str, ...]:
-    """Every text the packaged data holds: each task's training texts, the pair texts and every
-    held-out line (but those of the sets named in ``except_sets``), for checking that a new text
-    repeats none of them (compare by :func:`text_key`)."""
+def fitted_texts() -> tuple[str, ...]:
+    """The texts the gates and the context node's classifiers are fit on: each task's training
+    texts, then the pair texts."""
     cat = load_catalogue()
     return (*(x for task in cat.tasks.values() for x in task.training_texts),
-            *(x for _, x in cat.pair_texts(tuple(cat.tasks))),
+            *(x for _, x in cat.pair_texts(tuple(cat.tasks))))
+
+
+def known_texts(except_sets: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """Every text the packaged data holds: :func:`fitted_texts` and every held-out line (but
+    those of the sets named in ``except_sets``), for checking that a new text repeats none of
+    them (compare by :func:`text_key`)."""
+    return (*fitted_texts(),
             *(x for name, lines in load_heldout_sets().items() if name not in except_sets
               for _, x in lines))
 
 
 @cache
 def training_words() -> frozenset[str]:
-    """Every word of the packaged training texts and pair texts (lower case, letters only: a
-    hyphenated or an apostrophe's word counts as its parts), held-out lines not among them: the
-    words the encoder's gates and classifiers were fit on, which :mod:`lexpol.spelling` never
-    changes."""
-    cat = load_catalogue()
-    texts = (*(x for task in cat.tasks.values() for x in task.training_texts),
-             *(x for _, x in _pair_texts()))
-    return frozenset(w for x in texts for w in re.findall(r"[a-z]+", x.lower()))
+    """Every word of :func:`fitted_texts` (lower case, letters only: a hyphenated or an
+    apostrophe's word counts as its parts), held-out lines not among them: the words the gates
+    and classifiers were fit on, which :mod:`lexpol.spelling` never changes."""
+    return frozenset(w for x in fitted_texts() for w in re.findall(r"[a-z]+", x.lower()))
 
 
 def task_name_key(text: str) -> str:
