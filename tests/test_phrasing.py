@@ -365,6 +365,11 @@ from lexpol.phrasing import goal_phrasing, is_state_word
      "the rig has a lever jutting out from its flank shove it down"),
     ("Observe the lock on this door, presently engaged; turn it counter-clockwise.",
      "observe the lock on this door turn it counter-clockwise"),
+    # a poem's first line is the scene and its last the end (set CG)
+    ("Locked door in the hall / the latch turned against the clock / the door swings free",
+     "door in the hall the latch turned against the clock the door swings free"),
+    ("Drawer standing open / a push along its runners / now the drawer is shut",
+     "drawer a push along its runners now the drawer is shut"),
     # a subject that is a clause is no thing's: its "it" stays (it was the clause, twice)
     ("The arm shall cause the door to swing until it stands ajar and passable.",
      "the arm shall cause the door to swing until it stands open and passable"),
@@ -443,6 +448,8 @@ def test_the_start_state_is_dropped(text, goal):
     "What am I doing wrong? Open the drawer.",         # no riddle: "what am I" asks no answer
     # a navigator's arrival labels the goal: its state clause stays (set CG)
     "Approach the door. Turn the lock clockwise. You have arrived: the door is locked.",
+    "Open the window wide / let the breeze come in / slide it on its rail",  # a verb's state
+    "Shut it tight, the drawer / push along its runners / flush with the desk",
     "PRESS THE BUTTON AND STOP",                       # one STOP: not a telegram
     "The puck is up against the wall, push it to the goal.",  # the wall names the task
     "push the puck, racing against the clock",          # how fast, not which way

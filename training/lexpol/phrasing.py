@@ -164,6 +164,11 @@ A navigator's "*you have arrived:*" labels a goal ("... You have arrived: the do
 and a clause of a state alone that holds "currently", "presently", "still" or "already" is the
 start's wherever it stands ("a lever arm jutting out from its flank, *currently raised*").
 
+A poem's lines (three or more parted by " / ", none a note's field) tell a change in order: a
+state word of its first line is where things start, and goes ("*Glass pane shut tight* / slid
+along its narrow rail / fresh air rushes in"), and a state clause in its last is where they end,
+and stays ("Open pane lets in cold / slid back along its narrow rail / *the chill is shut out*").
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
 not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
@@ -321,6 +326,15 @@ tight; *what am I?* A window. Push me open."): it describes the thing and where 
 goes; the answer names the thing, and the request's "me" and "my" mean it (:data:`_SPOKEN_BY`)."""
 _SPOKEN_BY = ((re.compile(r"\bme\b"), "it"), (re.compile(r"\bmy\b"), "its"),
               (re.compile(r"\bi'm\b"), "it's"), (re.compile(r"\bi am\b"), "it is"))
+_POEM_LINE = re.compile(r"\s+/\s+")
+_SCENE_STATE = re.compile(r"\b(?:(?:left|standing|sitting|hanging) )?(?:open|opened|shut|closed|"
+                          r"locked|unlocked|ajar)\b(?! (?:the|a|an|this|that|its|your|my|our|it|"
+                          r"them)\b) ?")
+"""A poem's lines (three or more parted by " / ", none a note's field) tell a change in order
+("Glass pane *shut* tight / slid along its narrow rail / fresh air rushes in"): a state word of
+its first line is where things start, and goes (not a verb's: "*open the window* wide / ..."); a
+state clause in its last is where they end, and stays ("Open pane lets in cold / slid back along
+its narrow rail / *the chill is shut out*")."""
 _STOP_WHEN = re.compile(r"\bstop(?:ping)? (?:when|once|as soon as)\b")
 """A motion's end said as when to stop ("finally *stop when* it's open"): "until"; "stop" alone
 reads as turning a thing off."""
@@ -1165,7 +1179,10 @@ def goal_phrasing(text: str) -> str:
     if (repaired := _repaired(text.lower())) is not None:
         return repaired
     said = _clauses(text.lower())
-    rewritten = _CLOCKWISE.sub("clockwise", _SPELLINGS.sub("counter-clockwise", text.lower()))
+    lines = _POEM_LINE.split(text.lower())
+    poem = len(lines) >= 3 and not re.search(r"[:=]", text)
+    lowered = " / ".join([_SCENE_STATE.sub("", lines[0])] + lines[1:]) if poem else text.lower()
+    rewritten = _CLOCKWISE.sub("clockwise", _SPELLINGS.sub("counter-clockwise", lowered))
     rewritten = _WALL_FREE.sub("", _WALL.sub(r"wall\1", rewritten))
     rewritten = _ITS_STATE.sub("it's", rewritten)
     rewritten = _STOP_WHEN.sub("until", _NEGATED_PLACE.sub(_opposite_place, _not_left(rewritten)))
@@ -1195,6 +1212,7 @@ def goal_phrasing(text: str) -> str:
     scene = False  # whether the clause before says how things are
     for n, words in enumerate(clauses):
         labelled = n > 0 and " ".join(clauses[n - 1]) in _GOAL_LABELS  # "end result: the ..."
+        labelled = labelled or poem and n == len(clauses) - 1  # "... / *the chill is shut out*"
         state = None if labelled else _state_clause(words)
         rest = sum(clauses[n + 1:], [])
         if state is None and not labelled and _is_noted_state(words, rest):
