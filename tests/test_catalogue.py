@@ -41,7 +41,7 @@ def test_heldout_phrasings_are_never_training_texts():
     mt50 = cat.benchmark("MT50")
     sets = load_heldout_sets()
     assert list(sets) == ["A", "BV", "BW", "BX", "BY", "BZ", "CA", "CB", "CC", "CD", "CE", "CF",
-                          "CG", "CH", "CI", "CJ"]
+                          "CG", "CH", "CI", "CJ", "CK"]
     seen = {text_key(t) for task in cat.tasks.values() for t in task.training_texts}
     seen |= {text_key(t) for _, t in cat.pair_texts(tuple(cat.tasks))}
     for name, pairs in sets.items():
