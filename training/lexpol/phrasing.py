@@ -169,6 +169,12 @@ state word of its first line is where things start, and goes ("*Glass pane shut 
 along its narrow rail / fresh air rushes in"), and a state clause in its last is where they end,
 and stays ("Open pane lets in cold / slid back along its narrow rail / *the chill is shut out*").
 
+The start of an arrow's change loses its copula and posture with its state, quoted or not ('Re:
+"the window *is shut*" -> push it open' -> "re the window push it open"; "the door *is hanging
+open* -> swing it shut"), and what follows the arrow, unless it is a bare state ("-> open"), is a
+clause of its own, parted from the thing that stays ("coffee machine: button not pressed ->
+pressed" keeps "pressed").
+
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
 not "side-mounted" or "ring-shaped": their first part names the task or the thing). These are
@@ -944,6 +950,9 @@ def _is_reason(words: list[str]) -> bool:
 
 
 _ARROW = re.compile(r"\s*(?:->|=>|→|⟶|-->)\s*")
+_BARE_STATE = re.compile(r"[\s\"']*(?:%s)\b" % "|".join(sorted(STATE_WORDS | _DEGREE)))
+"""What follows an arrow when the end is a bare state ("-> open", "-> fully in"), which joins the
+thing before the arrow; anything else is a clause of its own and is parted from it by a comma."""
 _FROM_STATE = re.compile(rf"\bfrom (?:(?:fully|partly|wide|all the way) )?(?:{_STATES}) (?=to\b)")
 """A start state said as where a change starts ("from open to closed")."""
 _FROM_PLACE = re.compile(r"\bfrom ((?:its|the) (?:[a-z'-]+ ){0,3}?"
@@ -1027,7 +1036,7 @@ def _things_only(text: str, also: frozenset[str] = frozenset()) -> str:
     """``text`` less its state words, degrees and the words ``also`` (punctuation around a word
     aside)."""
     return " ".join(w for w in text.split() if not (
-        is_state_word(bare := w.strip(",.()")) or bare in _DEGREE or bare in also))
+        is_state_word(bare := w.strip(",.()\"")) or bare in _DEGREE or bare in also))
 
 
 def _less_repeated_fields(text: str) -> str:
@@ -1059,8 +1068,9 @@ def _less_start_of_change(text: str) -> str:
     while (arrow := _ARROW.search(text)) is not None:
         before, after = text[:arrow.start()], text[arrow.end():]
         cut = max((m.end() for m in _CLAUSE_BREAK.finditer(before)), default=0)
-        kept = _things_only(before[cut:])
-        text = before[:cut] + kept + (" " if kept else "") + after
+        kept = _things_only(before[cut:], _COPULAS | _POSTURES | {"been", "isn't"})
+        joins = kept and not _BARE_STATE.match(after)
+        text = before[:cut] + kept + (", " if joins else " " if kept else "") + after
     return text
 
 
