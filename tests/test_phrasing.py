@@ -373,7 +373,8 @@ from lexpol.phrasing import goal_phrasing, is_state_word
     # a quoted start before an arrow loses its state and its copula; what follows the arrow is a
     # clause of its own (set CJ)
     ('Re: "the window is shut" -> push it open.', "re the window push it open"),
-    ('Re: "the drawer is still sticking out" -> shove it back in.', "re the drawer shove it back in"),
+    ('Re: "the drawer is still sticking out" -> shove it back in.',
+     "re the drawer shove it back in"),
     ("the door is hanging open -> swing it shut", "the door swing it shut"),
     ("coffee machine: button not pressed -> pressed", "coffee machine button pressed"),
     # a subject that is a clause is no thing's: its "it" stays (it was the clause, twice)

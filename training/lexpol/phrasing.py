@@ -950,7 +950,7 @@ def _is_reason(words: list[str]) -> bool:
 
 
 _ARROW = re.compile(r"\s*(?:->|=>|→|⟶|-->)\s*")
-_BARE_STATE = re.compile(r"[\s\"']*(?:%s)\b" % "|".join(sorted(STATE_WORDS | _DEGREE)))
+_BARE_STATE = re.compile(rf"[\s\"']*(?:{'|'.join(sorted(STATE_WORDS | _DEGREE))})\b")
 """What follows an arrow when the end is a bare state ("-> open", "-> fully in"), which joins the
 thing before the arrow; anything else is a clause of its own and is parted from it by a comma."""
 _FROM_STATE = re.compile(rf"\bfrom (?:(?:fully|partly|wide|all the way) )?(?:{_STATES}) (?=to\b)")
