@@ -53,6 +53,7 @@ CLEAN = {
     "CD": "round-16/heldout-cd-before.json", "CE": "round-16/heldout-ce-before.json",
     "CF": "round-17/heldout-cf-before.json", "CG": "round-18/heldout-cg-before.json",
     "CH": "round-18/heldout-ch.json", "CI": "round-19/heldout-ci-before.json",
+    "CJ": "round-20/heldout-cj-before.json", "CK": "round-20/heldout-ck.json",
 }
 LATER = {
     "AE": "sets-af-ah/heldout-ae.json", "AF": "sets-af-ah/heldout-af.json",
@@ -63,8 +64,8 @@ LATER = {
     "BZ": "rounds-14-15/heldout-bz.json", "CA": "rounds-14-15/heldout-ca.json",
     "CB": "rounds-14-15/heldout-cb.json", "CC": "rounds-14-15/heldout-cc.json",
     "CD": "round-17/heldout-cd.json", "CE": "round-17/heldout-ce.json",
-    "CF": "round-17/heldout-cf.json", "CG": "round-19/heldout-cg.json",
-    "CI": "round-19/heldout-ci.json",
+    "CF": "round-17/heldout-cf.json", "CG": "round-20/heldout-cg.json",
+    "CI": "round-19/heldout-ci.json", "CJ": "round-20/heldout-cj.json",
 }
 TWO_ENCODER = {
     "AV": "sets-bl-bm/heldout-av-joint-f9d219c.json",
@@ -85,13 +86,15 @@ TWO_ENCODER = {
     "CD": "round-16/heldout-cd-joint.json", "CE": "round-16/heldout-ce-joint.json",
     "CF": "round-17/heldout-cf-joint.json", "CG": "round-19/heldout-cg-joint.json",
     "CH": "round-18/heldout-ch-joint.json", "CI": "round-19/heldout-ci-joint.json",
+    "CJ": "round-20/heldout-cj-joint.json", "CK": "round-20/heldout-ck-joint.json",
 }
-RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "round-19/resolver-all-round-19.txt")
+RESOLVERS = ("sets-bn-bq/resolver-all-07c48cf.txt", "round-20/resolver-all-round-21.txt")
 """The sets held out at catalogue 1.8 (A-BU) as round thirteen resolved them, then those held out
-at 1.9 (A, BV-CI) as the committed rounds fourteen to nineteen do (each set's clean measure with
+at 1.9 (A, BV-CK) as the committed rounds fourteen to twenty-one do (each set's clean measure with
 catalogue 1.9 is in ``catalogue-1.9/``, CD's and CE's before round sixteen in ``round-16/``, CF's
 before round seventeen in ``round-17/``, CG's before round eighteen and CH's in ``round-18/``,
-CI's before round nineteen in ``round-19/``): a later file's sets replace an earlier's."""
+CI's before round nineteen in ``round-19/``, CJ's before round twenty and CK's before both in
+``round-20/``): a later file's sets replace an earlier's."""
 
 
 def canonical(bundle: str) -> float:
