@@ -171,9 +171,9 @@ and stays ("Open pane lets in cold / slid back along its narrow rail / *the chil
 
 The start of an arrow's change loses its copula and posture with its state, quoted or not ('Re:
 "the window *is shut*" -> push it open' -> "re the window push it open"; "the door *is hanging
-open* -> swing it shut"), and what follows the arrow, unless it is a bare state ("-> open"), is a
-clause of its own, parted from the thing that stays ("coffee machine: button not pressed ->
-pressed" keeps "pressed").
+open* -> swing it shut"), and what follows the arrow, unless it starts with one of
+:data:`STATE_WORDS` or a degree ("-> open", "-> fully in"), is a clause of its own, parted from the
+thing that stays ("coffee machine: button not pressed -> pressed" keeps "pressed").
 
 A state word is a participle in ``-ed`` or one of :data:`STATE_WORDS`; a hyphenated word is one
 where each part is a state word, a degree or a posture ("pulled-out", "half-open", "sticking-out";
@@ -951,8 +951,9 @@ def _is_reason(words: list[str]) -> bool:
 
 _ARROW = re.compile(r"\s*(?:->|=>|→|⟶|-->)\s*")
 _BARE_STATE = re.compile(rf"[\s\"']*(?:{'|'.join(sorted(STATE_WORDS | _DEGREE))})\b")
-"""What follows an arrow when the end is a bare state ("-> open", "-> fully in"), which joins the
-thing before the arrow; anything else is a clause of its own and is parted from it by a comma."""
+"""What follows an arrow when it starts with one of :data:`STATE_WORDS` or a degree ("-> open",
+"-> fully in"): the thing before the arrow takes it; anything else ("-> pressed", "-> push it
+open") is a clause of its own, parted from that thing by a comma."""
 _FROM_STATE = re.compile(rf"\bfrom (?:(?:fully|partly|wide|all the way) )?(?:{_STATES}) (?=to\b)")
 """A start state said as where a change starts ("from open to closed")."""
 _FROM_PLACE = re.compile(r"\bfrom ((?:its|the) (?:[a-z'-]+ ){0,3}?"
@@ -1069,8 +1070,8 @@ def _less_start_of_change(text: str) -> str:
         before, after = text[:arrow.start()], text[arrow.end():]
         cut = max((m.end() for m in _CLAUSE_BREAK.finditer(before)), default=0)
         kept = _things_only(before[cut:], _COPULAS | _POSTURES | {"been", "isn't"})
-        joins = kept and not _BARE_STATE.match(after)
-        text = before[:cut] + kept + (", " if joins else " " if kept else "") + after
+        parted = kept and not _BARE_STATE.match(after)
+        text = before[:cut] + kept + (", " if parted else " " if kept else "") + after
     return text
 
 
