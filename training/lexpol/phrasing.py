@@ -1189,11 +1189,12 @@ def goal_phrasing(text: str) -> str:
             text = said.sub(meant, text)
     if (repaired := _repaired(text.lower())) is not None:
         return repaired
-    said = _clauses(text.lower())
-    lines = _POEM_LINE.split(text.lower())
-    poem = len(lines) >= 3 and not re.search(r"[:=]", text)
-    lowered = " / ".join([_SCENE_STATE.sub("", lines[0])] + lines[1:]) if poem else text.lower()
-    rewritten = _CLOCKWISE.sub("clockwise", _SPELLINGS.sub("counter-clockwise", lowered))
+    lower = text.lower()
+    said = _clauses(lower)
+    lines = _POEM_LINE.split(lower)
+    if poem := len(lines) >= 3 and not re.search(r"[:=]", text):
+        lower = " / ".join([_SCENE_STATE.sub("", lines[0]), *lines[1:]])
+    rewritten = _CLOCKWISE.sub("clockwise", _SPELLINGS.sub("counter-clockwise", lower))
     rewritten = _WALL_FREE.sub("", _WALL.sub(r"wall\1", rewritten))
     rewritten = _ITS_STATE.sub("it's", rewritten)
     rewritten = _STOP_WHEN.sub("until", _NEGATED_PLACE.sub(_opposite_place, _not_left(rewritten)))
